@@ -1,0 +1,26 @@
+// A ray and the closest-hit record the acceleration structure returns.
+#pragma once
+#include "core/math.h"
+
+namespace rt {
+
+// Points along the ray are org + t * dir for t in (0, tMax]. dir need not be unit
+// length for the kernels, but the integrators always pass unit directions.
+struct Ray {
+    Vec3 org;
+    Vec3 dir;
+    float tMax = kInfinity;
+};
+
+constexpr uint32_t kNoPrimitive = 0xffffffffu;
+
+// prim indexes the scene's primitive list: triangles first, then spheres.
+// (u, v) are the barycentrics of v1 and v2 for a triangle; unused for spheres.
+struct Hit {
+    float t = kInfinity;
+    uint32_t prim = kNoPrimitive;
+    float u = 0.0f, v = 0.0f;
+    bool valid() const { return prim != kNoPrimitive; }
+};
+
+}  // namespace rt

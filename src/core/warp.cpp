@@ -1,0 +1,67 @@
+#include "core/warp.h"
+
+namespace rt {
+
+Vec2 sampleConcentricDisk(Vec2 u) {
+    const Vec2 o = 2.0f * u - Vec2(1.0f);
+    if (o.x == 0.0f && o.y == 0.0f) return Vec2(0.0f);
+    float r, theta;
+    if (std::fabs(o.x) > std::fabs(o.y)) {
+        r = o.x;
+        theta = (kPi / 4.0f) * (o.y / o.x);
+    } else {
+        r = o.y;
+        theta = kPi / 2.0f - (kPi / 4.0f) * (o.x / o.y);
+    }
+    return r * Vec2(std::cos(theta), std::sin(theta));
+}
+
+Vec3 sampleCosineHemisphere(Vec2 u) {
+    const Vec2 d = sampleConcentricDisk(u);
+    const float z = std::sqrt(std::fmax(0.0f, 1.0f - d.x * d.x - d.y * d.y));
+    return Vec3(d.x, d.y, z);
+}
+
+Vec3 sampleUniformHemisphere(Vec2 u) {
+    const float z = u.x;
+    const float r = std::sqrt(std::fmax(0.0f, 1.0f - z * z));
+    const float phi = 2.0f * kPi * u.y;
+    return Vec3(r * std::cos(phi), r * std::sin(phi), z);
+}
+
+Vec3 sampleUniformSphere(Vec2 u) {
+    const float z = 1.0f - 2.0f * u.x;
+    const float r = std::sqrt(std::fmax(0.0f, 1.0f - z * z));
+    const float phi = 2.0f * kPi * u.y;
+    return Vec3(r * std::cos(phi), r * std::sin(phi), z);
+}
+
+Vec2 sampleUniformTriangle(Vec2 u) {
+    // Heitz, "A Low-Distortion Map Between Triangle and Square" (2019).
+    float b0, b1;
+    if (u.x < u.y) {
+        b0 = u.x / 2.0f;
+        b1 = u.y - b0;
+    } else {
+        b1 = u.y / 2.0f;
+        b0 = u.x - b1;
+    }
+    return Vec2(b1, 1.0f - b0 - b1);
+}
+
+Vec3 samplePowerCosine(Vec2 u, float exponent) {
+    // cos = (1-u)^(1/(n+1)); 1-u lies in (0,1] so the log is finite.
+    const float logU = std::log1p(-u.x) / (exponent + 1.0f);
+    const float cosAlpha = std::exp(logU);
+    const float oneMinusCos = -std::expm1(logU);
+    const float sinAlpha = std::sqrt(std::fmax(0.0f, oneMinusCos * (1.0f + cosAlpha)));
+    const float phi = 2.0f * kPi * u.y;
+    return Vec3(sinAlpha * std::cos(phi), sinAlpha * std::sin(phi), cosAlpha);
+}
+
+float powerCosinePdfW(float cosAlpha, float exponent) {
+    if (cosAlpha <= 0.0f) return 0.0f;
+    return (exponent + 1.0f) * (0.5f * kInvPi) * std::pow(cosAlpha, exponent);
+}
+
+}  // namespace rt

@@ -1,0 +1,69 @@
+// Scattering at one surface point, for the material model in scene/scene.h.
+//
+// Conventions (written once, used everywhere):
+//   - all directions are unit, in world space, and point AWAY from the surface;
+//   - wo points toward the viewer (the previous path vertex), wi toward the next
+//     vertex or the light;
+//   - pdfW is a density per unit solid angle; for a delta lobe it is the discrete
+//     probability of having chosen that lobe (no density exists);
+//   - "weight" of a sample is f(wi, wo) |cos(theta_i)| / pdfW, the factor the path
+//     throughput is multiplied by.
+// Diffuse and Phong lobes reflect only when wi and wo lie on the same side of the
+// geometric normal (no light leaks); mirror and glass work from both sides.
+#pragma once
+#include "core/frame.h"
+#include "core/math.h"
+#include "scene/scene.h"
+
+namespace rt {
+
+struct BsdfSample {
+    Vec3 wi;
+    Spectrum weight{0.0f};
+    float pdfW = 0.0f;
+    bool delta = false;
+};
+
+class Bsdf {
+public:
+    // geometricNormal and shadingNormal are unit; they may face either way, the
+    // Bsdf works out the side from wo.
+    Bsdf(const Material& material, const Vec3& geometricNormal, const Vec3& shadingNormal,
+         const Vec3& wo);
+
+    // f(wi, wo) |cos(theta_i)| summed over the non-delta lobes; *pdfW (if given) is the
+    // density with which sample() returns wi through a non-delta lobe, lobe choice included.
+    Spectrum eval(const Vec3& wi, float* pdfW = nullptr) const;
+    float pdf(const Vec3& wi) const;
+
+    // uLobe picks the lobe, u the direction. Returns false when the sample is absorbed
+    // (no lobe, or a direction below the surface).
+    bool sample(float uLobe, Vec2 u, BsdfSample& out) const;
+
+    // Whether some lobe is not a delta: only then can light sampling reach it.
+    bool hasNonDelta() const { return lobeProb_[kDiffuse] + lobeProb_[kPhong] > 0.0f; }
+    bool isBlack() const { return totalWeight_ <= 0.0f; }
+
+    // The reflectance rho used as the Russian-roulette survival probability of the
+    // lecture: max over channels of kd + ks + km, at most 1.
+    float continuationProbability() const { return continuation_; }
+
+    const Frame& frame() const { return frame_; }
+
+private:
+    enum Lobe { kDiffuse, kPhong, kSpecular, kLobeCount };
+
+    Spectrum evalPhong(const Vec3& wiLocal) const;
+    bool sampleSpecular(float uLobe, BsdfSample& out) const;
+
+    const Material& m_;
+    Frame frame_;           // shading frame, normal flipped to the side of wo
+    Vec3 geometricNormal_;  // flipped to the side of wo
+    Vec3 woLocal_;
+    bool outside_;          // wo on the front side of the un-flipped geometric normal
+    float lobeProb_[kLobeCount];
+    float totalWeight_;
+    float continuation_;
+};
+
+}  // namespace rt

@@ -1,0 +1,94 @@
+// The scene description every loader fills and every later stage reads.
+// Units are whatever the scene uses; radiance is linear RGB in W/(sr m^2)-like
+// units, intensities in W/sr-like units, irradiance in W/m^2-like units.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/math.h"
+
+namespace rt {
+
+// The material model of the small Cornell test set (and of OBJ/MTL): components add up.
+//   diffuse  kd / pi
+//   Phong    ks (n+2)/(2 pi) cos^n(angle to the mirror direction)   (energy conserving)
+//   mirror   km, ideal reflection (ior <= 0: no Fresnel)
+//   glass    ior > 0: smooth dielectric with exact Fresnel, reflection F*km, transmission (1-F)*km
+//   emission ke from the front side (by winding / outward normal), both sides if twoSidedEmission
+// kd + ks + km must not exceed 1 per channel (checked by the loaders).
+struct Material {
+    std::string name;
+    Spectrum kd{0.0f};
+    Spectrum ks{0.0f};
+    float ns = 1.0f;
+    Spectrum km{0.0f};
+    float ior = -1.0f;
+    Spectrum ke{0.0f};
+    bool twoSidedEmission = false;
+
+    bool emits() const { return !isBlack(ke); }
+    bool reflects() const { return !isBlack(kd) || !isBlack(ks) || !isBlack(km); }
+};
+
+constexpr uint32_t kNoNormal = 0xffffffffu;
+
+// Vertex indices into Scene::positions; normal indices into Scene::normals, or
+// kNoNormal (flat shading with the geometric normal).
+struct Triangle {
+    std::array<uint32_t, 3> v;
+    std::array<uint32_t, 3> n{kNoNormal, kNoNormal, kNoNormal};
+    uint32_t material = 0;
+};
+
+struct Sphere {
+    Vec3 center;
+    float radius = 1.0f;
+    uint32_t material = 0;
+};
+
+struct PointLight {
+    Vec3 position;
+    Spectrum intensity;  // radiant intensity I; irradiance at distance d is I cos / d^2
+};
+
+struct DirectionalLight {
+    Vec3 direction;      // unit, the direction the light travels
+    Spectrum irradiance; // E normal to the beam
+};
+
+// Pinhole (aperture 0) or thin-lens camera. Vertical field of view; square pixels.
+struct Camera {
+    Vec3 eye{0.0f, 0.0f, 0.0f};
+    Vec3 forward{0.0f, 0.0f, 1.0f};  // need not be unit; normalised when rays are made
+    Vec3 up{0.0f, 1.0f, 0.0f};       // up hint
+    float vfovDegrees = 45.0f;
+    float lensRadius = 0.0f;
+    float focusDistance = 1.0f;
+    int width = 512;
+    int height = 512;
+};
+
+struct Scene {
+    std::string name;
+    std::vector<Material> materials;
+    std::vector<Vec3> positions;
+    std::vector<Vec3> normals;
+    std::vector<Triangle> triangles;
+    std::vector<Sphere> spheres;
+    std::vector<PointLight> pointLights;
+    std::vector<DirectionalLight> directionalLights;
+    Spectrum background{0.0f};  // constant radiance of rays that escape
+    Camera camera;
+    bool cameraSet = false;        // false: a loader may frame the geometry itself
+    size_t degenerateSkipped = 0;  // zero-area or non-finite triangles left out
+
+    // Adds a triangle unless it is degenerate (zero area, or non-finite), in which
+    // case it is counted in degenerateSkipped. Returns whether it was added.
+    bool addTriangle(const Triangle& tri);
+    uint32_t addMaterial(const Material& m);
+
+    size_t primitiveCount() const { return triangles.size() + spheres.size(); }
+};
+
+}  // namespace rt
