@@ -1,0 +1,36 @@
+// Image files out of the renderer. Input everywhere: w x h pixels of linear RGB
+// radiance, 3 floats per pixel, row 0 the TOP of the image.
+//
+// Every writer builds the whole file in memory, writes it to PATH.tmp-<unique> in the
+// same directory and renames that over PATH, so a reader sees the old file or the new
+// one, never a half-written one. Each returns "" on success or a one-line message
+// naming the path ("cannot write out/x.png: Permission denied") and leaves no file
+// behind on failure.
+#pragma once
+#include <string>
+
+namespace platform {
+
+// By extension, case-insensitive: .png, .ppm or .pfm; any other is an error.
+// exposure scales the radiance for the 8-bit formats; PFM ignores it.
+std::string writeImage(const std::string& path, int w, int h, const float* rgb, float exposure = 1.0f);
+
+// 8-bit sRGB: byte = round(255 * linearToSrgb(exposure * linear)); non-finite values
+// are written as 0. exposure must be finite and >= 0.
+std::string writePng(const std::string& path, int w, int h, const float* rgb, float exposure = 1.0f);
+std::string writePpm(const std::string& path, int w, int h, const float* rgb, float exposure = 1.0f);  // binary P6
+
+// Linear float32 RGB, little-endian (scale -1.0), bottom row first as the format
+// requires. Values, NaN and Inf included, are stored bit for bit.
+std::string writePfm(const std::string& path, int w, int h, const float* rgb);
+
+bool isSupportedImageExtension(const std::string& path);
+
+// "" if writeImage could create path: its directory exists and lets us create a file,
+// and path is not a directory. Probes with a temporary file it removes again.
+std::string checkWritable(const std::string& path);
+
+// IEC 61966-2-1 transfer curve; input clamped to [0,1] (NaN gives 0).
+float linearToSrgb(float linear);
+
+}  // namespace platform

@@ -1,0 +1,125 @@
+#include "app/options.h"
+
+#include <cerrno>
+#include <cstdlib>
+
+#include "scene/input_error.h"
+
+namespace rt {
+
+namespace {
+
+constexpr int kMaxResolution = 16384;
+constexpr int kMaxSpp = 1 << 24;
+
+[[noreturn]] void usageError(const std::string& problem) {
+    throw InputError(problem + " (see render --help)");
+}
+
+long long parseInteger(const std::string& flag, const std::string& text, long long lo, long long hi) {
+    errno = 0;
+    char* end = nullptr;
+    const long long v = std::strtoll(text.c_str(), &end, 10);
+    if (text.empty() || *end != '\0' || errno == ERANGE)
+        usageError(flag + ": '" + text + "' is not an integer");
+    if (v < lo || v > hi)
+        usageError(flag + ": " + text + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+}
+
+double parseReal(const std::string& flag, const std::string& text, double lo, double hi) {
+    errno = 0;
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+        usageError(flag + ": '" + text + "' is not a finite number");
+    if (v < lo || v > hi)
+        usageError(flag + ": " + text + " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+}
+
+Vec3 parseVec3(const std::string& flag, const std::string& text) {
+    Vec3 v;
+    size_t start = 0;
+    for (int i = 0; i < 3; ++i) {
+        const size_t comma = text.find(',', start);
+        if ((i < 2) != (comma != std::string::npos)) usageError(flag + ": expected x,y,z, got '" + text + "'");
+        const std::string part = text.substr(start, i < 2 ? comma - start : std::string::npos);
+        v[i] = float(parseReal(flag, part, -1e30, 1e30));
+        start = comma + 1;
+    }
+    return v;
+}
+
+}  // namespace
+
+const char* usageText() {
+    return "usage: render [SCENE] [-o FILE]... [--spp N | --time S] [--threads N]\n"
+           "              [--integrator NAME] [--max-depth N] [--mis balance|power]\n"
+           "              [--width W] [--height H] [--seed S] [--tile N] [--stats FILE.json]\n"
+           "              [--exposure E] [--eye x,y,z] [--target x,y,z] [--up x,y,z] [--fov DEG]\n"
+           "              [--quiet] [--list-scenes] [--help]\n"
+           "\n"
+           "  SCENE            a .scene file, an .obj file, or a built-in name (default: cornell)\n"
+           "  -o FILE          output image; repeatable; .png (sRGB 8-bit), .ppm (P6), .pfm (linear\n"
+           "                   float); default out/<scene>.png\n"
+           "  --spp N          samples per pixel (default 64)\n"
+           "  --time S         render progressive passes until S seconds are spent\n"
+           "  --threads N      worker threads (default: all logical cores)\n"
+           "  --integrator M   rendering method (default pt-mis); see the list below\n"
+           "  --max-depth N    longest path in segments from the camera (1: emitters seen\n"
+           "                   directly, 2: plus direct light); default: no limit, roulette ends paths\n"
+           "  --mis H          MIS heuristic: balance (default) or power\n"
+           "  --width, --height  image size (default: the scene's)\n"
+           "  --seed S         random seed (default 0); same seed, same image, any thread count\n"
+           "  --tile N         tile edge in pixels (default 16)\n"
+           "  --stats FILE     write the summary as JSON\n"
+           "  --exposure E     scale before PNG/PPM encoding (PFM stays linear)\n"
+           "  --eye, --target, --up, --fov   camera override (vertical fov in degrees)\n"
+           "  --quiet          no progress bar\n"
+           "  --list-scenes    print the built-in scenes\n";
+}
+
+Options parseOptions(int argc, const char* const* argv) {
+    Options o;
+    bool sceneGiven = false, sppGiven = false;
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        auto value = [&]() -> std::string {
+            if (i + 1 >= argc) usageError(arg + " needs a value");
+            return argv[++i];
+        };
+        if (arg == "-o" || arg == "--output") o.outputs.push_back(value());
+        else if (arg == "--spp") { o.spp = int(parseInteger(arg, value(), 1, kMaxSpp)); sppGiven = true; }
+        else if (arg == "--time") o.timeSeconds = parseReal(arg, value(), 1e-3, 1e7);
+        else if (arg == "--threads") o.threads = int(parseInteger(arg, value(), 1, 4096));
+        else if (arg == "--integrator") o.integrator = value();
+        else if (arg == "--max-depth") o.integratorSettings.maxDepth = int(parseInteger(arg, value(), 1, 1 << 16));
+        else if (arg == "--mis") {
+            const std::string h = value();
+            if (h == "balance") o.integratorSettings.mis = MisHeuristic::Balance;
+            else if (h == "power") o.integratorSettings.mis = MisHeuristic::Power;
+            else usageError("--mis: '" + h + "' is not balance or power");
+        }
+        else if (arg == "--width") o.width = int(parseInteger(arg, value(), 1, kMaxResolution));
+        else if (arg == "--height") o.height = int(parseInteger(arg, value(), 1, kMaxResolution));
+        else if (arg == "--seed") o.seed = uint64_t(parseInteger(arg, value(), 0, (1ll << 62)));
+        else if (arg == "--tile") o.tile = int(parseInteger(arg, value(), 1, 4096));
+        else if (arg == "--stats") o.statsPath = value();
+        else if (arg == "--exposure") o.exposure = float(parseReal(arg, value(), 0.0, 1e30));
+        else if (arg == "--eye") o.eye = parseVec3(arg, value());
+        else if (arg == "--target") o.target = parseVec3(arg, value());
+        else if (arg == "--up") o.up = parseVec3(arg, value());
+        else if (arg == "--fov") o.fov = float(parseReal(arg, value(), 1e-3, 179.0));
+        else if (arg == "--quiet" || arg == "-q") o.quiet = true;
+        else if (arg == "--list-scenes") o.listScenes = true;
+        else if (arg == "--help" || arg == "-h") o.help = true;
+        else if (!arg.empty() && arg[0] == '-') usageError("unknown option '" + arg + "'");
+        else if (sceneGiven) usageError("more than one scene given ('" + o.scene + "' and '" + arg + "')");
+        else { o.scene = arg; sceneGiven = true; }
+    }
+    if (sppGiven && o.timeSeconds > 0.0) usageError("--spp and --time exclude each other");
+    return o;
+}
+
+}  // namespace rt

@@ -1,0 +1,38 @@
+// The `render` command line: parsed into Options, or an InputError whose message
+// names the bad argument (the caller prints it and exits 2).
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/math.h"
+#include "integrator/integrator.h"
+
+namespace rt {
+
+struct Options {
+    std::string scene = "cornell";
+    std::vector<std::string> outputs;
+    int spp = 64;
+    double timeSeconds = 0.0;
+    int threads = 0;  // 0: all hardware threads
+    std::string integrator = "pt-mis";
+    IntegratorSettings integratorSettings;
+    std::optional<int> width, height;
+    uint64_t seed = 0;
+    int tile = 16;
+    std::string statsPath;
+    float exposure = 1.0f;
+    bool quiet = false;
+    bool listScenes = false;
+    bool help = false;
+    // Camera overrides (mainly for an .obj given alone).
+    std::optional<Vec3> eye, target, up;
+    std::optional<float> fov;
+};
+
+Options parseOptions(int argc, const char* const* argv);
+const char* usageText();
+
+}  // namespace rt

@@ -1,0 +1,65 @@
+// All lights of a scene, and the choice of one by power (lecture sec. 6, option 2).
+// Area lights are the emitting primitives (one light per triangle or sphere);
+// point, directional and background lights come from the scene description.
+//
+// Every sampling density here includes the light-selection probability, so the
+// MIS weights see the density of the whole technique (Veach 1997, sec. 9.2).
+#pragma once
+#include <vector>
+
+#include "core/distribution.h"
+#include "core/math.h"
+#include "scene/scene.h"
+
+namespace rt {
+
+struct LightSample {
+    Vec3 wi;               // unit, from the shading point toward the light
+    Vec3 target;           // point to aim the shadow ray at (already off the light's surface)
+    bool finite = true;    // false: no target, the shadow ray runs to infinity
+    Spectrum emitted{0.0f};// Le for area and background, I/d^2 for point, E for directional
+    float pdf = 0.0f;      // solid-angle density (selection included); for a delta light, the selection probability
+    bool delta = false;    // point and directional lights: no BSDF sample can find them
+};
+
+class LightSet {
+public:
+    LightSet(const Scene& scene);
+
+    bool empty() const { return lights_.empty(); }
+    size_t size() const { return lights_.size(); }
+
+    // Picks a light by power and a point on it, as seen from p. False when the
+    // chosen light cannot light p (back side, zero distance).
+    bool sample(const Vec3& p, float uSelect, Vec2 u, LightSample& out) const;
+
+    // Solid-angle density with which sample() would have produced the direction from
+    // `from` to the point pLight with geometric normal nLight on emitting primitive prim.
+    float pdfArea(uint32_t prim, const Vec3& from, const Vec3& pLight, const Vec3& nLight) const;
+    // Density with which sample() produces a given background direction.
+    float pdfBackground() const { return backgroundPdf_; }
+
+    // Selection probability of emitting primitive prim (0 if it is not a light).
+    float selectionProbability(uint32_t prim) const;
+
+private:
+    enum class Kind : uint8_t { Area, Point, Directional, Background };
+    struct Light {
+        Kind kind;
+        uint32_t index;  // primitive id, or index into the scene's point/directional lists
+    };
+
+    bool sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample& out) const;
+
+    const Scene& scene_;
+    std::vector<Light> lights_;
+    Distribution1D select_;   // empty when there is one light: no table needed
+    double totalPower_ = 0.0;
+    float backgroundPdf_ = 0.0f;
+};
+
+// Power of each kind of light, the quantity lights are chosen by: the average over
+// RGB of Phi. Directional and background lights use the scene's bounding sphere.
+double areaLightPower(const Material& m, float area);
+
+}  // namespace rt

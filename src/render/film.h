@@ -1,0 +1,52 @@
+// The film: per pixel and channel, the sum of sample radiances in unsigned fixed
+// point, plus the sample count. Integer addition is associative, so the image is
+// the same bit for bit whatever the thread count, tile order, or split of samples
+// over passes, processes or resumed runs.
+//
+// Format: 64-bit unsigned, kFracBits = 24 fractional bits. Resolution of one sample
+// 2^-24 ~ 6.0e-8 (in the scene's radiance units); one sample, and a pixel's sum of
+// samples, saturate at 2^39 ~ 5.5e11. Saturation clamps, never wraps, and is counted.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/math.h"
+
+namespace rt {
+
+// What became of one sample on its way into the film.
+struct FilmCounters {
+    uint64_t dropped = 0;    // NaN, Inf or negative samples, left out of the film
+    uint64_t saturated = 0;  // samples (or sums) clamped at the top of the range
+};
+
+class Film {
+public:
+    static constexpr int kFracBits = 24;
+    static constexpr double kScale = double(1ull << kFracBits);
+    static constexpr double kMaxSample = double(1ull << 39);
+
+    Film(int width, int height);
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+
+    // Adds one sample of radiance L to pixel (x, y). Only one worker writes a pixel
+    // at a time (tiles own their pixels), so no atomics.
+    void addSample(int x, int y, const Spectrum& L, FilmCounters& counters);
+
+    uint32_t sampleCount(int x, int y) const { return count_[index(x, y)]; }
+    const uint64_t* sums(int x, int y) const { return &sum_[3 * index(x, y)]; }
+
+    // Mean radiance per pixel as float RGB, row 0 = top.
+    std::vector<float> resolve() const;
+
+private:
+    size_t index(int x, int y) const { return size_t(y) * width_ + x; }
+
+    int width_, height_;
+    std::vector<uint64_t> sum_;
+    std::vector<uint32_t> count_;
+};
+
+}  // namespace rt

@@ -1,0 +1,92 @@
+#include "render/renderer.h"
+
+#include <algorithm>
+#include <vector>
+
+#include "platform/threads.h"
+#include "platform/timer.h"
+#include "render/camera.h"
+
+namespace rt {
+
+namespace {
+
+// Per-worker counters on their own cache line, summed once after the render.
+struct alignas(64) WorkerCounters {
+    PathCounters path;
+    FilmCounters film;
+};
+
+struct Tiling {
+    int size, columns, rows;
+    int count() const { return columns * rows; }
+};
+
+void renderTile(const Tiling& tiling, int tile, int firstSample, int endSample, const CameraRays& camera,
+                const Integrator& integrator, uint64_t seed, Film& film, WorkerCounters& counters) {
+    const int x0 = (tile % tiling.columns) * tiling.size;
+    const int y0 = (tile / tiling.columns) * tiling.size;
+    const int x1 = std::min(x0 + tiling.size, film.width());
+    const int y1 = std::min(y0 + tiling.size, film.height());
+    for (int y = y0; y < y1; ++y) {
+        for (int x = x0; x < x1; ++x) {
+            const uint64_t pixel = uint64_t(y) * film.width() + x;
+            for (int s = firstSample; s < endSample; ++s) {
+                Rng rng(seed, pixel, uint64_t(s));
+                // Box filter: the pixel's own square, uniformly.
+                const float fx = float(x) + rng.next1D();
+                const float fy = float(y) + rng.next1D();
+                const Vec2 lens(rng.next1D(), rng.next1D());
+                const Ray ray = camera.generate(fx, fy, lens);
+                film.addSample(x, y, integrator.Li(ray, rng, counters.path), counters.film);
+            }
+        }
+    }
+}
+
+}  // namespace
+
+RenderStats render(const SceneView& view, const Integrator& integrator, const RenderSettings& settings,
+                   Film& film, const ProgressFn& progress) {
+    const CameraRays camera(view.scene.camera);
+    const int tileSize = std::max(1, settings.tileSize);
+    const Tiling tiling{tileSize, (film.width() + tileSize - 1) / tileSize,
+                        (film.height() + tileSize - 1) / tileSize};
+    const int threads = platform::threadCount();
+    std::vector<WorkerCounters> counters(threads);
+
+    const bool timed = settings.timeSeconds > 0.0;
+    const int target = timed ? 0 : settings.spp;
+    const int first = int(film.sampleCount(0, 0));
+    int done = first;
+    platform::Timer timer;
+    // Passes grow 1, 2, 4, ... samples (at most 16) so progress is seen early and a
+    // pass stays short enough to stop at; with a time budget every pass is one sample.
+    int passSize = 1;
+    while (timed ? (done == first || timer.seconds() < settings.timeSeconds) : done < target) {
+        const int end = timed ? done + 1 : std::min(target, done + passSize);
+        platform::parallelFor(tiling.count(), [&](int tile, int worker) {
+            renderTile(tiling, tile, done, end, camera, integrator, settings.seed, film, counters[worker]);
+        });
+        done = end;
+        passSize = std::min(passSize * 2, 16);
+        if (progress) progress(done, timed ? 0 : target, timer.seconds());
+    }
+
+    RenderStats stats;
+    stats.width = film.width();
+    stats.height = film.height();
+    stats.spp = done;
+    stats.seconds = timer.seconds();
+    stats.paths = uint64_t(done - first) * uint64_t(film.width()) * film.height();
+    stats.threads = threads;
+    for (const WorkerCounters& c : counters) {
+        stats.rays += c.path.rays;
+        stats.lengthCapped += c.path.lengthCapped;
+        stats.dropped += c.film.dropped;
+        stats.saturated += c.film.saturated;
+    }
+    return stats;
+}
+
+}  // namespace rt

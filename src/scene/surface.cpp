@@ -1,0 +1,69 @@
+#include "scene/surface.h"
+
+#include "core/spawn.h"
+
+namespace rt {
+
+namespace {
+
+SurfacePoint triangleSurface(const Scene& scene, const Hit& hit) {
+    const Triangle& tri = scene.triangles[hit.prim];
+    const Vec3& p0 = scene.positions[tri.v[0]];
+    const Vec3& p1 = scene.positions[tri.v[1]];
+    const Vec3& p2 = scene.positions[tri.v[2]];
+    const float b0 = 1.0f - hit.u - hit.v;
+    SurfacePoint sp;
+    // Barycentric interpolation keeps the point on the triangle's plane far better
+    // than org + t dir (pbrt-v3 sec. 3.9.4).
+    sp.p = b0 * p0 + hit.u * p1 + hit.v * p2;
+    sp.pError = errorGamma(7) * (glm::abs(b0 * p0) + glm::abs(hit.u * p1) + glm::abs(hit.v * p2));
+    sp.ng = glm::normalize(glm::cross(p1 - p0, p2 - p0));
+    sp.ns = sp.ng;
+    if (tri.n[0] != kNoNormal) {
+        const Vec3 n = b0 * scene.normals[tri.n[0]] + hit.u * scene.normals[tri.n[1]] +
+                       hit.v * scene.normals[tri.n[2]];
+        const float len = glm::length(n);
+        if (len > 0.0f && std::isfinite(len)) {
+            sp.ns = n / len;
+            if (glm::dot(sp.ns, sp.ng) < 0.0f) sp.ns = -sp.ns;
+        }
+    }
+    sp.material = tri.material;
+    sp.prim = hit.prim;
+    return sp;
+}
+
+SurfacePoint sphereSurface(const Scene& scene, const Ray& ray, const Hit& hit) {
+    const Sphere& s = scene.spheres[hit.prim - scene.triangles.size()];
+    SurfacePoint sp;
+    // Reproject onto the sphere: the error of org + t dir along the ray is large,
+    // the error of the reprojected point is a few ulps (pbrt-v3 sec. 3.9.4).
+    const DVec3 d = DVec3(ray.org) + double(hit.t) * DVec3(ray.dir) - DVec3(s.center);
+    const DVec3 dn = d / glm::length(d);
+    sp.ng = Vec3(dn);
+    sp.p = Vec3(DVec3(s.center) + double(s.radius) * dn);
+    sp.pError = errorGamma(5) * (glm::abs(sp.p - s.center) + glm::abs(s.center));
+    sp.ns = sp.ng;
+    sp.material = s.material;
+    sp.prim = hit.prim;
+    return sp;
+}
+
+}  // namespace
+
+SurfacePoint surfaceAt(const Scene& scene, const Ray& ray, const Hit& hit) {
+    if (hit.prim < scene.triangles.size()) return triangleSurface(scene, hit);
+    return sphereSurface(scene, ray, hit);
+}
+
+float primitiveArea(const Scene& scene, uint32_t prim) {
+    if (prim < scene.triangles.size()) {
+        const Triangle& tri = scene.triangles[prim];
+        const Vec3& p0 = scene.positions[tri.v[0]];
+        return 0.5f * glm::length(glm::cross(scene.positions[tri.v[1]] - p0, scene.positions[tri.v[2]] - p0));
+    }
+    const float r = scene.spheres[prim - scene.triangles.size()].radius;
+    return 4.0f * kPi * r * r;
+}
+
+}  // namespace rt
