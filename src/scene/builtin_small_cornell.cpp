@@ -162,8 +162,8 @@ private:
     std::array<uint32_t, kMaterialCount> ids_;
 };
 
-template <size_t N, size_t M>
-void addPartTriangles(Scene& scene, const std::array<Vec3, N>& corners, const PartTriangle (&tris)[M],
+template <size_t N>
+void addPartTriangles(Scene& scene, const std::array<Vec3, 8>& corners, const PartTriangle (&tris)[N],
                       const Variant& v, MaterialIds& materials) {
     const uint32_t base = addPoints(scene, corners.data(), corners.size());
     for (const PartTriangle& t : tris)

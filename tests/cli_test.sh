@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# Command-line contract of `render`: outputs, exit codes, one-line errors that name
+# the file and line, and no file written on failure.
+set -u
+render=$(realpath "$1")
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+pass=0
+fail=0
+
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+
+# expect_error NAME EXPECTED_SUBSTRING ARGS...: exit 2, message on stderr, no image.
+expect_error() {
+    local name=$1 want=$2
+    shift 2
+    rm -rf outdir && mkdir outdir
+    "$render" "$@" -o outdir/x.png --quiet >stdout.txt 2>stderr.txt
+    local rc=$?
+    if [ $rc -ne 2 ]; then bad "$name: exit $rc, expected 2 ($(cat stderr.txt))"; return; fi
+    if ! grep -qF -- "$want" stderr.txt; then bad "$name: stderr lacks '$want': $(cat stderr.txt)"; return; fi
+    if [ "$(wc -l <stderr.txt)" -ne 1 ]; then bad "$name: not one line: $(cat stderr.txt)"; return; fi
+    if [ -n "$(ls -A outdir)" ]; then bad "$name: wrote $(ls -A outdir)"; return; fi
+    ok
+}
+
+# --- errors ------------------------------------------------------------------
+expect_error "unknown flag" "unknown option '--bogus'" cornell --bogus
+expect_error "unknown built-in" "unknown scene 'nosuchscene'" nosuchscene
+expect_error "missing file" "missing.scene" missing.scene
+expect_error "bad spp" "--spp: 'abc' is not an integer" cornell --spp abc
+expect_error "zero spp" "--spp: 0 is out of range" cornell --spp 0
+expect_error "unknown integrator" "unknown integrator 'nope'" cornell --integrator nope
+expect_error "spp and time" "exclude each other" cornell --spp 4 --time 1
+
+printf 'material white kd 0.5 0.5 0.5\nsphere 0 0 0 1 white\nbogus 1 2 3\n' >bad-keyword.scene
+expect_error "malformed scene line" "bad-keyword.scene:3:" bad-keyword.scene
+printf 'v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n' >bad-index.obj
+expect_error "OBJ index out of range" "bad-index.obj:4:" bad-index.obj
+printf 'v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n' >nan.obj
+expect_error "non-finite coordinate" "nan.obj:2:" nan.obj
+mkdir -p adir.scene
+expect_error "directory as scene" "adir.scene" adir.scene
+
+rm -rf outdir && mkdir outdir
+"$render" cornell --spp 1 --width 8 --height 8 -o no/such/dir/x.png --quiet 2>stderr.txt
+rc=$?
+if [ $rc -eq 2 ] && grep -qF "no/such/dir/x.png" stderr.txt; then ok; else bad "unwritable output: rc $rc $(cat stderr.txt)"; fi
+"$render" cornell --spp 1 --width 8 --height 8 -o outdir/x.tiff --quiet 2>stderr.txt
+rc=$?
+if [ $rc -eq 2 ] && grep -qF "x.tiff" stderr.txt && [ -z "$(ls -A outdir)" ]; then ok; else bad "unknown format: rc $rc"; fi
+
+# --- success -----------------------------------------------------------------
+"$render" cornell-area-spheres --spp 2 --width 24 --height 16 -o a.png -o a.ppm -o a.pfm \
+    --stats a.json --quiet 2>stderr.txt
+rc=$?
+if [ $rc -eq 0 ] && [ -s a.png ] && [ -s a.ppm ] && [ -s a.pfm ] && [ -s a.json ]; then ok; else bad "render: rc $rc $(cat stderr.txt)"; fi
+if grep -q "24x16, 2 spp" stderr.txt && grep -q "NaN/Inf dropped 0" stderr.txt; then ok; else bad "summary line: $(cat stderr.txt)"; fi
+if [ "$(head -c 3 a.pfm | od -An -c | tr -d ' ')" = 'PF\n' ]; then ok; else bad "PFM header"; fi
+if grep -q '"spp": 2' a.json && grep -q '"nonfinite_dropped": 0' a.json; then ok; else bad "stats JSON"; fi
+if [ -z "$(ls -A | grep -i tmp)" ]; then ok; else bad "temporary files left: $(ls -A)"; fi
+
+# Bit-identical for any thread count and tile size.
+"$render" cornell-area-spheres --spp 3 --width 32 --height 32 --threads 1 -o t1.pfm --quiet 2>/dev/null
+"$render" cornell-area-spheres --spp 3 --width 32 --height 32 --threads 2 --tile 5 -o t2.pfm --quiet 2>/dev/null
+if cmp -s t1.pfm t2.pfm; then ok; else bad "1 vs 2 threads differ"; fi
+
+"$render" --list-scenes >list.txt
+if grep -q "^  cornell " list.txt && grep -q "cornell-background" list.txt; then ok; else bad "--list-scenes"; fi
+"$render" --help >help.txt && grep -q -- "--integrator" help.txt && ok || bad "--help"
+
+echo "cli: $pass passed, $fail failed"
+[ $fail -eq 0 ]

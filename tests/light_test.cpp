@@ -1,0 +1,120 @@
+// Light selection by power and light-sampling densities.
+#include <doctest/doctest.h>
+
+#include "core/rng.h"
+#include "light/light_set.h"
+#include "scene/surface.h"
+
+namespace rt {
+namespace {
+
+// Solid angle of triangle (a, b, c) seen from the origin (Van Oosterom & Strackee 1983).
+double triangleSolidAngle(DVec3 a, DVec3 b, DVec3 c) {
+    const double la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
+    const double num = glm::dot(a, glm::cross(b, c));
+    const double den = la * lb * lc + glm::dot(a, b) * lc + glm::dot(a, c) * lb + glm::dot(b, c) * la;
+    return 2.0 * std::fabs(std::atan2(num, den));
+}
+
+Scene twoTriangleLights() {
+    Scene s;
+    Material dim, bright;
+    dim.ke = Spectrum(1.0f);
+    bright.ke = Spectrum(3.0f, 3.0f, 3.0f);
+    s.addMaterial(dim);
+    s.addMaterial(bright);
+    s.positions = {Vec3(-1, -1, 1), Vec3(1, -1, 1), Vec3(0, 1, 1),   // faces -z toward the origin
+                   Vec3(2, 0, 0.5f), Vec3(2, 1, 0.5f), Vec3(2, 0, 1.5f)};
+    Triangle t0{{0, 2, 1}};
+    t0.material = 0;
+    Triangle t1{{3, 5, 4}};
+    t1.material = 1;
+    s.addTriangle(t0);
+    s.addTriangle(t1);
+    return s;
+}
+
+TEST_CASE("lights are picked in proportion to their power") {
+    Scene s = twoTriangleLights();
+    const LightSet lights(s);
+    REQUIRE(lights.size() == 2);
+    const double p0 = areaLightPower(s.materials[0], primitiveArea(s, 0));
+    const double p1 = areaLightPower(s.materials[1], primitiveArea(s, 1));
+    CHECK(lights.selectionProbability(0) == doctest::Approx(p0 / (p0 + p1)));
+    CHECK(lights.selectionProbability(1) == doctest::Approx(p1 / (p0 + p1)));
+    CHECK(areaLightPower(s.materials[0], 2.0f) == doctest::Approx(kPi * 2.0));
+}
+
+TEST_CASE("area light sampling: pdf matches pdfArea, and E[1/pdf] is the solid angle") {
+    Scene s = twoTriangleLights();
+    s.triangles.pop_back();  // one light: the solid angle estimate needs a single source
+    const LightSet lights(s);
+    const Vec3 origin(0.0f);
+    Rng rng(7, 0, 0);
+    const int n = 200000;
+    double sum = 0.0, sum2 = 0.0;
+    for (int i = 0; i < n; ++i) {
+        LightSample ls;
+        REQUIRE(lights.sample(origin, rng.next1D(), Vec2(rng.next1D(), rng.next1D()), ls));
+        CHECK(!ls.delta);
+        // The density of the same point computed the way a BSDF-sampled hit would.
+        const float pdfHit = lights.pdfArea(0, origin, ls.target, Vec3(0, 0, -1));
+        if (i < 100) CHECK(pdfHit == doctest::Approx(ls.pdf).epsilon(1e-4));
+        sum += 1.0 / ls.pdf;
+        sum2 += 1.0 / (double(ls.pdf) * ls.pdf);
+    }
+    const double mean = sum / n;
+    const double se = std::sqrt((sum2 / n - mean * mean) / n);
+    const double omega = triangleSolidAngle(DVec3(-1, -1, 1), DVec3(1, -1, 1), DVec3(0, 1, 1));
+    INFO(mean << " +- " << se << " vs " << omega);
+    CHECK(std::fabs(mean - omega) < 5.0 * se);
+}
+
+TEST_CASE("an emitter is not seen from behind, unless two-sided") {
+    Scene s = twoTriangleLights();
+    s.triangles.pop_back();
+    const Vec3 behind(0.0f, 0.0f, 2.0f);
+    {
+        const LightSet lights(s);
+        LightSample ls;
+        CHECK_FALSE(lights.sample(behind, 0.5f, Vec2(0.3f, 0.3f), ls));
+    }
+    s.materials[0].twoSidedEmission = true;
+    const LightSet lights(s);
+    LightSample ls;
+    CHECK(lights.sample(behind, 0.5f, Vec2(0.3f, 0.3f), ls));
+}
+
+TEST_CASE("point, directional and background lights") {
+    Scene s;
+    s.addMaterial(Material{});
+    s.pointLights.push_back({Vec3(0, 0, 2), Spectrum(4.0f)});
+    s.directionalLights.push_back({Vec3(0, 0, -1), Spectrum(1.0f)});
+    s.background = Spectrum(0.5f);
+    s.positions = {Vec3(-1, -1, 0), Vec3(1, -1, 0), Vec3(0, 1, 0)};
+    s.addTriangle({{0, 1, 2}});
+    const LightSet lights(s);
+    REQUIRE(lights.size() == 3);
+    Rng rng(3, 0, 0);
+    int point = 0, directional = 0, background = 0;
+    for (int i = 0; i < 3000; ++i) {
+        LightSample ls;
+        REQUIRE(lights.sample(Vec3(0.0f), rng.next1D(), Vec2(rng.next1D(), rng.next1D()), ls));
+        if (ls.delta && ls.finite) {
+            ++point;
+            CHECK(ls.emitted.x == doctest::Approx(1.0f));  // I / d^2 = 4 / 4
+        } else if (ls.delta) {
+            ++directional;
+            CHECK(ls.wi.z == doctest::Approx(1.0f));
+        } else {
+            ++background;
+            CHECK(ls.pdf == doctest::Approx(lights.pdfBackground()));
+        }
+    }
+    CHECK(point > 0);
+    CHECK(directional > 0);
+    CHECK(background > 0);
+}
+
+}  // namespace
+}  // namespace rt
