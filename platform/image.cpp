@@ -65,10 +65,24 @@ std::FILE* createTemp(const std::string& path, std::string& tmpPath) {
     return nullptr;  // errno is still EEXIST
 }
 
+// The rename would replace whatever sits at path: refuse directories, and devices or
+// pipes (as root, rename over /dev/null would replace the device). A symbolic link
+// to a regular file is itself replaced, not written through.
+std::string checkTarget(const std::string& path) {
+    std::error_code ignored;
+    const std::filesystem::file_status target = std::filesystem::status(path, ignored);
+    if (std::filesystem::is_directory(target)) return failure(path, std::strerror(EISDIR));
+    if (std::filesystem::exists(target) && !std::filesystem::is_regular_file(target))
+        return failure(path, "not a regular file");
+    return "";
+}
+
 // Write to a temporary, then rename over path: within one directory the rename is
 // atomic. No fsync: that would guard against power loss, not against readers, and
 // costs a disk flush on every progressive save.
 std::string replaceFile(const std::string& path, const Bytes& data) {
+    const std::string badTarget = checkTarget(path);
+    if (!badTarget.empty()) return badTarget;
     std::string tmp;
     std::FILE* f = createTemp(path, tmp);
     if (f == nullptr) return failure(path, std::strerror(errno));
@@ -175,8 +189,8 @@ bool isSupportedImageExtension(const std::string& path) {
 }
 
 std::string checkWritable(const std::string& path) {
-    std::error_code ignored;
-    if (std::filesystem::is_directory(path, ignored)) return failure(path, std::strerror(EISDIR));
+    const std::string badTarget = checkTarget(path);
+    if (!badTarget.empty()) return badTarget;
     std::string tmp;
     std::FILE* f = createTemp(path, tmp);
     if (f == nullptr) return failure(path, std::strerror(errno));

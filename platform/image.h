@@ -27,7 +27,9 @@ std::string writePfm(const std::string& path, int w, int h, const float* rgb);
 bool isSupportedImageExtension(const std::string& path);
 
 // "" if writeImage could create path: its directory exists and lets us create a file,
-// and path is not a directory. Probes with a temporary file it removes again.
+// and path is not a directory, device or pipe (the writers refuse those too; a
+// symbolic link at path is replaced, not written through). Probes with a temporary
+// file it removes again.
 std::string checkWritable(const std::string& path);
 
 // IEC 61966-2-1 transfer curve; input clamped to [0,1] (NaN gives 0).

@@ -19,6 +19,21 @@
 #include <sched.h>
 #endif
 
+#if defined(__SANITIZE_ADDRESS__)
+#define RT_ADDRESS_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RT_ADDRESS_SANITIZER 1
+#endif
+#endif
+
+#if defined(RT_THREADS_OPENMP) && defined(RT_ADDRESS_SANITIZER)
+// LLVM's libomp keeps its thread-team descriptors until exit and LeakSanitizer reports
+// them (the known false alarm of e.g. Z3Prover/z3#1308); without this, every
+// clang + OpenMP + ASan run would fail at exit. Matches libomp frames only.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libomp.so"; }
+#endif
+
 namespace platform {
 
 namespace {
@@ -42,7 +57,9 @@ void runOnThreads(int count, int threads, const std::function<void(int, int)>& b
     {
         // OpenMP may give fewer threads than asked, never more: ids stay below threads.
         currentWorker = omp_get_thread_num();
-#pragma omp for schedule(dynamic, 1)
+        // monotonic: plain dynamic may be implemented by work stealing from static
+        // blocks (LLVM's libomp does), which hands out indices out of order.
+#pragma omp for schedule(monotonic : dynamic, 1)
         for (int i = 0; i < count; ++i) body(i, currentWorker);
         currentWorker = -1;
     }

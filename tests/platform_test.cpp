@@ -26,6 +26,8 @@
 
 #if defined(__unix__) || defined(__APPLE__)
 #include <signal.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
 #endif
 
 // Decodes our PNGs so the test compares pixels, not just headers.
@@ -238,15 +240,18 @@ TEST_CASE("PPM: exposure scales linear radiance before encoding") {
     CHECK(bytesOf(readFile(dir / "x.PPM").substr(11)) == std::vector<unsigned char>{188, 188, 0});
 }
 
-TEST_CASE("PPM: writing again replaces the file") {
+TEST_CASE("PPM: writing again replaces the file by rename, never in place") {
     TempDir dir;
     const std::string path = dir / "x.ppm";
     const float black[3] = {0.0f, 0.0f, 0.0f};
     const float white[3] = {1.0f, 1.0f, 1.0f};
     REQUIRE(platform::writePpm(path, 1, 1, black) == "");
+    // A second name for the old file: an in-place rewrite would change it too.
+    fs::create_hard_link(path, dir.path / "old.ppm");
     REQUIRE(platform::writePpm(path, 1, 1, white) == "");
     CHECK(readFile(path) == std::string("P6\n1 1\n255\n\xff\xff\xff"));
-    CHECK(listDir(dir.path) == std::set<std::string>{"x.ppm"});
+    CHECK(readFile(dir / "old.ppm") == std::string("P6\n1 1\n255\n\0\0\0", 14));
+    CHECK(listDir(dir.path) == std::set<std::string>{"old.ppm", "x.ppm"});
 }
 
 uint32_t bitsOf(float f) {
@@ -357,6 +362,39 @@ TEST_CASE("failed writes return a message naming the path and leave no file") {
         CHECK(fs::is_directory(path));
         CHECK(fs::is_empty(path));
     }
+#if defined(__unix__) || defined(__APPLE__)
+    SUBCASE("a pipe at the path is not replaced") {
+        const std::string path = dir / "pipe.ppm";
+        REQUIRE(mkfifo(path.c_str(), 0600) == 0);
+        expectFailure(path, platform::writePpm(path, 1, 1, pixel));
+        expectFailure(path, platform::checkWritable(path));
+        CHECK(fs::is_fifo(path));
+    }
+    SUBCASE("the disk fills up half way through (a file size limit stands in)") {
+        // The limit makes write() fail with EFBIG instead of raising SIGXFSZ.
+        const auto oldHandler = std::signal(SIGXFSZ, SIG_IGN);
+        rlimit oldLimit{};
+        REQUIRE(getrlimit(RLIMIT_FSIZE, &oldLimit) == 0);
+        rlimit small = oldLimit;
+        small.rlim_cur = 16;
+        REQUIRE(setrlimit(RLIMIT_FSIZE, &small) == 0);
+        const std::vector<float> big(64 * 64 * 3, 0.5f);
+        const std::string path = dir / "x.ppm";
+        const std::string error = platform::writePpm(path, 64, 64, big.data());
+        setrlimit(RLIMIT_FSIZE, &oldLimit);
+        std::signal(SIGXFSZ, oldHandler);
+        expectFailure(path, error);
+        CHECK(fs::is_empty(dir.path));
+    }
+#endif
+#if defined(__linux__)
+    SUBCASE("a file system that takes no new files, whoever we are") {
+        const std::string path = "/proc/platform_test.png";
+        expectFailure(path, platform::writeImage(path, 1, 1, pixel));
+        expectFailure(path, platform::checkWritable(path));
+        CHECK_FALSE(fs::exists(path));
+    }
+#endif
     SUBCASE("unknown extension") {
         const std::string path = dir / "x.jpg";
         expectFailure(path, platform::writeImage(path, 1, 1, pixel));
@@ -492,7 +530,8 @@ TEST_CASE("stop signals set the flag once, keep the first, then fall back to the
     for (int sig : {SIGINT, SIGTERM}) {
         struct sigaction current {};
         sigaction(sig, nullptr, &current);
-        CHECK(current.sa_handler == SIG_DFL);
+        const bool isDefault = current.sa_handler == SIG_DFL;
+        CHECK(isDefault);
     }
 #endif
     platform::clearStopRequest();

@@ -1,6 +1,7 @@
 // A discrete distribution over n items with given non-negative weights
 // (sampling by binary search over the CDF). Used to pick lights by power.
 #pragma once
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 

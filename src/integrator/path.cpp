@@ -11,6 +11,8 @@ namespace rt {
 
 namespace {
 
+constexpr float kShadowEpsilon = 1e-4f;
+
 class PathIntegrator final : public Integrator {
 public:
     PathIntegrator(LightStrategy strategy, const SceneView& view, const IntegratorSettings& settings)
@@ -100,9 +102,12 @@ private:
         Ray shadow;
         shadow.org = offsetRayOrigin(sp.p, sp.pError, sp.ng, ls.wi);
         if (ls.finite) {
+            // Both ends are already off their surfaces; the relative margin absorbs the
+            // rounding of the distance itself (pbrt's ShadowEpsilon, scale-free).
             const Vec3 d = ls.target - shadow.org;
-            shadow.tMax = glm::length(d);
-            shadow.dir = d / shadow.tMax;
+            const float dist = glm::length(d);
+            shadow.dir = d / dist;
+            shadow.tMax = dist * (1.0f - kShadowEpsilon);
         } else {
             shadow.dir = ls.wi;
             shadow.tMax = kInfinity;

@@ -10,6 +10,12 @@
 //     throughput is multiplied by.
 // Diffuse and Phong lobes reflect only when wi and wo lie on the same side of the
 // geometric normal (no light leaks); mirror and glass work from both sides.
+//   - "same side": cos > 1e-6 with the geometric normal flipped to wo's side; when wo
+//     itself is that close to the tangent plane, diffuse and Phong are off (probability 0);
+//   - the shading normal is flipped to the side of that flipped geometric normal, and
+//     cos(theta_i) in eval is |dot(wi, shading normal)|;
+//   - a lobe's sample on the wrong side of the geometric surface is absorbed (sample()
+//     returns false, pdf() is zero there): no lobe is renormalised for the cut.
 #pragma once
 #include "core/frame.h"
 #include "core/math.h"
@@ -52,14 +58,18 @@ public:
 
 private:
     enum Lobe { kDiffuse, kPhong, kSpecular, kLobeCount };
+    static constexpr int kNonDeltaLobes = kSpecular;
 
-    Spectrum evalPhong(const Vec3& wiLocal) const;
-    bool sampleSpecular(float uLobe, BsdfSample& out) const;
+    // f |cos(theta_i)| of the non-delta lobes at wi, and the part of the sampling density
+    // each of them contributes (lobe choice included): pdf() is the sum of lobePdfW.
+    Spectrum evalNonDelta(const Vec3& wi, float (&lobePdfW)[kNonDeltaLobes]) const;
+    bool sampleSpecular(float uChoice, BsdfSample& out) const;
 
     const Material& m_;
-    Frame frame_;           // shading frame, normal flipped to the side of wo
+    Vec3 wo_;
+    Frame frame_;           // shading frame, normal flipped to the side of geometricNormal_
     Vec3 geometricNormal_;  // flipped to the side of wo
-    Vec3 woLocal_;
+    Vec3 mirrorDir_;        // R = reflect(wo, shading normal), the Phong lobe's axis
     bool outside_;          // wo on the front side of the un-flipped geometric normal
     float lobeProb_[kLobeCount];
     float totalWeight_;

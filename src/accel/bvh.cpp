@@ -1,0 +1,251 @@
+// The scalar binary BVH behind Accel: a binned-SAH tree (bvh_build.h) over the
+// scene's triangles and spheres, traversed near child first with an explicit stack.
+#include <array>
+#include <cassert>
+#include <cmath>
+
+#include "accel/accel.h"
+#include "accel/bvh_build.h"
+#include "accel/sphere_test.h"
+#include "accel/triangle_test.h"
+#include "platform/timer.h"
+
+namespace rt {
+namespace {
+
+// The per-ray part of the slab test. Near and far planes are picked by the sign
+// of the inverse direction (Williams et al., "An Efficient and Robust Ray-Box
+// Intersection Algorithm", JGT 2005), so a zero direction component, whose
+// inverse is +-inf, needs no special case.
+struct BoxRay {
+    Vec3 org;
+    Vec3 invDir;
+    std::array<bool, 3> negative;
+
+    explicit BoxRay(const Ray& ray) : org(ray.org), invDir(1.0f / ray.dir) {
+        for (int axis = 0; axis < 3; ++axis) negative[axis] = std::signbit(invDir[axis]);
+    }
+};
+
+// Widening the far distance by 1 + 2 gamma(3) makes the float slab test
+// conservative: a box the exact ray touches is never missed (Ize, "Robust BVH Ray
+// Traversal", JCGT 2013), which the watertight triangle test relies on.
+constexpr float kFarWidening = 1.0f + 2.0f * (3.0f * 0x1p-24f) / (1.0f - 3.0f * 0x1p-24f);
+
+// Whether the ray meets the box for some t in [0, tMax]; tEntry is where it enters.
+// A ray parallel to a slab that starts on one of its planes gives 0 * inf = NaN;
+// the comparisons below ignore a NaN, which counts the origin as inside (closed box).
+inline bool hitBox(const Aabb& box, const BoxRay& ray, float tMax, float& tEntry) {
+    float tNear = 0.0f;
+    float tFar = tMax;
+    for (int axis = 0; axis < 3; ++axis) {
+        const float nearPlane = ray.negative[axis] ? box.hi[axis] : box.lo[axis];
+        const float farPlane = ray.negative[axis] ? box.lo[axis] : box.hi[axis];
+        const float tNearAxis = (nearPlane - ray.org[axis]) * ray.invDir[axis];
+        const float tFarAxis = (farPlane - ray.org[axis]) * ray.invDir[axis] * kFarWidening;
+        tNear = tNearAxis > tNear ? tNearAxis : tNear;
+        tFar = tFarAxis < tFar ? tFarAxis : tFar;
+    }
+    tEntry = tNear;
+    return tNear <= tFar;
+}
+
+struct TriangleVertices {
+    Vec3 p0, p1, p2;
+};
+
+struct SphereShape {
+    Vec3 center;
+    float radius;
+};
+
+class BvhAccel final : public Accel {
+public:
+    explicit BvhAccel(const Scene& scene);
+
+    bool intersect(const Ray& ray, Hit& hit) const override {
+        Hit closest;
+        if (!traverse<false>(ray, ray.tMax, closest)) return false;
+        hit = closest;
+        return true;
+    }
+
+    // Open at tMax: a shadow ray aimed at a light's surface is not blocked by it.
+    bool occluded(const Ray& ray) const override {
+        Hit unused;
+        return traverse<true>(ray, std::nextafter(ray.tMax, 0.0f), unused);
+    }
+
+    AccelStats stats() const override { return stats_; }
+
+private:
+    template <bool kAnyHit>
+    bool traverse(const Ray& ray, float tMax, Hit& closest) const;
+    template <bool kAnyHit>
+    bool intersectLeaf(const BvhNode& leaf, const Ray& ray, const WatertightRay& triangleRay,
+                       float& tMax, Hit& closest) const;
+
+    std::vector<BvhNode> nodes_;
+    // Primitives in leaf order, triangles and spheres in separate arrays. A leaf
+    // covers slots [first, end); trianglesBefore_[s] is the number of triangles in
+    // the slots below s, so the leaf's triangles are triangles_[trianglesBefore_[first]
+    // .. trianglesBefore_[end] - 1], and its spheres likewise with s - trianglesBefore_[s].
+    std::vector<uint32_t> trianglesBefore_;
+    std::vector<TriangleVertices> triangles_;
+    std::vector<uint32_t> triangleIds_;  // scene primitive id of triangles_[i]
+    std::vector<SphereShape> spheres_;
+    std::vector<uint32_t> sphereIds_;
+    AccelStats stats_;
+};
+
+// Primitives without a surface are left out of the tree: a zero-area triangle
+// (Scene::addTriangle rejects them, a hand-filled Scene may not) could still be
+// hit through rounding in the shear, with no normal to shade with.
+BvhAccel::BvhAccel(const Scene& scene) {
+    const platform::Timer timer;
+    const size_t triangleCount = scene.triangles.size();
+    std::vector<uint32_t> primIds;  // the primitives in the tree, as scene ids
+    std::vector<Aabb> bounds;
+    primIds.reserve(scene.primitiveCount());
+    bounds.reserve(scene.primitiveCount());
+    for (size_t i = 0; i < triangleCount; ++i) {
+        const Triangle& tri = scene.triangles[i];
+        const Vec3& p0 = scene.positions[tri.v[0]];
+        const Vec3& p1 = scene.positions[tri.v[1]];
+        const Vec3& p2 = scene.positions[tri.v[2]];
+        if (!(glm::length(glm::cross(p1 - p0, p2 - p0)) > 0.0f)) continue;
+        Aabb box;
+        box.extend(p0);
+        box.extend(p1);
+        box.extend(p2);
+        primIds.push_back(static_cast<uint32_t>(i));
+        bounds.push_back(box);
+    }
+    for (size_t i = 0; i < scene.spheres.size(); ++i) {
+        const Sphere& sphere = scene.spheres[i];
+        if (!(sphere.radius > 0.0f)) continue;
+        // Rounded outward: centre +- radius in float may cut off the sphere's extremes.
+        Aabb box;
+        for (int axis = 0; axis < 3; ++axis) {
+            box.lo[axis] = std::nextafter(sphere.center[axis] - sphere.radius, -kInfinity);
+            box.hi[axis] = std::nextafter(sphere.center[axis] + sphere.radius, kInfinity);
+        }
+        primIds.push_back(static_cast<uint32_t>(triangleCount + i));
+        bounds.push_back(box);
+    }
+    std::vector<Vec3> centroids;
+    centroids.reserve(bounds.size());
+    for (const Aabb& box : bounds) centroids.push_back(box.center());
+
+    Bvh bvh = buildBvh(bounds, centroids);
+    assert(bvh.depth <= kBvhMaxDepth);  // the traversal stack's size
+    nodes_ = std::move(bvh.nodes);
+
+    trianglesBefore_.reserve(primIds.size() + 1);
+    for (uint32_t index : bvh.primOrder) {
+        const uint32_t id = primIds[index];
+        trianglesBefore_.push_back(static_cast<uint32_t>(triangles_.size()));
+        if (id < triangleCount) {
+            const Triangle& tri = scene.triangles[id];
+            triangles_.push_back(TriangleVertices{scene.positions[tri.v[0]], scene.positions[tri.v[1]],
+                                                  scene.positions[tri.v[2]]});
+            triangleIds_.push_back(id);
+        } else {
+            const Sphere& sphere = scene.spheres[id - triangleCount];
+            spheres_.push_back(SphereShape{sphere.center, sphere.radius});
+            sphereIds_.push_back(id);
+        }
+    }
+    trianglesBefore_.push_back(static_cast<uint32_t>(triangles_.size()));
+
+    stats_.nodes = nodes_.size();
+    stats_.leaves = bvh.leafCount;
+    stats_.depth = bvh.depth;
+    stats_.sahCost = bvh.sahCost;
+    stats_.bytes = nodes_.size() * sizeof(BvhNode) + trianglesBefore_.size() * sizeof(uint32_t) +
+                   triangles_.size() * (sizeof(TriangleVertices) + sizeof(uint32_t)) +
+                   spheres_.size() * (sizeof(SphereShape) + sizeof(uint32_t));
+    stats_.buildSeconds = timer.seconds();
+}
+
+// Tests every primitive of a leaf; tMax shrinks to each closer hit. Any-hit
+// returns at the first hit and leaves `closest` alone.
+template <bool kAnyHit>
+bool BvhAccel::intersectLeaf(const BvhNode& leaf, const Ray& ray, const WatertightRay& triangleRay,
+                             float& tMax, Hit& closest) const {
+    const uint32_t end = leaf.first + leaf.count;
+    bool found = false;
+    for (uint32_t i = trianglesBefore_[leaf.first]; i < trianglesBefore_[end]; ++i) {
+        const TriangleVertices& tri = triangles_[i];
+        TriangleHit triangleHit;
+        if (!intersectTriangle(triangleRay, tri.p0, tri.p1, tri.p2, tMax, triangleHit)) continue;
+        if (kAnyHit) return true;
+        found = true;
+        tMax = triangleHit.t;
+        closest = Hit{triangleHit.t, triangleIds_[i], triangleHit.u, triangleHit.v};
+    }
+    for (uint32_t i = leaf.first - trianglesBefore_[leaf.first]; i < end - trianglesBefore_[end]; ++i) {
+        float t;
+        if (!intersectSphere(ray.org, ray.dir, spheres_[i].center, spheres_[i].radius, tMax, t)) continue;
+        if (kAnyHit) return true;
+        found = true;
+        tMax = t;
+        closest = Hit{t, sphereIds_[i], 0.0f, 0.0f};
+    }
+    return found;
+}
+
+// Depth first, nearer child first; the farther one waits on the stack with its
+// entry distance, and is skipped on its turn if a closer hit has been found since.
+// A node at level L has at most L - 1 deferred siblings, so depth entries suffice.
+template <bool kAnyHit>
+bool BvhAccel::traverse(const Ray& ray, float tMax, Hit& closest) const {
+    if (nodes_.empty()) return false;
+    const BoxRay boxRay(ray);
+    float tEntry;
+    if (!hitBox(nodes_[0].bounds, boxRay, tMax, tEntry)) return false;
+    const WatertightRay triangleRay(ray.org, ray.dir);
+
+    struct Deferred {
+        uint32_t node;
+        float tEntry;
+    };
+    std::array<Deferred, kBvhMaxDepth> stack;
+    size_t stackSize = 0;
+    bool found = false;
+    uint32_t nodeIndex = 0;
+    for (;;) {
+        const BvhNode& node = nodes_[nodeIndex];
+        if (node.isLeaf()) {
+            if (intersectLeaf<kAnyHit>(node, ray, triangleRay, tMax, closest)) {
+                if (kAnyHit) return true;
+                found = true;
+            }
+        } else {
+            float tLeft, tRight;
+            const bool hitLeft = hitBox(nodes_[node.first].bounds, boxRay, tMax, tLeft);
+            const bool hitRight = hitBox(nodes_[node.first + 1].bounds, boxRay, tMax, tRight);
+            if (hitLeft && hitRight) {
+                const bool leftFirst = tLeft <= tRight;
+                assert(stackSize < stack.size());
+                stack[stackSize++] = leftFirst ? Deferred{node.first + 1, tRight} : Deferred{node.first, tLeft};
+                nodeIndex = leftFirst ? node.first : node.first + 1;
+                continue;
+            }
+            if (hitLeft || hitRight) {
+                nodeIndex = hitLeft ? node.first : node.first + 1;
+                continue;
+            }
+        }
+        do {
+            if (stackSize == 0) return found;
+        } while (stack[--stackSize].tEntry > tMax);
+        nodeIndex = stack[stackSize].node;
+    }
+}
+
+}  // namespace
+
+std::unique_ptr<Accel> buildAccel(const Scene& scene) { return std::make_unique<BvhAccel>(scene); }
+
+}  // namespace rt

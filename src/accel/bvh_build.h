@@ -1,0 +1,58 @@
+// Binned-SAH BVH builder. It knows boxes and centroids, nothing else: it returns
+// flat binary nodes plus a primitive permutation, and the caller reorders its own
+// primitives (and may convert the nodes to a wider or quantized layout).
+//
+// Binning: Wald, "On fast Construction of SAH-based Bounding Volume Hierarchies",
+// IEEE Symposium on Interactive Ray Tracing 2007. Cost model: MacDonald & Booth,
+// "Heuristics for ray tracing using space subdivision", The Visual Computer 1990.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "accel/aabb.h"
+
+namespace rt {
+
+// The deepest tree buildBvh makes by default; traversal stacks are sized from it.
+constexpr int kBvhMaxDepth = 64;
+
+struct BvhBuildConfig {
+    int binCount = 16;             // SAH candidate planes per axis are binCount - 1; 2..kMaxBins
+    int maxLeafSize = 4;           // a node with more primitives is always split
+    double traversalCost = 1.0;    // SAH cost of visiting an inner node ...
+    double intersectionCost = 1.0; // ... relative to testing one primitive
+    int maxDepth = kBvhMaxDepth;   // levels, root = 1; nodes near it get median splits
+
+    static constexpr int kMaxBins = 32;
+};
+
+// Inner node: count == 0, children at first and first + 1 (siblings are adjacent,
+// so a traversal fetches both boxes together). Leaf: count > 0 primitives at
+// slots first .. first + count - 1 of Bvh::primOrder.
+struct BvhNode {
+    Aabb bounds;
+    uint32_t first = 0;
+    uint32_t count = 0;
+
+    bool isLeaf() const { return count != 0; }
+};
+
+struct Bvh {
+    std::vector<BvhNode> nodes;      // nodes[0] is the root; empty when there are no primitives
+    std::vector<uint32_t> primOrder; // slot -> index of the input primitive stored there
+    size_t leafCount = 0;
+    int depth = 0;                   // levels on the longest root-to-leaf path (root alone: 1)
+    // Expected cost of a ray that hits the root box: sum over nodes of
+    // area(node) / area(root) times traversalCost (inner) or intersectionCost *
+    // count (leaf). When the root box has no area every ratio counts as 1.
+    double sahCost = 0.0;
+};
+
+// primBounds[i] and centroids[i] describe primitive i; every centroid lies in its
+// box. The inputs must be finite. The same inputs always give the same tree.
+// Leaves hold at most config.maxLeafSize primitives and the depth never exceeds
+// config.maxDepth (asserted to be reachable: about log2(n / maxLeafSize) + 1).
+Bvh buildBvh(const std::vector<Aabb>& primBounds, const std::vector<Vec3>& centroids,
+             const BvhBuildConfig& config = {});
+
+}  // namespace rt

@@ -1,0 +1,153 @@
+#include "material/bsdf.h"
+
+#include "core/warp.h"
+#include "material/fresnel.h"
+
+namespace rt {
+
+namespace {
+
+// Thresholds of the reference renderer (SmallVCM bsdf.hxx EPS_COSINE, EPS_PHONG): a
+// direction this close to the tangent plane counts as the other side, and the Phong lobe
+// is zero at or below this cosine to its axis.
+constexpr float kEpsCosine = 1e-6f;
+constexpr float kEpsPhong = 1e-3f;
+
+// The largest float below one: a remapped random number must stay in [0, 1).
+constexpr float kOneMinusEpsilon = 0x1.fffffep-1f;
+
+}  // namespace
+
+Bsdf::Bsdf(const Material& material, const Vec3& geometricNormal, const Vec3& shadingNormal,
+           const Vec3& wo)
+    : m_(material), wo_(wo) {
+    const float cosGeometric = glm::dot(wo, geometricNormal);
+    outside_ = cosGeometric >= 0.0f;
+    geometricNormal_ = outside_ ? geometricNormal : -geometricNormal;
+    const Vec3 n = glm::dot(shadingNormal, geometricNormal_) < 0.0f ? -shadingNormal : shadingNormal;
+    frame_ = Frame(n);
+    mirrorDir_ = glm::normalize(reflect(wo, n));
+
+    // Selection proportional to each lobe's largest reflectance (SmallVCM
+    // GetComponentProbabilities without the Fresnel split, which sampleSpecular does).
+    const bool glossyOn = std::fabs(cosGeometric) > kEpsCosine;
+    float lobeWeight[kLobeCount];
+    lobeWeight[kDiffuse] = glossyOn ? std::fmax(0.0f, maxComponent(m_.kd)) : 0.0f;
+    lobeWeight[kPhong] = glossyOn ? std::fmax(0.0f, maxComponent(m_.ks)) : 0.0f;
+    lobeWeight[kSpecular] = std::fmax(0.0f, maxComponent(m_.km));
+    totalWeight_ = lobeWeight[kDiffuse] + lobeWeight[kPhong] + lobeWeight[kSpecular];
+    for (int l = 0; l < kLobeCount; ++l)
+        lobeProb_[l] = totalWeight_ > 0.0f ? lobeWeight[l] / totalWeight_ : 0.0f;
+
+    continuation_ = std::fmin(1.0f, std::fmax(0.0f, maxComponent(m_.kd + m_.ks + m_.km)));
+}
+
+Spectrum Bsdf::evalNonDelta(const Vec3& wi, float (&lobePdfW)[kNonDeltaLobes]) const {
+    lobePdfW[kDiffuse] = 0.0f;
+    lobePdfW[kPhong] = 0.0f;
+    if (!hasNonDelta() || glm::dot(wi, geometricNormal_) <= kEpsCosine) return Spectrum(0.0f);
+
+    const float cosShading = glm::dot(wi, frame_.n);
+    Spectrum f(0.0f);
+    if (lobeProb_[kDiffuse] > 0.0f) {
+        f += m_.kd * kInvPi;
+        lobePdfW[kDiffuse] = lobeProb_[kDiffuse] * cosineHemispherePdfW(cosShading);
+    }
+    if (lobeProb_[kPhong] > 0.0f) {
+        // cos = 1 - |R - wi|^2 / 2: near the axis the chord keeps the digits that
+        // dot(R, wi) loses, and cos^n with n up to 1e5 needs them.
+        const Vec3 chord = mirrorDir_ - wi;
+        const float cosR = 1.0f - 0.5f * glm::dot(chord, chord);
+        if (cosR > kEpsPhong) {
+            const float lobePdf = powerCosinePdfW(cosR, m_.ns);
+            lobePdfW[kPhong] = lobeProb_[kPhong] * lobePdf;
+            // ks (n+2)/(2 pi) cos^n = ks (n+2)/(n+1) times the lobe's sampling density.
+            f += m_.ks * ((m_.ns + 2.0f) / (m_.ns + 1.0f) * lobePdf);
+        }
+    }
+    return f * std::fabs(cosShading);
+}
+
+Spectrum Bsdf::eval(const Vec3& wi, float* pdfW) const {
+    float lobePdfW[kNonDeltaLobes];
+    const Spectrum value = evalNonDelta(wi, lobePdfW);
+    if (pdfW) *pdfW = lobePdfW[kDiffuse] + lobePdfW[kPhong];
+    return value;
+}
+
+float Bsdf::pdf(const Vec3& wi) const {
+    float pdfW;
+    eval(wi, &pdfW);
+    return pdfW;
+}
+
+bool Bsdf::sample(float uLobe, Vec2 u, BsdfSample& out) const {
+    if (isBlack()) return false;
+    // The last lobe with a non-zero probability also takes whatever rounding leaves
+    // between the sum of the probabilities and one.
+    int lobe = kLobeCount;
+    float lobeStart = 0.0f;
+    float cdf = 0.0f;
+    for (int l = 0; l < kLobeCount; ++l) {
+        if (lobeProb_[l] <= 0.0f) continue;
+        lobe = l;
+        lobeStart = cdf;
+        cdf += lobeProb_[l];
+        if (uLobe < cdf) break;
+    }
+    if (lobe == kSpecular)
+        return sampleSpecular(std::fmin((uLobe - lobeStart) / lobeProb_[kSpecular], kOneMinusEpsilon), out);
+
+    const Vec3 wi = lobe == kDiffuse ? frame_.toWorld(sampleCosineHemisphere(u))
+                                     : Frame(mirrorDir_).toWorld(samplePowerCosine(u, m_.ns));
+    float lobePdfW[kNonDeltaLobes];
+    const Spectrum value = evalNonDelta(wi, lobePdfW);
+    // Zero density for the lobe that drew wi: below the surface or outside the lobe's
+    // support, where pdf() says no sample arrives. Absorbed.
+    if (!(lobePdfW[lobe] > 0.0f)) return false;
+    // One-sample MIS over the lobes (balance heuristic, Veach 1997 sec. 9.2.4): the
+    // mixture density makes the weight independent of which lobe drew wi.
+    const float pdfW = lobePdfW[kDiffuse] + lobePdfW[kPhong];
+    out.wi = wi;
+    out.pdfW = pdfW;
+    out.weight = value / pdfW;
+    out.delta = false;
+    // eval's |cos| lets the diffuse lobe reflect behind the shading normal, where only
+    // Phong has density; a vanishing Phong density there could overflow the weight.
+    return isFinite(out.weight);
+}
+
+bool Bsdf::sampleSpecular(float uChoice, BsdfSample& out) const {
+    const Vec3& n = frame_.n;
+    const float cosO = std::fmax(0.0f, glm::dot(wo_, n));
+    Spectrum weight = m_.km / lobeProb_[kSpecular];
+    float choiceProb = 1.0f;
+    bool refracted = false;
+    Vec3 wi = reflect(wo_, n);
+    if (m_.ior > 0.0f) {
+        // Choose reflection with probability F, so the weight is km (times the radiance
+        // scaling for refraction) over the lobe's selection probability.
+        const float eta = outside_ ? m_.ior : 1.0f / m_.ior;  // eta_wi side / eta_wo side
+        float cosT;
+        const float fresnel = fresnelDielectric(cosO, eta, cosT);
+        if (uChoice < fresnel) {
+            choiceProb = fresnel;
+        } else {
+            choiceProb = 1.0f - fresnel;
+            refracted = true;
+            wi = refract(wo_, n, eta, cosO, cosT);
+            // Radiance, not importance: L scales by (eta_wo / eta_wi)^2 (Veach 1997 sec. 5.2).
+            weight /= eta * eta;
+        }
+    }
+    // A shading normal can tilt either direction onto the wrong side of the surface.
+    const float cosGeometric = glm::dot(wi, geometricNormal_);
+    if (refracted ? cosGeometric >= 0.0f : cosGeometric <= 0.0f) return false;
+    out.wi = wi;
+    out.pdfW = lobeProb_[kSpecular] * choiceProb;
+    out.weight = weight;
+    out.delta = true;
+    return true;
+}
+
+}  // namespace rt

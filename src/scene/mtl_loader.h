@@ -1,0 +1,47 @@
+// MTL material libraries: read for tinyobjloader after our own checks, and mapped to
+// the renderer's material model (scene.h).
+#pragma once
+#include <exception>
+#include <string>
+#include <vector>
+
+#include <tiny_obj_loader.h>
+
+#include "scene/scene.h"
+
+namespace rt {
+
+// What tinyobjloader calls for each `mtllib` file. A missing library is not an error
+// (the OBJ still renders, grey); a library that exists but is not a readable text MTL
+// file, or holds a malformed or non-finite number, is. Since the call comes from
+// inside the library, such an error is kept and rethrown by rethrowError().
+class MtlLibraryReader final : public tinyobj::MaterialReader {
+public:
+    // baseDir: the OBJ's folder, which `mtllib` names are relative to.
+    MtlLibraryReader(std::string objPath, std::string baseDir, std::vector<std::string>& warnings)
+        : objPath_(std::move(objPath)), baseDir_(std::move(baseDir)), warnings_(warnings) {}
+
+    bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                    std::map<std::string, int>* nameToIndex, std::string* warn, std::string* err) override;
+
+    void rethrowError() const {
+        if (error_) std::rethrow_exception(error_);
+    }
+    bool anyMissing() const { return anyMissing_; }
+
+private:
+    std::string objPath_;
+    std::string baseDir_;
+    std::vector<std::string>& warnings_;
+    std::exception_ptr error_;
+    bool anyMissing_ = false;
+};
+
+// Maps one MTL material onto kd/ks/km/ior/ke (see the table in scenes/README.md):
+// Kd -> kd; Ks, Ns -> Phong ks, ns; Ke -> ke; illum 5 -> mirror (km = Ks, or 1);
+// illum 4/6/7/9, or Ni > 1 with d < 1 -> glass (ior = Ni, or 1.5; km = Tf, or 1).
+// Components over 1 in sum are scaled down, with a warning naming objPath.
+Material toMaterial(const tinyobj::material_t& mtl, const std::string& objPath,
+                    std::vector<std::string>& warnings);
+
+}  // namespace rt

@@ -1,0 +1,166 @@
+#include "scene/obj_loader.h"
+
+#include <filesystem>
+#include <istream>
+#include <set>
+#include <streambuf>
+
+#include <tiny_obj_loader.h>
+
+#include "scene/input_error.h"
+#include "scene/mtl_loader.h"
+#include "scene/obj_scan.h"
+#include "scene/tokens.h"
+#include "scene/triangulate.h"
+
+namespace rt {
+
+namespace {
+
+// Lets tinyobjloader read the text we already hold and checked, without a copy.
+class MemoryBuffer : public std::streambuf {
+public:
+    explicit MemoryBuffer(std::string& text) { setg(text.data(), text.data(), text.data() + text.size()); }
+};
+
+// Scene material indices for the OBJ's material ids, made only for ids in use.
+class MaterialTable {
+public:
+    MaterialTable(Scene& scene, const std::vector<tinyobj::material_t>& mtl, const std::string& objPath,
+                  std::vector<std::string>& warnings, std::optional<uint32_t> override)
+        : scene_(scene), mtl_(mtl), objPath_(objPath), warnings_(warnings), override_(override),
+          index_(mtl.size(), kNone) {}
+
+    uint32_t operator()(int id) {
+        if (override_) return *override_;
+        if (id < 0 || size_t(id) >= mtl_.size()) {
+            if (default_ == kNone) {
+                Material grey;
+                grey.name = "default-grey";
+                grey.kd = Spectrum(0.5f);
+                default_ = scene_.addMaterial(grey);
+            }
+            return default_;
+        }
+        uint32_t& index = index_[size_t(id)];
+        if (index == kNone) index = scene_.addMaterial(toMaterial(mtl_[size_t(id)], objPath_, warnings_));
+        return index;
+    }
+
+private:
+    static constexpr uint32_t kNone = 0xffffffffu;
+    Scene& scene_;
+    const std::vector<tinyobj::material_t>& mtl_;
+    const std::string& objPath_;
+    std::vector<std::string>& warnings_;
+    std::optional<uint32_t> override_;
+    std::vector<uint32_t> index_;
+    uint32_t default_ = kNone;
+};
+
+void appendVertices(const tinyobj::attrib_t& attrib, const glm::mat4& transform, Scene& scene) {
+    const glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(transform)));
+    for (size_t i = 0; i + 2 < attrib.vertices.size(); i += 3) {
+        const glm::vec4 p = transform * glm::vec4(attrib.vertices[i], attrib.vertices[i + 1], attrib.vertices[i + 2], 1.0f);
+        scene.positions.emplace_back(p);
+    }
+    for (size_t i = 0; i + 2 < attrib.normals.size(); i += 3) {
+        const Vec3 n = normalMatrix * Vec3(attrib.normals[i], attrib.normals[i + 1], attrib.normals[i + 2]);
+        const float length = glm::length(n);
+        // A zero normal stays zero: shading then falls back to the geometric normal.
+        scene.normals.push_back(length > 0.0f && std::isfinite(length) ? n / length : Vec3(0.0f));
+    }
+}
+
+void warnUnknownMaterials(const ObjScan& scan, const std::vector<tinyobj::material_t>& mtl,
+                          const std::string& path, std::vector<std::string>& warnings) {
+    std::set<std::string> defined;
+    for (const tinyobj::material_t& m : mtl) defined.insert(m.name);
+    for (const auto& [name, line] : scan.materialUses)
+        if (!defined.count(name))
+            warnings.push_back(path + ":" + std::to_string(line) + ": material " + inQuotes(name) +
+                               " is in no material library; using grey diffuse");
+}
+
+std::string untriangulable(size_t size) {
+    const std::string face = "a face of " + std::to_string(size) + " vertices";
+    if (size > kMaxEarClipVertices)
+        return face + " must be convex (over " + std::to_string(kMaxEarClipVertices) + " vertices), and is not";
+    return face + " is too tangled to triangulate";
+}
+
+[[noreturn]] void failDisagreement(const std::string& path) {
+    throw InputError(path, 0, "tinyobjloader read other faces than the pre-scan found");
+}
+
+}  // namespace
+
+void loadObj(const std::string& path, Scene& scene, std::vector<std::string>& warnings,
+             const ObjOptions& options) {
+    TextFile file = readTextFile(path, "OBJ");
+    const ObjScan scan = scanObj(file, warnings);
+    const float det = glm::determinant(glm::mat3(options.transform));
+    if (det == 0.0f || !std::isfinite(det)) throw InputError(path, 0, "the mesh transform is singular");
+
+    tinyobj::attrib_t attrib;
+    std::vector<tinyobj::shape_t> shapes;
+    std::vector<tinyobj::material_t> mtl;
+    std::string tinyWarnings, tinyErrors;  // ours are better: the scan has line numbers
+    MemoryBuffer buffer(file.text);
+    std::istream stream(&buffer);
+    MtlLibraryReader reader(path, std::filesystem::path(path).parent_path().string(), warnings);
+    const bool ok = tinyobj::LoadObj(&attrib, &shapes, &mtl, &tinyWarnings, &tinyErrors, &stream,
+                                     options.material ? nullptr : &reader, /*triangulate=*/false);
+    reader.rethrowError();
+    if (!ok) throw InputError(path, 0, "tinyobjloader: " + tinyErrors.substr(0, tinyErrors.find('\n')));
+    if (!options.material && !reader.anyMissing()) warnUnknownMaterials(scan, mtl, path, warnings);
+
+    const auto vertexBase = uint32_t(scene.positions.size());
+    const auto normalBase = uint32_t(scene.normals.size());
+    appendVertices(attrib, options.transform, scene);
+    MaterialTable materialOf(scene, mtl, path, warnings, options.material);
+    const bool mirrored = det < 0.0f;
+
+    // tinyobjloader keeps faces in file order but their sizes only modulo 256, so the
+    // face boundaries come from the scan.
+    size_t face = 0;
+    std::vector<Vec3> polygon;
+    std::vector<std::array<uint32_t, 3>> corners;
+    for (const tinyobj::shape_t& shape : shapes) {
+        const tinyobj::mesh_t& mesh = shape.mesh;
+        size_t first = 0;
+        for (const int materialId : mesh.material_ids) {
+            if (face >= scan.faceSizes.size()) failDisagreement(path);
+            const size_t size = scan.faceSizes[face];
+            if (first + size > mesh.indices.size()) failDisagreement(path);
+            const tinyobj::index_t* idx = &mesh.indices[first];
+            polygon.clear();
+            for (size_t k = 0; k < size; ++k) polygon.push_back(scene.positions[vertexBase + uint32_t(idx[k].vertex_index)]);
+            corners.clear();
+            if (!triangulatePolygon(polygon, corners)) throw InputError(path, scan.faceLines[face], untriangulable(size));
+            Triangle tri;
+            tri.material = materialOf(materialId);
+            for (const std::array<uint32_t, 3>& c : corners) {
+                bool haveNormals = true;
+                for (int j = 0; j < 3; ++j) {
+                    const tinyobj::index_t& corner = idx[c[size_t(j)]];
+                    tri.v[size_t(j)] = vertexBase + uint32_t(corner.vertex_index);
+                    tri.n[size_t(j)] = normalBase + uint32_t(corner.normal_index);
+                    haveNormals = haveNormals && corner.normal_index >= 0;
+                }
+                if (!haveNormals) tri.n = {kNoNormal, kNoNormal, kNoNormal};
+                if (mirrored) {
+                    std::swap(tri.v[1], tri.v[2]);
+                    std::swap(tri.n[1], tri.n[2]);
+                }
+                scene.addTriangle(tri);
+            }
+            first += size;
+            ++face;
+        }
+        if (first != mesh.indices.size()) failDisagreement(path);
+    }
+    if (face != scan.faceSizes.size()) failDisagreement(path);
+}
+
+}  // namespace rt

@@ -1,0 +1,312 @@
+#include "scene/scene_file.h"
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <set>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "scene/input_error.h"
+#include "scene/obj_loader.h"
+#include "scene/tokens.h"
+#include "scene/triangulate.h"
+
+namespace rt {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr long long kMaxResolution = 16384;
+
+class SceneFileParser {
+public:
+    SceneFileParser(const std::string& path, Scene& scene, std::vector<std::string>& warnings)
+        : path_(path), dir_(fs::path(path).parent_path()), scene_(scene), warnings_(warnings) {}
+
+    void run() {
+        const TextFile file = readTextFile(path_, "scene");
+        LineSplitter lines(file.text);
+        std::string_view line;
+        std::vector<std::string_view> words;
+        bool anyStatement = false;
+        while (lines.next(line)) {
+            splitWords(line.substr(0, line.find('#')), words);
+            if (words.empty()) continue;
+            anyStatement = true;
+            statement(words, lines.lineNumber());
+        }
+        if (!anyStatement) throw InputError(path_, 0, "empty scene file");
+        if (!anyGeometry_) throw InputError(path_, 0, "no geometry (mesh, sphere, triangle or quad)");
+    }
+
+private:
+    using Parse = void (SceneFileParser::*)(WordCursor&);
+    struct Statement {
+        const char* keyword;
+        const char* usage;
+        Parse parse;
+    };
+
+    void statement(const std::vector<std::string_view>& words, int line) {
+        static const Statement kStatements[] = {
+            {"camera",
+             "camera eye X Y Z (target X Y Z | forward X Y Z) [up X Y Z] [fov DEGREES] [aperture RADIUS] "
+             "[focus DISTANCE]",
+             &SceneFileParser::camera},
+            {"film", "film WIDTH HEIGHT", &SceneFileParser::film},
+            {"background", "background R G B", &SceneFileParser::background},
+            {"material", "material NAME [kd C] [ks C] [ns N] [km C] [ior X] [ke C] [two-sided]",
+             &SceneFileParser::material},
+            {"mesh", "mesh PATH [material NAME] [scale S] [rotate AX AY AZ DEGREES] [translate X Y Z]",
+             &SceneFileParser::mesh},
+            {"sphere", "sphere CX CY CZ RADIUS MATERIAL", &SceneFileParser::sphere},
+            {"triangle", "triangle X Y Z  X Y Z  X Y Z  MATERIAL", &SceneFileParser::triangle},
+            {"quad", "quad X Y Z  X Y Z  X Y Z  X Y Z  MATERIAL", &SceneFileParser::quad},
+            {"point-light", "point-light X Y Z intensity C", &SceneFileParser::pointLight},
+            {"directional-light", "directional-light DX DY DZ irradiance C", &SceneFileParser::directionalLight},
+        };
+        WordCursor in(path_, line, words, 1);
+        for (const Statement& s : kStatements) {
+            if (words[0] != s.keyword) continue;
+            in.setUsage(s.usage);
+            (this->*s.parse)(in);
+            in.expectEnd();
+            return;
+        }
+        in.fail("unknown keyword " + inQuotes(words[0]));
+    }
+
+    // Options of camera, material and mesh: each name at most once.
+    static std::string_view option(WordCursor& in, std::set<std::string_view>& seen) {
+        const std::string_view name = in.word("option");
+        if (!seen.insert(name).second) in.fail("duplicate option " + inQuotes(name));
+        return name;
+    }
+
+    static void once(WordCursor& in, int& firstLine, const char* what) {
+        if (firstLine) in.fail(std::string(what) + " redefined (first on line " + std::to_string(firstLine) + ")");
+        firstLine = in.line();
+    }
+
+    static Spectrum nonNegative(WordCursor& in, const char* what) {
+        const Spectrum c = in.color();
+        if (c.x < 0.0f || c.y < 0.0f || c.z < 0.0f) in.fail(std::string("negative ") + what);
+        return c;
+    }
+
+    static Vec3 direction(WordCursor& in, const char* what) {
+        const Vec3 d = in.vec3();
+        const float length = glm::length(d);
+        if (!(length > 0.0f) || !std::isfinite(length)) in.fail(std::string(what) + " is zero");
+        return d / length;
+    }
+
+    uint32_t materialRef(WordCursor& in) {
+        const std::string_view name = in.word("material name");
+        const auto it = materials_.find(name);
+        if (it == materials_.end()) in.fail("unknown material " + inQuotes(name) + " (define it above its use)");
+        return it->second.index;
+    }
+
+    void camera(WordCursor& in) {
+        once(in, cameraLine_, "camera");
+        std::optional<Vec3> eye, target, forward;
+        Vec3 up(0.0f, 1.0f, 0.0f);
+        float fov = 45.0f, aperture = 0.0f;
+        std::optional<float> focus;
+        std::set<std::string_view> seen;
+        while (!in.atEnd()) {
+            const std::string_view name = option(in, seen);
+            if (name == "eye") eye = in.vec3();
+            else if (name == "target") target = in.vec3();
+            else if (name == "forward") forward = direction(in, "forward");
+            else if (name == "up") up = direction(in, "up");
+            else if (name == "fov") fov = in.number();
+            else if (name == "aperture") aperture = in.number();
+            else if (name == "focus") focus = in.number();
+            else in.fail("unknown camera option " + inQuotes(name));
+        }
+        if (!eye) in.failMissing("eye X Y Z");
+        if (target && forward) in.fail("give target or forward, not both");
+        if (!target && !forward) in.failMissing("target X Y Z (or forward X Y Z)");
+        const Vec3 view = target ? *target - *eye : *forward;
+        const float distance = glm::length(view);
+        if (!(distance > 0.0f)) in.fail("target equals eye");
+        if (!(glm::length(glm::cross(view / distance, up)) > 1e-6f)) in.fail("up is parallel to the view direction");
+        if (!(fov > 0.0f && fov < 180.0f)) in.fail("fov must be between 0 and 180 degrees, not " + formatNumber(fov));
+        if (aperture < 0.0f) in.fail("aperture must be >= 0");
+        if (focus && !(*focus > 0.0f)) in.fail("focus must be > 0");
+        if (aperture > 0.0f && !focus && !target) in.failMissing("focus DISTANCE (aperture without a target)");
+        Camera& c = scene_.camera;
+        c.eye = *eye;
+        c.forward = view / distance;
+        c.up = up;
+        c.vfovDegrees = fov;
+        c.lensRadius = aperture;
+        c.focusDistance = focus ? *focus : distance;
+        scene_.cameraSet = true;
+    }
+
+    void film(WordCursor& in) {
+        once(in, filmLine_, "film");
+        const long long width = in.integer(), height = in.integer();
+        for (const long long size : {width, height})
+            if (size < 1 || size > kMaxResolution)
+                in.fail("film size must be 1 to " + std::to_string(kMaxResolution) + ", not " + std::to_string(size));
+        scene_.camera.width = int(width);
+        scene_.camera.height = int(height);
+    }
+
+    void background(WordCursor& in) {
+        once(in, backgroundLine_, "background");
+        scene_.background = nonNegative(in, "background radiance");
+    }
+
+    void material(WordCursor& in) {
+        const std::string_view name = in.word("material name");
+        if (const auto it = materials_.find(name); it != materials_.end())
+            in.fail("material " + inQuotes(name) + " redefined (first on line " + std::to_string(it->second.line) + ")");
+        Material m;
+        m.name = std::string(name);
+        bool kmGiven = false;
+        std::set<std::string_view> seen;
+        while (!in.atEnd()) {
+            const std::string_view opt = option(in, seen);
+            if (opt == "kd") m.kd = nonNegative(in, "kd");
+            else if (opt == "ks") m.ks = nonNegative(in, "ks");
+            else if (opt == "km") {
+                m.km = nonNegative(in, "km");
+                kmGiven = true;
+            } else if (opt == "ke") m.ke = nonNegative(in, "ke");
+            else if (opt == "two-sided") m.twoSidedEmission = true;
+            else if (opt == "ns") {
+                m.ns = in.number();
+                if (m.ns < 0.0f) in.fail("ns must be >= 0");
+            } else if (opt == "ior") {
+                m.ior = in.number();
+                if (!(m.ior > 0.0f)) in.fail("ior must be > 0");
+            } else {
+                in.fail("unknown material option " + inQuotes(opt));
+            }
+        }
+        if (m.ior > 0.0f && !kmGiven) m.km = Spectrum(1.0f);  // "ior" alone means clear glass
+        const Spectrum sum = m.kd + m.ks + m.km;
+        // A little slack for sums like 0.3 + 0.7 that round above 1.
+        if (maxComponent(sum) > 1.0f + 1e-5f)
+            in.fail("kd+ks+km = " + formatNumber(maxComponent(sum)) + " > 1 (it must not reflect more than it receives)");
+        materials_.emplace(m.name, MaterialEntry{scene_.addMaterial(m), in.line()});
+    }
+
+    void mesh(WordCursor& in) {
+        const std::string given(in.word("mesh path"));
+        const fs::path file = dir_ / given;
+        ObjOptions options;
+        float scale = 1.0f;
+        glm::mat4 rotation(1.0f);
+        Vec3 translation(0.0f);
+        std::set<std::string_view> seen;
+        while (!in.atEnd()) {
+            const std::string_view opt = option(in, seen);
+            if (opt == "material") {
+                options.material = materialRef(in);
+            } else if (opt == "scale") {
+                scale = in.number();
+                if (!(scale > 0.0f)) in.fail("scale must be > 0");
+            } else if (opt == "rotate") {
+                const Vec3 axis = direction(in, "rotation axis");
+                rotation = glm::rotate(glm::mat4(1.0f), glm::radians(in.number()), axis);
+            } else if (opt == "translate") {
+                translation = in.vec3();
+            } else {
+                in.fail("unknown mesh option " + inQuotes(opt));
+            }
+        }
+        std::error_code ec;
+        const fs::file_status st = fs::status(file, ec);
+        if (st.type() == fs::file_type::not_found) in.fail("cannot read mesh " + inQuotes(given) + ": no such file");
+        if (st.type() == fs::file_type::directory) in.fail("mesh " + inQuotes(given) + " is a directory");
+        // Scale first, then rotate, then translate, whatever order they are written in.
+        options.transform = glm::translate(glm::mat4(1.0f), translation) * rotation *
+                            glm::scale(glm::mat4(1.0f), Vec3(scale));
+        loadObj(file.string(), scene_, warnings_, options);
+        anyGeometry_ = true;
+    }
+
+    void sphere(WordCursor& in) {
+        Sphere s;
+        s.center = in.vec3();
+        s.radius = in.number();
+        if (!(s.radius > 0.0f)) in.fail("sphere radius must be > 0, not " + formatNumber(s.radius));
+        s.material = materialRef(in);
+        scene_.spheres.push_back(s);
+        anyGeometry_ = true;
+    }
+
+    // Adds the polygon of corners (in order; their winding gives the front side).
+    void polygon(WordCursor& in, size_t corners, const char* what) {
+        std::vector<Vec3> points;
+        for (size_t i = 0; i < corners; ++i) points.push_back(in.vec3());
+        const uint32_t material = materialRef(in);
+        const auto base = uint32_t(scene_.positions.size());
+        scene_.positions.insert(scene_.positions.end(), points.begin(), points.end());
+        std::vector<std::array<uint32_t, 3>> triangles;
+        triangulatePolygon(points, triangles);  // cannot fail below kMaxEarClipVertices
+        size_t added = 0;
+        for (const std::array<uint32_t, 3>& t : triangles) {
+            Triangle tri;
+            tri.v = {base + t[0], base + t[1], base + t[2]};
+            tri.material = material;
+            added += scene_.addTriangle(tri);
+        }
+        if (added < triangles.size())
+            warnings_.push_back(path_ + ":" + std::to_string(in.line()) + ": degenerate " + what + " skipped");
+        anyGeometry_ = true;
+    }
+
+    void triangle(WordCursor& in) { polygon(in, 3, "triangle"); }
+    void quad(WordCursor& in) { polygon(in, 4, "quad (or part of it)"); }
+
+    static void keyword(WordCursor& in, const char* expected) {
+        const std::string_view w = in.word(expected);
+        if (w != expected) in.fail(std::string("expected '") + expected + "', not " + inQuotes(w));
+    }
+
+    void pointLight(WordCursor& in) {
+        PointLight light;
+        light.position = in.vec3();
+        keyword(in, "intensity");
+        light.intensity = nonNegative(in, "intensity");
+        scene_.pointLights.push_back(light);
+    }
+
+    void directionalLight(WordCursor& in) {
+        DirectionalLight light;
+        light.direction = direction(in, "light direction");
+        keyword(in, "irradiance");
+        light.irradiance = nonNegative(in, "irradiance");
+        scene_.directionalLights.push_back(light);
+    }
+
+    struct MaterialEntry {
+        uint32_t index;
+        int line;
+    };
+
+    const std::string& path_;
+    const fs::path dir_;
+    Scene& scene_;
+    std::vector<std::string>& warnings_;
+    std::map<std::string, MaterialEntry, std::less<>> materials_;
+    int cameraLine_ = 0, filmLine_ = 0, backgroundLine_ = 0;
+    bool anyGeometry_ = false;
+};
+
+}  // namespace
+
+void loadSceneFile(const std::string& path, Scene& scene, std::vector<std::string>& warnings) {
+    SceneFileParser(path, scene, warnings).run();
+}
+
+}  // namespace rt

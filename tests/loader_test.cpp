@@ -1,0 +1,500 @@
+// The scene loaders on good input: OBJ geometry and MTL materials, the .scene format
+// keyword by keyword, the command-line dispatch and the default camera. (Bad input:
+// loader_bad_input_test.cpp.)
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "scene/builtin.h"
+#include "scene/input_error.h"
+#include "scene/load.h"
+#include "scene/obj_loader.h"
+#include "scene/scene_file.h"
+#include "scratch_dir.h"
+
+namespace rt {
+namespace {
+
+using test::ScratchDir;
+
+const Material& materialNamed(const Scene& s, const std::string& name) {
+    const auto it = std::find_if(s.materials.begin(), s.materials.end(),
+                                 [&](const Material& m) { return m.name == name; });
+    REQUIRE_MESSAGE(it != s.materials.end(), "no material " << name);
+    return *it;
+}
+
+bool anyWarningHas(const std::vector<std::string>& warnings, const std::string& part) {
+    return std::any_of(warnings.begin(), warnings.end(),
+                       [&](const std::string& w) { return w.find(part) != std::string::npos; });
+}
+
+void checkColor(const Spectrum& got, const Spectrum& want) {
+    CHECK(got.x == doctest::Approx(want.x));
+    CHECK(got.y == doctest::Approx(want.y));
+    CHECK(got.z == doctest::Approx(want.z));
+}
+
+Vec3 geometricNormal(const Scene& s, const Triangle& t) {
+    return glm::normalize(glm::cross(s.positions[t.v[1]] - s.positions[t.v[0]],
+                                     s.positions[t.v[2]] - s.positions[t.v[0]]));
+}
+
+float totalArea(const Scene& s) {
+    float a = 0.0f;
+    for (const Triangle& t : s.triangles)
+        a += 0.5f * glm::length(glm::cross(s.positions[t.v[1]] - s.positions[t.v[0]],
+                                           s.positions[t.v[2]] - s.positions[t.v[0]]));
+    return a;
+}
+
+const char* const kSquare =
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+    "f 1 2 3 4\n";
+
+}  // namespace
+
+TEST_CASE("OBJ: negative (relative) indices, missing normals and texture coordinates") {
+    ScratchDir dir;
+    const std::string obj = dir.write("rel.obj",
+                                      "v 0 0 0\nv 1 0 0\nv 1 1 0\n"
+                                      "f -3 -2 -1\n"  // the three vertices so far
+                                      "v 0 1 0\n"
+                                      "vt 0 0\nvt 1 1\n"
+                                      "f 1/1 3/2 -1/-2\n"  // -1 is now vertex 4, -2 texcoord 1
+                                      "vn 0 0 1\n"
+                                      "f 1//1 2//-1 3//1\n");
+    Scene s;
+    std::vector<std::string> warnings;
+    loadObj(obj, s, warnings);
+    REQUIRE(s.triangles.size() == 3);
+    CHECK(s.positions.size() == 4);
+    CHECK(s.triangles[0].v == std::array<uint32_t, 3>{0, 1, 2});
+    CHECK(s.triangles[1].v == std::array<uint32_t, 3>{0, 2, 3});
+    CHECK(s.triangles[0].n[0] == kNoNormal);
+    CHECK(s.triangles[1].n[0] == kNoNormal);
+    CHECK(s.triangles[2].n == std::array<uint32_t, 3>{0, 0, 0});
+    REQUIRE(s.normals.size() == 1);
+    checkColor(s.normals[0], Vec3(0, 0, 1));
+    CHECK(warnings.empty());
+}
+
+TEST_CASE("OBJ: positive indices may refer forward, as in files that list faces first") {
+    ScratchDir dir;
+    Scene s;
+    std::vector<std::string> warnings;
+    loadObj(dir.write("fwd.obj", "f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"), s, warnings);
+    CHECK(s.triangles.size() == 1);
+}
+
+TEST_CASE("OBJ: a face missing normals on some corners is flat-shaded") {
+    ScratchDir dir;
+    Scene s;
+    std::vector<std::string> warnings;
+    loadObj(dir.write("mixed.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2 3//1\n"), s, warnings);
+    REQUIRE(s.triangles.size() == 1);
+    CHECK(s.triangles[0].n == std::array<uint32_t, 3>{kNoNormal, kNoNormal, kNoNormal});
+}
+
+TEST_CASE("OBJ: transforms move positions and turn normals by the inverse transpose") {
+    ScratchDir dir;
+    // The plane x + y = 1 with its normal.
+    const std::string obj = dir.write("plane.obj", "v 1 0 0\nv 0 1 0\nv 0 1 1\nvn 1 1 0\nf 1//1 2//1 3//1\n");
+    Scene s;
+    std::vector<std::string> warnings;
+    ObjOptions stretch;
+    stretch.transform = glm::mat4(1.0f);
+    stretch.transform[0][0] = 2.0f;                             // x scaled by 2
+    stretch.transform[3] = glm::vec4(10.0f, 0.0f, 0.0f, 1.0f);  // then moved by 10 in x
+    loadObj(obj, s, warnings, stretch);
+    checkColor(s.positions[0], Vec3(12, 0, 0));
+    // The plane is now x/2 + y = 6: normal along (1/2, 1, 0).
+    checkColor(s.normals[0], glm::normalize(Vec3(0.5f, 1.0f, 0.0f)));
+    checkColor(geometricNormal(s, s.triangles[0]), s.normals[0]);
+}
+
+TEST_CASE("OBJ: a mirroring transform keeps each triangle's front side") {
+    ScratchDir dir;
+    const std::string obj = dir.write("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n");
+    Scene s;
+    std::vector<std::string> warnings;
+    ObjOptions mirror;
+    mirror.transform = glm::mat4(1.0f);
+    mirror.transform[0][0] = -1.0f;  // x -> -x
+    loadObj(obj, s, warnings, mirror);
+    REQUIRE(s.triangles.size() == 1);
+    checkColor(geometricNormal(s, s.triangles[0]), Vec3(0, 0, 1));
+    checkColor(s.normals[0], Vec3(0, 0, 1));
+}
+
+TEST_CASE("OBJ: several meshes append to one scene") {
+    ScratchDir dir;
+    dir.write("a.mtl", "newmtl red\nKd 0.8 0 0\n");
+    const std::string a = dir.write("a.obj", std::string("mtllib a.mtl\nusemtl red\n") + kSquare);
+    const std::string b = dir.write("b.obj", "v 0 0 5\nv 1 0 5\nv 0 1 5\nf 1 2 3\n");
+    Scene s;
+    std::vector<std::string> warnings;
+    loadObj(a, s, warnings);
+    loadObj(b, s, warnings);
+    REQUIRE(s.triangles.size() == 3);
+    CHECK(s.positions.size() == 7);
+    CHECK(s.triangles[2].v == std::array<uint32_t, 3>{4, 5, 6});
+    CHECK(s.materials[s.triangles[0].material].name == "red");
+    CHECK(s.materials[s.triangles[2].material].name == "default-grey");
+}
+
+TEST_CASE("OBJ: a UTF-8 BOM and CRLF, lone-CR and tab-separated lines load like plain LF") {
+    ScratchDir dir;
+    dir.write("crlf.mtl", "\xEF\xBB\xBFnewmtl m\r\nKd 0.1 0.2 0.3\r\n");
+    const std::string variants[] = {
+        "\xEF\xBB\xBFmtllib crlf.mtl\r\nv 0 0 0\r\nv 1 0 0\r\nv 1 1 0\r\nv 0 1 0\r\nusemtl m\r\nf 1 2 3 4\r\n",
+        "mtllib crlf.mtl\rv 0 0 0\rv 1 0 0\rv 1 1 0\rv 0 1 0\rusemtl m\rf 1 2 3 4",
+        "mtllib crlf.mtl\nv\t0 0\t0\n  v 1 0 0\nv 1 1 0 \nv 0 1 0\nusemtl m\nf\t1 2 3  4\n",
+    };
+    for (const std::string& text : variants) {
+        Scene s;
+        std::vector<std::string> warnings;
+        loadObj(dir.write("v.obj", text), s, warnings);
+        CHECK(warnings.empty());
+        REQUIRE(s.triangles.size() == 2);
+        CHECK(totalArea(s) == doctest::Approx(1.0f));
+        checkColor(materialNamed(s, "m").kd, Vec3(0.1f, 0.2f, 0.3f));
+    }
+}
+
+TEST_CASE("OBJ: concave and very large faces are triangulated in full") {
+    ScratchDir dir;
+    // An L, and a 300-vertex star (tinyobjloader keeps face sizes modulo 256).
+    std::string text = "v 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\nf 1 2 3 4 5 6\n";
+    std::string face = "f";
+    double starArea = 0.0;
+    const int n = 300;
+    for (int i = 0; i < n; ++i) {
+        const double a0 = 2.0 * double(kPi) * i / n, a1 = 2.0 * double(kPi) * (i + 1) / n;
+        const double r0 = (i % 2) ? 0.5 : 1.0, r1 = (i % 2) ? 1.0 : 0.5;
+        starArea += 0.5 * r0 * r1 * std::sin(a1 - a0);
+        text += "v " + std::to_string(r0 * std::cos(a0)) + " 5 " + std::to_string(r0 * std::sin(a0)) + "\n";
+        face += " " + std::to_string(7 + i);
+    }
+    text += face + "\n";
+    Scene s;
+    std::vector<std::string> warnings;
+    loadObj(dir.write("big.obj", text), s, warnings);
+    CHECK(s.triangles.size() == 4 + (n - 2));
+    CHECK(s.degenerateSkipped == 0);
+    CHECK(totalArea(s) == doctest::Approx(3.0 + starArea).epsilon(1e-4));
+}
+
+TEST_CASE("OBJ: degenerate faces are skipped and counted, never a crash") {
+    ScratchDir dir;
+    Scene s;
+    std::vector<std::string> warnings;
+    loadObj(dir.write("degenerate.obj",
+                      "v 0 0 0\nv 1 1 1\nv 2 2 2\nv 3 3 3\n"
+                      "f 1 2 3 4\n"   // collinear
+                      "f 1 1 1\n"     // one point
+                      "f 1 2 2 3\n"), // collinear with a repeated vertex
+            s, warnings);
+    CHECK(s.triangles.empty());
+    CHECK(s.degenerateSkipped == 2 + 1 + 2);
+}
+
+TEST_CASE("MTL: every mapping onto kd, Phong ks/ns, mirror km, glass ior, emission ke") {
+    ScratchDir dir;
+    dir.write("all.mtl",
+              "newmtl diffuse\nKd 0.5 0.4 0.3\n"
+              "newmtl grey\nKd 0.25\n"
+              "newmtl phong\nKd 0.2 0.2 0.2\nKs 0.5 0.5 0.5\nNs 50\n"
+              "newmtl emitter\nKd 0 0 0\nKe 10 9 8\n"
+              "newmtl mirror\nillum 5\nKd 0 0 0\nKs 0.9 0.8 0.7\n"
+              "newmtl mirror-plain\nillum 5\nKd 0 0 0\nKs 0 0 0\n"
+              "newmtl glass\nillum 7\nKd 0 0 0\nKs 1 1 1\nNi 1.6\nTf 0.9 0.9 1\n"
+              "newmtl glass-default\nillum 7\nKd 0 0 0\n"
+              "newmtl water\nKd 0 0 0\nNi 1.33\nd 0.5\n"
+              "newmtl tr-glass\nKd 0 0 0\nNi 1.5\nTr 0.3\n"
+              "newmtl opaque-tf\nillum 2\nKd 0.5 0.5 0.5\nNi 1.5\nTf 1 1 1\n"
+              "newmtl bright\nKd 0.8 0.4 0.2\nKs 0.5 0.5 0.5\n"
+              "newmtl alpha\nKd 0.5 0.5 0.5\nd 0.5\n"
+              "newmtl textured\nKd 0.5 0.5 0.5\nmap_Kd wood.png\n");
+    std::string text = "mtllib all.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    for (const char* m : {"diffuse", "grey", "phong", "emitter", "mirror", "mirror-plain", "glass",
+                          "glass-default", "water", "tr-glass", "opaque-tf", "bright", "alpha", "textured"})
+        text += std::string("usemtl ") + m + "\nf 1 2 3\n";
+    Scene s;
+    std::vector<std::string> warnings;
+    loadObj(dir.write("all.obj", text), s, warnings);
+    REQUIRE(s.materials.size() == 14);
+
+    checkColor(materialNamed(s, "diffuse").kd, Vec3(0.5f, 0.4f, 0.3f));
+    CHECK(materialNamed(s, "diffuse").ior < 0.0f);
+    checkColor(materialNamed(s, "grey").kd, Vec3(0.25f));
+    const Material& phong = materialNamed(s, "phong");
+    checkColor(phong.ks, Vec3(0.5f));
+    CHECK(phong.ns == 50.0f);
+    checkColor(materialNamed(s, "emitter").ke, Vec3(10, 9, 8));
+    CHECK(materialNamed(s, "emitter").emits());
+
+    const Material& mirror = materialNamed(s, "mirror");
+    checkColor(mirror.km, Vec3(0.9f, 0.8f, 0.7f));
+    checkColor(mirror.ks, Vec3(0.0f));
+    CHECK(mirror.ior < 0.0f);
+    checkColor(materialNamed(s, "mirror-plain").km, Vec3(1.0f));
+
+    const Material& glass = materialNamed(s, "glass");
+    CHECK(glass.ior == doctest::Approx(1.6f));
+    checkColor(glass.km, Vec3(0.9f, 0.9f, 1.0f));
+    checkColor(glass.ks, Vec3(0.0f));  // Ks is the reflection colour in illum 7
+    CHECK(materialNamed(s, "glass-default").ior == doctest::Approx(1.5f));
+    checkColor(materialNamed(s, "glass-default").km, Vec3(1.0f));
+    CHECK(materialNamed(s, "water").ior == doctest::Approx(1.33f));
+    CHECK(materialNamed(s, "tr-glass").ior == doctest::Approx(1.5f));
+    // Tf 1 1 1 on an opaque material, as some exporters write it, is not glass.
+    CHECK(materialNamed(s, "opaque-tf").ior < 0.0f);
+    checkColor(materialNamed(s, "opaque-tf").km, Vec3(0.0f));
+
+    // kd + ks = 1.3 in red: scaled by 1/1.3 to sum to 1 there, hue kept.
+    const Material& bright = materialNamed(s, "bright");
+    checkColor(bright.kd, Vec3(0.8f, 0.4f, 0.2f) / 1.3f);
+    checkColor(bright.ks, Vec3(0.5f) / 1.3f);
+    CHECK(maxComponent(bright.kd + bright.ks + bright.km) == doctest::Approx(1.0f));
+    CHECK(anyWarningHas(warnings, "material 'bright': kd+ks+km reaches 1.3 > 1"));
+    CHECK(anyWarningHas(warnings, "material 'alpha': partial opacity"));
+    CHECK(anyWarningHas(warnings, "all.mtl: texture maps are not supported"));
+    CHECK(warnings.size() == 3);
+}
+
+TEST_CASE("MTL: a missing library gives a warning and grey diffuse") {
+    ScratchDir dir;
+    Scene s;
+    std::vector<std::string> warnings;
+    loadObj(dir.write("lost.obj", std::string("mtllib lost.mtl\nusemtl red\n") + kSquare), s, warnings);
+    REQUIRE(warnings.size() == 1);
+    CHECK(warnings[0].find("lost.obj: material library 'lost.mtl' not found") != std::string::npos);
+    REQUIRE(s.materials.size() == 1);
+    checkColor(s.materials[0].kd, Vec3(0.5f));
+    CHECK(s.triangles.size() == 2);
+}
+
+TEST_CASE("MTL: faces without a material, or with an unknown one, get the grey default") {
+    ScratchDir dir;
+    dir.write("one.mtl", "newmtl red\nKd 0.8 0 0\n");
+    Scene s;
+    std::vector<std::string> warnings;
+    loadObj(dir.write("mixed.obj",
+                      "mtllib one.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
+                      "f 1 2 3\nusemtl red\nf 1 2 3\nusemtl blue\nf 1 2 3\n"),
+            s, warnings);
+    REQUIRE(s.triangles.size() == 3);
+    CHECK(s.materials[s.triangles[0].material].name == "default-grey");
+    CHECK(s.materials[s.triangles[1].material].name == "red");
+    CHECK(s.triangles[2].material == s.triangles[0].material);
+    REQUIRE(warnings.size() == 1);
+    CHECK(warnings[0].find("mixed.obj:8: material 'blue' is in no material library") != std::string::npos);
+}
+
+TEST_CASE("OBJ: a material override is used for every face and the MTL is not read") {
+    ScratchDir dir;
+    Scene s;
+    Material gold;
+    gold.name = "gold";
+    gold.km = Vec3(0.9f, 0.7f, 0.3f);
+    ObjOptions options;
+    options.material = s.addMaterial(gold);
+    std::vector<std::string> warnings;
+    loadObj(dir.write("o.obj", std::string("mtllib nowhere.mtl\nusemtl x\n") + kSquare), s, warnings, options);
+    CHECK(warnings.empty());
+    CHECK(s.materials.size() == 1);
+    for (const Triangle& t : s.triangles) CHECK(t.material == *options.material);
+}
+
+TEST_CASE("OBJ: unsupported statements are ignored with one warning each") {
+    ScratchDir dir;
+    Scene s;
+    std::vector<std::string> warnings;
+    loadObj(dir.write("odd.obj",
+                      std::string("o thing\ng a b\ns 1\nvp 0.5\nvp 0.2\ncstype bspline\nl 1 2\np 1\n") + kSquare),
+            s, warnings);
+    CHECK(s.triangles.size() == 2);
+    REQUIRE(warnings.size() == 3);
+    CHECK(warnings[0].find("odd.obj:4: unsupported statement 'vp' ignored") != std::string::npos);
+    CHECK(warnings[1].find("odd.obj:6: unsupported statement 'cstype' ignored") != std::string::npos);
+    CHECK(warnings[2].find("odd.obj:7: line and point elements are not rendered") != std::string::npos);
+}
+
+TEST_CASE("scene file: every keyword, read back") {
+    ScratchDir dir;
+    dir.write("tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n");
+    const std::string path = dir.write("all.scene",
+                                       "# every statement once\n"
+                                       "camera eye 1 2 3 target 1 2 10 up 0 1 0 fov 40 aperture 0.1 focus 5\n"
+                                       "film 320 200\n"
+                                       "background 0.1 0.2 0.3\n"
+                                       "material white kd 0.8\n"
+                                       "material shiny kd 0.1 0.2 0.3 ks 0.5 ns 90\n"
+                                       "material mirror km 0.9 0.9 0.8\n"
+                                       "material glass ior 1.6\n"
+                                       "material tinted-glass km 0.5 0.6 0.7 ior 1.4\n"
+                                       "material lamp ke 10 10 8 two-sided\n"
+                                       "\n"
+                                       "mesh tri.obj material shiny scale 2 rotate 0 0 1 90 translate 1 0 0\n"
+                                       "sphere 0 1 2 0.5 mirror\n"
+                                       "triangle 0 0 0  1 0 0  0 1 0  white\n"
+                                       "quad 0 0 1  1 0 1  1 1 1  0 1 1  lamp   # the light\n"
+                                       "point-light 0 5 0 intensity 2 3 4\n"
+                                       "directional-light 0 -2 0 irradiance 1\n");
+    Scene s;
+    std::vector<std::string> warnings;
+    loadSceneFile(path, s, warnings);
+    CHECK(warnings.empty());
+
+    REQUIRE(s.cameraSet);
+    checkColor(s.camera.eye, Vec3(1, 2, 3));
+    checkColor(s.camera.forward, Vec3(0, 0, 1));
+    checkColor(s.camera.up, Vec3(0, 1, 0));
+    CHECK(s.camera.vfovDegrees == 40.0f);
+    CHECK(s.camera.lensRadius == doctest::Approx(0.1f));
+    CHECK(s.camera.focusDistance == 5.0f);
+    CHECK(s.camera.width == 320);
+    CHECK(s.camera.height == 200);
+    checkColor(s.background, Vec3(0.1f, 0.2f, 0.3f));
+
+    REQUIRE(s.materials.size() == 6);
+    checkColor(materialNamed(s, "white").kd, Vec3(0.8f));
+    const Material& shiny = materialNamed(s, "shiny");
+    checkColor(shiny.kd, Vec3(0.1f, 0.2f, 0.3f));
+    checkColor(shiny.ks, Vec3(0.5f));
+    CHECK(shiny.ns == 90.0f);
+    checkColor(materialNamed(s, "mirror").km, Vec3(0.9f, 0.9f, 0.8f));
+    CHECK(materialNamed(s, "mirror").ior < 0.0f);
+    CHECK(materialNamed(s, "glass").ior == doctest::Approx(1.6f));
+    checkColor(materialNamed(s, "glass").km, Vec3(1.0f));  // ior alone: clear glass
+    checkColor(materialNamed(s, "tinted-glass").km, Vec3(0.5f, 0.6f, 0.7f));
+    checkColor(materialNamed(s, "lamp").ke, Vec3(10, 10, 8));
+    CHECK(materialNamed(s, "lamp").twoSidedEmission);
+    CHECK_FALSE(materialNamed(s, "white").twoSidedEmission);
+
+    // mesh: scaled by 2, turned 90 degrees about z, moved 1 along x: (1,0,0) -> (1,2,0).
+    REQUIRE(s.triangles.size() == 1 + 1 + 2);
+    const Triangle& meshTri = s.triangles[0];
+    CHECK(s.materials[meshTri.material].name == "shiny");
+    checkColor(s.positions[meshTri.v[0]], Vec3(1, 0, 0));
+    checkColor(s.positions[meshTri.v[1]], Vec3(1, 2, 0));
+    checkColor(s.positions[meshTri.v[2]], Vec3(-1, 0, 0));
+    checkColor(s.normals[meshTri.n[0]], Vec3(0, 0, 1));
+
+    REQUIRE(s.spheres.size() == 1);
+    checkColor(s.spheres[0].center, Vec3(0, 1, 2));
+    CHECK(s.spheres[0].radius == 0.5f);
+    CHECK(s.materials[s.spheres[0].material].name == "mirror");
+
+    CHECK(s.materials[s.triangles[1].material].name == "white");
+    checkColor(geometricNormal(s, s.triangles[1]), Vec3(0, 0, 1));
+    for (int i = 2; i < 4; ++i) {
+        CHECK(s.materials[s.triangles[size_t(i)].material].name == "lamp");
+        checkColor(geometricNormal(s, s.triangles[size_t(i)]), Vec3(0, 0, 1));  // winding: front +z
+    }
+
+    REQUIRE(s.pointLights.size() == 1);
+    checkColor(s.pointLights[0].position, Vec3(0, 5, 0));
+    checkColor(s.pointLights[0].intensity, Vec3(2, 3, 4));
+    REQUIRE(s.directionalLights.size() == 1);
+    checkColor(s.directionalLights[0].direction, Vec3(0, -1, 0));
+    checkColor(s.directionalLights[0].irradiance, Vec3(1));
+}
+
+TEST_CASE("scene file: defaults, forward instead of target, BOM and CRLF") {
+    ScratchDir dir;
+    const std::string path = dir.write("crlf.scene",
+                                       "\xEF\xBB\xBF# defaults\r\n"
+                                       "camera eye 0 0 -5 forward 0 0 2\r\n"
+                                       "\r\n"
+                                       "material m kd 0.5\r\n"
+                                       "sphere 0 0 0 1 m\r\n");
+    Scene s;
+    std::vector<std::string> warnings;
+    loadSceneFile(path, s, warnings);
+    REQUIRE(s.cameraSet);
+    checkColor(s.camera.forward, Vec3(0, 0, 1));
+    checkColor(s.camera.up, Vec3(0, 1, 0));
+    CHECK(s.camera.vfovDegrees == 45.0f);
+    CHECK(s.camera.lensRadius == 0.0f);
+    CHECK(s.camera.width == 512);
+    CHECK(s.spheres.size() == 1);
+}
+
+TEST_CASE("scene file: a concave quad is split correctly, a degenerate triangle skipped with a warning") {
+    ScratchDir dir;
+    const std::string path = dir.write("q.scene",
+                                       "material m kd 0.5\n"
+                                       "quad 0 0 0  4 2 0  0 4 0  1 2 0  m\n"  // an arrowhead, area 6
+                                       "triangle 0 0 0  1 1 1  2 2 2  m\n");
+    Scene s;
+    std::vector<std::string> warnings;
+    loadSceneFile(path, s, warnings);
+    CHECK(s.triangles.size() == 2);
+    CHECK(totalArea(s) == doctest::Approx(6.0f));
+    CHECK(s.degenerateSkipped == 1);
+    REQUIRE(warnings.size() == 1);
+    CHECK(warnings[0].find("q.scene:3: degenerate triangle skipped") != std::string::npos);
+}
+
+TEST_CASE("loadScene: .scene, .obj (framed), built-in names, unknown names") {
+    ScratchDir dir;
+    std::vector<std::string> warnings;
+    const Scene fromFile = loadScene(dir.write("ball.scene", "material m kd 0.5\nsphere 0 0 0 1 m\n"), warnings);
+    CHECK(fromFile.name == "ball");
+    CHECK(fromFile.cameraSet);  // framed, as it has no camera line
+
+    const Scene mesh = loadScene(dir.write("Square.OBJ", kSquare), warnings);
+    CHECK(mesh.name == "Square");
+    CHECK(mesh.cameraSet);
+    CHECK(mesh.camera.eye.z < 0.0f);
+
+    REQUIRE_FALSE(builtinScenes().empty());
+    const std::string builtinName = builtinScenes().front().name;
+    const Scene builtin = loadScene(builtinName, warnings);
+    CHECK(builtin.name == builtinName);
+    CHECK(builtin.primitiveCount() > 0);
+
+    CHECK_THROWS_WITH_AS(loadScene("no-such-scene", warnings), "unknown scene 'no-such-scene' (see --list-scenes)",
+                         InputError);
+    CHECK_THROWS_WITH_AS(loadScene(dir.write("mesh.ply", "ply\n"), warnings),
+                         doctest::Contains("mesh.ply: unsupported scene file type"), InputError);
+    CHECK(warnings.empty());
+}
+
+TEST_CASE("frameCamera: the whole bounding box is in view, from -z, up +y") {
+    for (const auto& [w, h] : {std::pair{512, 512}, std::pair{800, 200}, std::pair{200, 800}}) {
+        Scene s;
+        s.camera.width = w;
+        s.camera.height = h;
+        s.camera.vfovDegrees = 30.0f;
+        s.positions = {{-3, 1, 2}, {5, 1, 2}, {5, 4, 9}};
+        s.addTriangle(Triangle{{0, 1, 2}});
+        s.spheres.push_back(Sphere{{0, -2, 0}, 1.0f, 0});
+        frameCamera(s);
+        REQUIRE(s.cameraSet);
+        checkColor(s.camera.forward, Vec3(0, 0, 1));
+        checkColor(s.camera.up, Vec3(0, 1, 0));
+        const Vec3 lo(-3, -3, -1), hi(5, 4, 9);
+        CHECK(s.camera.eye.z < lo.z);
+        const float tanY = std::tan(0.5f * s.camera.vfovDegrees * kPi / 180.0f);
+        const float tanX = tanY * float(w) / float(h);
+        for (int corner = 0; corner < 8; ++corner) {
+            const Vec3 p((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y, (corner & 4) ? hi.z : lo.z);
+            const Vec3 d = p - s.camera.eye;
+            CAPTURE(corner);
+            CHECK(std::fabs(d.x / d.z) <= tanX * 1.0001f);
+            CHECK(std::fabs(d.y / d.z) <= tanY * 1.0001f);
+        }
+    }
+    Scene placed;
+    placed.cameraSet = true;
+    placed.camera.eye = Vec3(7.0f);
+    placed.spheres.push_back(Sphere{{0, 0, 0}, 1.0f, 0});
+    frameCamera(placed);
+    checkColor(placed.camera.eye, Vec3(7.0f));
+}
+
+}  // namespace rt
