@@ -188,6 +188,10 @@ bool isSupportedImageExtension(const std::string& path) {
     return ext == ".png" || ext == ".ppm" || ext == ".pfm";
 }
 
+std::string replaceFileContents(const std::string& path, const std::string& contents) {
+    return replaceFile(path, Bytes(contents.begin(), contents.end()));
+}
+
 std::string checkWritable(const std::string& path) {
     const std::string badTarget = checkTarget(path);
     if (!badTarget.empty()) return badTarget;

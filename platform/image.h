@@ -32,6 +32,9 @@ bool isSupportedImageExtension(const std::string& path);
 // file it removes again.
 std::string checkWritable(const std::string& path);
 
+// Any other file written the same safe way (temporary, then rename): "" or a message.
+std::string replaceFileContents(const std::string& path, const std::string& contents);
+
 // IEC 61966-2-1 transfer curve; input clamped to [0,1] (NaN gives 0).
 float linearToSrgb(float linear);
 

@@ -514,6 +514,60 @@ TEST_CASE("mirror: ideal reflection weighted km from both sides, no Fresnel") {
     CHECK(!bsdf.sample(0.5f, Vec2(0.5f), s));
 }
 
+TEST_CASE("bsdf: the Phong lobe is centred on wo mirrored about the shading normal, cut at 1e-3") {
+    const Material sharp = kNonDeltaCases[5].material;  // n = 1e5: half-width ~0.2 degrees
+    const Vec3 ns = kShadingNormals[1];
+    const Vec3 wo = directionAt(kNormal, 30.0f, 200.0f);
+    const Bsdf bsdf(sharp, kNormal, ns, wo);
+    const Vec3 aboutShading = glm::normalize(reflect(wo, ns));
+    REQUIRE(glm::dot(aboutShading, kNormal) > 0.1f);
+    CHECK(maxComponent(bsdf.eval(aboutShading)) > 1000.0f);
+    CHECK(isBlack(bsdf.eval(glm::normalize(reflect(wo, kNormal)))));
+
+    // f = 0 and pdf = 0 at and below cos(R, wi) = 1e-3 (SmallVCM's EPS_PHONG), not above.
+    const Material broad = kNonDeltaCases[1].material;  // n = 1
+    const Vec3 woSteep = directionAt(kNormal, 20.0f, 0.0f);
+    const Bsdf lobe(broad, kNormal, kNormal, woSteep);
+    const Vec3 mirror = glm::normalize(reflect(woSteep, kNormal));
+    const Vec3 across = glm::normalize(glm::cross(mirror, glm::cross(kNormal, mirror)));  // toward n
+    for (float cosR : {0.9e-3f, 1.1e-3f}) {
+        CAPTURE(cosR);
+        const Vec3 wi = glm::normalize(cosR * mirror + std::sqrt(1.0f - cosR * cosR) * across);
+        REQUIRE(glm::dot(wi, kNormal) > 0.1f);
+        const bool inside = cosR > 1e-3f;
+        CHECK(isBlack(lobe.eval(wi)) != inside);
+        CHECK((lobe.pdf(wi) > 0.0f) == inside);
+    }
+}
+
+TEST_CASE("bsdf: shading normals never send a sample to the wrong side of the surface") {
+    // Reflections (mirror, glass, diffuse, Phong) stay on wo's side of the geometric
+    // normal and refractions cross it; a direction a tilted shading normal would send the
+    // other way is absorbed instead.
+    const Material materials[] = {makeMaterial("glass", kZero, kZero, 1.0f, Spectrum(1.0f), 1.6f),
+                                  kNonDeltaCases[8].material, kNonDeltaCases[9].material};
+    Rng rng(37, 0, 0);
+    int leaks = 0, absorbed = 0;
+    for (int k = 0; k < 20000; ++k) {
+        const Material& m = materials[k % std::size(materials)];
+        const Vec3 ns = directionAt(kNormal, 70.0f, 360.0f * rng.next1D());
+        const Vec3 wo = sampleUniformSphere(next2D(rng));
+        const Sides side = sidesOf(kNormal, ns, wo);
+        const Bsdf bsdf(m, kNormal, ns, wo);
+        const float uLobe = rng.next1D();
+        BsdfSample s;
+        if (!bsdf.sample(uLobe, next2D(rng), s)) {
+            ++absorbed;
+            continue;
+        }
+        const bool sameSide = glm::dot(s.wi, side.geometric) > 0.0f;
+        const bool reflection = !s.delta || glm::length(s.wi - reflect(wo, side.shading)) < 1e-5f;
+        if (sameSide != reflection) ++leaks;
+    }
+    CHECK(leaks == 0);
+    CHECK(absorbed > 1000);  // the tilt is strong enough to matter
+}
+
 TEST_CASE("bsdf: lobe probabilities, grazing wo, black materials, continuation") {
     const Material floor = kNonDeltaCases[6].material;
     const Bsdf atFloor(floor, kNormal, kNormal, directionAt(kNormal, 30.0f, 0.0f));

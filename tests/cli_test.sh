@@ -67,6 +67,15 @@ if [ -z "$(ls -A | grep -i tmp)" ]; then ok; else bad "temporary files left: $(l
 "$render" cornell-area-spheres --spp 3 --width 32 --height 32 --threads 2 --tile 5 -o t2.pfm --quiet 2>/dev/null
 if cmp -s t1.pfm t2.pfm; then ok; else bad "1 vs 2 threads differ"; fi
 
+# SIGINT stops at a pass boundary, writes the image so far and exits 130.
+"$render" cornell --spp 100000 --width 64 --height 64 -o int.pfm --quiet 2>int.txt &
+pid=$!
+sleep 2
+kill -INT $pid
+wait $pid
+rc=$?
+if [ $rc -eq 130 ] && [ -s int.pfm ] && grep -q "stopped by signal 2" int.txt; then ok; else bad "SIGINT: rc $rc $(cat int.txt)"; fi
+
 "$render" --list-scenes >list.txt
 if grep -q "^  cornell " list.txt && grep -q "cornell-background" list.txt; then ok; else bad "--list-scenes"; fi
 "$render" --help >help.txt && grep -q -- "--integrator" help.txt && ok || bad "--help"

@@ -1,7 +1,6 @@
 // `render`: scene in, image out. Errors in the input exit 2 with one line on stderr.
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
 
@@ -13,6 +12,7 @@
 #include "light/light_set.h"
 #include "platform/cpu.h"
 #include "platform/image.h"
+#include "platform/signals.h"
 #include "platform/threads.h"
 #include "render/renderer.h"
 #include "scene/builtin.h"
@@ -69,16 +69,6 @@ std::vector<std::string> resolveOutputs(const Options& o, const std::string& sce
     return outs;
 }
 
-void writeText(const std::string& path, const std::string& text) {
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream f(tmp, std::ios::binary);
-        f << text;
-        if (!f.flush()) throw InputError("cannot write " + path);
-    }
-    std::filesystem::rename(tmp, path);
-}
-
 int run(int argc, char** argv) {
     const Options o = parseOptions(argc, argv);
     if (o.help) {
@@ -115,6 +105,7 @@ int run(int argc, char** argv) {
     settings.tileSize = o.tile;
     settings.seed = o.seed;
     Film film(scene.camera.width, scene.camera.height);
+    platform::installStopHandlers();
     ProgressBar bar(!o.quiet);
     const RenderStats stats = render(view, *integrator, settings, film, [&](int done, int total, double s) {
         bar.update(done, total, s, o.timeSeconds);
@@ -142,8 +133,19 @@ int run(int argc, char** argv) {
     facts.simd = platform::simdLevel();
     facts.threadBackend = platform::threadBackendName();
     facts.seed = o.seed;
-    if (!o.statsPath.empty()) writeText(o.statsPath, summaryJson(facts));
+    if (!o.statsPath.empty()) {
+        const std::string problem = platform::replaceFileContents(o.statsPath, summaryJson(facts));
+        if (!problem.empty()) {
+            std::fprintf(stderr, "render: %s\n", problem.c_str());
+            return 1;
+        }
+    }
     std::fprintf(stderr, "%s\n", summaryLine(facts).c_str());
+    if (stats.stopped) {
+        // The image so far is written; the exit status tells the caller it was cut short.
+        std::fprintf(stderr, "render: stopped by signal %d after %d spp\n", platform::stopSignal(), stats.spp);
+        return 128 + platform::stopSignal();
+    }
     return 0;
 }
 

@@ -112,9 +112,7 @@ bool Bsdf::sample(float uLobe, Vec2 u, BsdfSample& out) const {
     out.pdfW = pdfW;
     out.weight = value / pdfW;
     out.delta = false;
-    // eval's |cos| lets the diffuse lobe reflect behind the shading normal, where only
-    // Phong has density; a vanishing Phong density there could overflow the weight.
-    return isFinite(out.weight);
+    return true;
 }
 
 bool Bsdf::sampleSpecular(float uChoice, BsdfSample& out) const {

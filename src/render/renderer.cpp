@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "platform/signals.h"
 #include "platform/threads.h"
 #include "platform/timer.h"
 #include "render/camera.h"
@@ -71,6 +72,8 @@ RenderStats render(const SceneView& view, const Integrator& integrator, const Re
         done = end;
         passSize = std::min(passSize * 2, 16);
         if (progress) progress(done, timed ? 0 : target, timer.seconds());
+        // SIGINT/SIGTERM: stop at a pass boundary, so every pixel has the same count.
+        if (platform::stopRequested()) break;
     }
 
     RenderStats stats;
@@ -80,6 +83,7 @@ RenderStats render(const SceneView& view, const Integrator& integrator, const Re
     stats.seconds = timer.seconds();
     stats.paths = uint64_t(done - first) * uint64_t(film.width()) * film.height();
     stats.threads = threads;
+    stats.stopped = platform::stopRequested();
     for (const WorkerCounters& c : counters) {
         stats.rays += c.path.rays;
         stats.lengthCapped += c.path.lengthCapped;

@@ -27,6 +27,7 @@ struct RenderStats {
     uint64_t saturated = 0;
     uint64_t lengthCapped = 0;
     int threads = 0;
+    bool stopped = false;  // a stop signal ended the render early
 };
 
 // Called after every pass with the samples done so far and the elapsed seconds.
