@@ -55,6 +55,14 @@ Vec3 directionAt(const Vec3& n, float thetaDeg, float phiDeg) {
         Vec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta))));
 }
 
+// pdf() and eval()'s pdfW run the very code sample() runs, so they agree bitwise when
+// the compiler contracts no float expressions (the Makefile's -ffp-contract=off). This
+// allows what fused multiply-adds chosen per call site can change: a few ulps, and a
+// dot product's rounding (~2^-23) in the cosine of a near-tangent direction.
+bool sameDensity(float a, float b) {
+    return std::fabs(a - b) <= 1e-6f * std::fmax(std::fabs(a), std::fabs(b)) + 1e-7f;
+}
+
 Vec2 next2D(Rng& rng) {
     const float x = rng.next1D();
     return Vec2(x, rng.next1D());
@@ -217,7 +225,7 @@ TEST_CASE("bsdf: sample() matches pdf(), eval() and the albedo for every non-del
                     if (nonDelta > kConsistencySamples) continue;
                     float evalPdfW;
                     const Spectrum value = bsdf.eval(s.wi, &evalPdfW);
-                    if (evalPdfW != s.pdfW || bsdf.pdf(s.wi) != s.pdfW) ++pdfMismatches;
+                    if (!sameDensity(evalPdfW, s.pdfW) || !sameDensity(bsdf.pdf(s.wi), s.pdfW)) ++pdfMismatches;
                     const Spectrum expected = value / evalPdfW;
                     worstWeightError = std::fmax(worstWeightError, maxComponent(glm::abs(s.weight - expected)) /
                                                                        std::fmax(maxComponent(expected), 1e-30f));
@@ -346,7 +354,8 @@ TEST_CASE("bsdf: reciprocity of f, and what holds for the Phong pdf") {
             if (cosI <= 1e-6f || cosO <= 1e-6f) continue;
             // cos(R, wi) in float: half an ulp near 1 plus the chord's rounding; cos^n
             // amplifies its relative error n times. Pairs at the lobe's 1e-3 cut may land on
-            // either side of it.
+            // either side of it. Dividing eval's |cos| by the test's own cos costs 2^-22 / cos
+            // (a dot product's error) per side.
             const Vec3 chord = glm::normalize(reflect(wo, kNormal)) - wi;
             const float cosR = 1.0f - 0.5f * glm::dot(chord, chord);
             if (hasPhong && std::fabs(cosR - 1e-3f) < 1e-5f) continue;
@@ -354,7 +363,7 @@ TEST_CASE("bsdf: reciprocity of f, and what holds for the Phong pdf") {
                 hasPhong && cosR > 1e-3f
                     ? 2.0 * m.ns * (0x1p-24 + 0x1p-20 * std::sqrt(glm::dot(chord, chord))) / cosR
                     : 0.0;
-            const double tolerance = 1e-5 + phongTolerance;
+            const double tolerance = 1e-5 + phongTolerance + 0x1p-21 * (1.0 / cosI + 1.0 / cosO);
             float pdfForward, pdfBackward;
             const double fForward = maxComponent(forward.eval(wi, &pdfForward)) / cosI;
             const double fBackward = maxComponent(backward.eval(wo, &pdfBackward)) / cosO;
@@ -444,7 +453,7 @@ TEST_CASE("glass: reflection with probability F, Snell's law, and the energy of 
             bool ok = s.delta && std::fabs(glm::length(s.wi) - 1.0f) < 1e-6f;
             if (cosI > 0.0f) {
                 ++reflected;
-                ok = ok && glm::length(s.wi - reflect(wo, side.geometric)) < 1e-6f && s.pdfW == float(f) &&
+                ok = ok && glm::length(s.wi - reflect(wo, side.geometric)) < 1e-6f && sameDensity(s.pdfW, float(f)) &&
                      s.weight == Spectrum(1.0f);
             } else {
                 // Snell: eta_wo sin(theta_o) = eta_wi sin(theta_i), in the plane of incidence.
@@ -452,7 +461,7 @@ TEST_CASE("glass: reflection with probability F, Snell's law, and the energy of 
                 const float sinI = glm::length(glm::cross(s.wi, side.geometric));
                 const float coplanar = glm::dot(glm::cross(wo, side.geometric), s.wi);
                 ok = ok && std::fabs(etaWo * sinO - etaWi * sinI) < 2e-6f && std::fabs(coplanar) < 2e-6f &&
-                     std::fabs(cosI + cosT) < 2e-6f && s.pdfW == float(1.0 - f) &&
+                     std::fabs(cosI + cosT) < 2e-6f && sameDensity(s.pdfW, float(1.0 - f)) &&
                      s.weight.x == doctest::Approx(sqr(etaWo / etaWi)).epsilon(1e-6);
             }
             if (!ok) ++wrong;
@@ -643,7 +652,7 @@ TEST_CASE("bsdf: no NaN or Inf for 1e5 random and edge (wo, wi, u), n up to 1e5"
         float pdfW;
         const Spectrum value = bsdf.eval(wi, &pdfW);
         bool ok = isFinite(value) && value.x >= 0.0f && value.y >= 0.0f && value.z >= 0.0f &&
-                  std::isfinite(pdfW) && pdfW >= 0.0f && bsdf.pdf(wi) == pdfW &&
+                  std::isfinite(pdfW) && pdfW >= 0.0f && sameDensity(bsdf.pdf(wi), pdfW) &&
                   bsdf.continuationProbability() >= 0.0f && bsdf.continuationProbability() <= 1.0f;
         BsdfSample s;
         const float uLobe = pickU();

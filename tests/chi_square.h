@@ -220,8 +220,8 @@ private:
     }
 
     // Adaptive cubature: split into quadrants until they agree with the whole to within a
-    // tolerance proportional to area (so the error over a cell stays below kRelTolerance
-    // of its integral), at most kMaxDepth levels. The bounded depth also bounds the work
+    // tolerance proportional to area (aiming at an error below kRelTolerance of the cell's
+    // integral), at most kMaxDepth levels. The bounded depth also bounds the work
     // along discontinuities (a lobe cut by the horizon) and on densities that are
     // staircases in float (cos^n for n = 1e5). A zero estimate is trusted only where the
     // corners are zero too: a lobe can peak at the pole of the coordinates, where the

@@ -11,6 +11,7 @@
 #include "scene/load.h"
 #include "scene/obj_loader.h"
 #include "scene/scene_file.h"
+#include "scene/tokens.h"
 #include "scratch_dir.h"
 
 namespace rt {
@@ -54,6 +55,52 @@ const char* const kSquare =
     "f 1 2 3 4\n";
 
 }  // namespace
+
+TEST_CASE("tokens: strict, locale-free numbers") {
+    const std::pair<const char*, float> good[] = {{"1", 1.0f},   {"-0.5", -0.5f}, {"+4", 4.0f},
+                                                  {"2.5e-3", 2.5e-3f}, {".5", 0.5f}, {"7.", 7.0f},
+                                                  {"1e-400", 0.0f},    {"-0", 0.0f}, {"3e38", 3e38f}};
+    for (const auto& entry : good) {
+        const char* const word = entry.first;  // not a structured binding: CAPTURE is a lambda
+        CAPTURE(word);
+        float x = -99.0f;
+        REQUIRE(parseFloat(word, x) == NumberStatus::ok);
+        CHECK(x == entry.second);
+    }
+    for (const char* word : {"", "abc", "0x10", "1.0f", "1,5", "--1", "+-1", "1e", "1 ", "e5", "++1"}) {
+        float x = 0.0f;
+        CAPTURE(word);
+        CHECK(parseFloat(word, x) == NumberStatus::bad);
+    }
+    float x = 0.0f;
+    for (const char* word : {"nan", "-nan", "inf", "-inf", "Infinity", "NAN"})
+        CHECK(parseFloat(word, x) == NumberStatus::nonFinite);
+    for (const char* word : {"1e39", "-1e39", "1e400", "3.5e38"})
+        CHECK(parseFloat(word, x) == NumberStatus::overflow);
+
+    long long i = 0;
+    CHECK((parseInteger("-12", i) && i == -12));
+    CHECK((parseInteger("+7", i) && i == 7));
+    for (const char* word : {"", "1.5", "1e3", "12a", "99999999999999999999", "-"})
+        CHECK_FALSE(parseInteger(word, i));
+}
+
+TEST_CASE("tokens: LF, CRLF and CR line ends, words split at spaces and tabs") {
+    LineSplitter lines("a\nb\r\nc\rd\n\ne");
+    std::vector<std::string> got;
+    std::vector<int> numbers;
+    std::string_view line;
+    while (lines.next(line)) {
+        got.emplace_back(line);
+        numbers.push_back(lines.lineNumber());
+    }
+    CHECK(got == std::vector<std::string>{"a", "b", "c", "d", "", "e"});
+    CHECK(numbers == std::vector<int>{1, 2, 3, 4, 5, 6});
+
+    std::vector<std::string_view> words;
+    splitWords(" \tv  1\t2 3 ", words);
+    CHECK(words == std::vector<std::string_view>{"v", "1", "2", "3"});
+}
 
 TEST_CASE("OBJ: negative (relative) indices, missing normals and texture coordinates") {
     ScratchDir dir;

@@ -161,7 +161,8 @@ TEST_CASE("ear clipping: degenerate polygons give degenerate triangles, never a 
     Tris tris;
     REQUIRE(triangulatePolygon(line, tris));
     CHECK(tris.size() == 3);
-    for (const auto& t : tris) CHECK(glm::length(glm::cross(line[t[1]] - line[t[0]], line[t[2]] - line[t[0]])) == 0.0f);
+    for (const auto& t : tris)
+        CHECK(glm::length(glm::cross(line[t[1]] - line[t[0]], line[t[2]] - line[t[0]])) == 0.0f);
 
     const std::vector<Vec3> samePoint(7, Vec3(1.0f, 2.0f, 3.0f));
     tris.clear();
@@ -191,7 +192,8 @@ TEST_CASE("ear clipping: a million-vertex convex face is linear, a big concave o
     REQUIRE(triangulatePolygon(circle, tris));
     REQUIRE(tris.size() == n - 2);
     double area = 0.0;
-    for (const auto& t : tris) area += 0.5 * double(glm::cross(circle[t[1]] - circle[t[0]], circle[t[2]] - circle[t[0]]).z);
+    for (const auto& t : tris)
+        area += 0.5 * double(glm::cross(circle[t[1]] - circle[t[0]], circle[t[2]] - circle[t[0]]).z);
     CHECK(area == doctest::Approx(double(kPi)).epsilon(1e-5));
 
     tris.assign(1, {7, 7, 7});

@@ -25,9 +25,44 @@ float singleNumber(WordCursor& in) {
     return x;
 }
 
-// Checks the statements we map (tinyobjloader reads a bad number as 0 and "Kd 0.5" as
-// red) and returns the text with one-number colours spelled out as grey, as the MTL
-// spec means them, for tinyobjloader to parse. Line numbers are kept.
+// Checks one statement we map (tinyobjloader reads a bad number as 0 and "Kd 0.5" as
+// red). Returns the line to hand on in its place, or an empty string for as is.
+std::string checkStatement(WordCursor& in, const std::vector<std::string_view>& words, bool& texturesSeen) {
+    const std::string_view key = words[0];
+    if (key == "newmtl") {
+        in.word("material name after newmtl");
+    } else if (isColorKey(key)) {
+        if (in.peek() == "spectral" || in.peek() == "xyz")
+            in.fail(std::string(key) + " " + std::string(in.peek()) + " is not supported, only R G B");
+        const size_t count = in.remaining();
+        if (count != 1 && count != 3) in.fail(std::string(key) + " needs 3 numbers (R G B) or 1 (grey)");
+        const Spectrum c = in.color();
+        if (c.x < 0.0f || c.y < 0.0f || c.z < 0.0f) in.fail("negative " + std::string(key));
+        if (count == 1) {
+            // The MTL spec's grey, spelled out for tinyobjloader.
+            std::string grey(key);
+            for (int i = 0; i < 3; ++i) grey.append(" ").append(words[1]);
+            return grey;
+        }
+    } else if (key == "Ns") {
+        if (singleNumber(in) < 0.0f) in.fail("Ns must be >= 0");
+    } else if (key == "Ni") {
+        if (!(singleNumber(in) > 0.0f)) in.fail("Ni must be > 0");
+    } else if (key == "d" || key == "Tr") {
+        const float x = singleNumber(in);
+        if (x < 0.0f || x > 1.0f) in.fail(std::string(key) + " must be in [0, 1]");
+    } else if (key == "illum") {
+        const long long model = in.integer();
+        in.expectEnd();
+        if (model < 0 || model > 10) in.fail("illum must be 0 to 10");
+    } else if (isTextureKey(key)) {
+        texturesSeen = true;
+    }
+    return {};
+}
+
+// The MTL text with every statement checked, for tinyobjloader to parse. Line
+// numbers are kept.
 std::string checkedMtlText(const TextFile& file, std::vector<std::string>& warnings) {
     std::string out;
     out.reserve(file.text.size());
@@ -37,40 +72,12 @@ std::string checkedMtlText(const TextFile& file, std::vector<std::string>& warni
     bool texturesSeen = false;
     while (lines.next(line)) {
         splitWords(line, words);
-        std::string rewritten;
+        std::string replacement;
         if (!words.empty() && words[0][0] != '#') {
-            const std::string_view key = words[0];
             WordCursor in(file.path, lines.lineNumber(), words, 1);
-            if (key == "newmtl") {
-                in.word("material name after newmtl");
-            } else if (isColorKey(key)) {
-                if (in.peek() == "spectral" || in.peek() == "xyz")
-                    in.fail(std::string(key) + " " + std::string(in.peek()) + " is not supported, only R G B");
-                const size_t count = in.remaining();
-                if (count != 1 && count != 3) in.fail(std::string(key) + " needs 3 numbers (R G B) or 1 (grey)");
-                const Spectrum c = in.color();
-                if (c.x < 0.0f || c.y < 0.0f || c.z < 0.0f) in.fail("negative " + std::string(key));
-                if (count == 1) {
-                    const std::string grey(words[1]);
-                    rewritten = std::string(key) + " " + grey + " " + grey + " " + grey;
-                }
-            } else if (key == "Ns") {
-                if (singleNumber(in) < 0.0f) in.fail("Ns must be >= 0");
-            } else if (key == "Ni") {
-                if (!(singleNumber(in) > 0.0f)) in.fail("Ni must be > 0");
-            } else if (key == "d" || key == "Tr") {
-                const float x = singleNumber(in);
-                if (x < 0.0f || x > 1.0f) in.fail(std::string(key) + " must be in [0, 1]");
-            } else if (key == "illum") {
-                const long long model = in.integer();
-                in.expectEnd();
-                if (model < 0 || model > 10) in.fail("illum must be 0 to 10");
-            } else if (isTextureKey(key)) {
-                texturesSeen = true;
-            }
+            replacement = checkStatement(in, words, texturesSeen);
         }
-        if (rewritten.empty()) out += line;
-        else out += rewritten;
+        out += replacement.empty() ? line : std::string_view(replacement);
         out += '\n';
     }
     if (texturesSeen) warnings.push_back(file.path + ": texture maps are not supported; ignored");

@@ -61,8 +61,8 @@ private:
 void appendVertices(const tinyobj::attrib_t& attrib, const glm::mat4& transform, Scene& scene) {
     const glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(transform)));
     for (size_t i = 0; i + 2 < attrib.vertices.size(); i += 3) {
-        const glm::vec4 p = transform * glm::vec4(attrib.vertices[i], attrib.vertices[i + 1], attrib.vertices[i + 2], 1.0f);
-        scene.positions.emplace_back(p);
+        const glm::vec4 p(attrib.vertices[i], attrib.vertices[i + 1], attrib.vertices[i + 2], 1.0f);
+        scene.positions.emplace_back(transform * p);
     }
     for (size_t i = 0; i + 2 < attrib.normals.size(); i += 3) {
         const Vec3 n = normalMatrix * Vec3(attrib.normals[i], attrib.normals[i + 1], attrib.normals[i + 2]);
@@ -135,9 +135,11 @@ void loadObj(const std::string& path, Scene& scene, std::vector<std::string>& wa
             if (first + size > mesh.indices.size()) failDisagreement(path);
             const tinyobj::index_t* idx = &mesh.indices[first];
             polygon.clear();
-            for (size_t k = 0; k < size; ++k) polygon.push_back(scene.positions[vertexBase + uint32_t(idx[k].vertex_index)]);
+            for (size_t k = 0; k < size; ++k)
+                polygon.push_back(scene.positions[vertexBase + uint32_t(idx[k].vertex_index)]);
             corners.clear();
-            if (!triangulatePolygon(polygon, corners)) throw InputError(path, scan.faceLines[face], untriangulable(size));
+            if (!triangulatePolygon(polygon, corners))
+                throw InputError(path, scan.faceLines[face], untriangulable(size));
             Triangle tri;
             tri.material = materialOf(materialId);
             for (const std::array<uint32_t, 3>& c : corners) {

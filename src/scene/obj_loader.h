@@ -22,9 +22,9 @@ struct ObjOptions {
 // triangles go to scene.degenerateSkipped. Faces without a material, or naming one no
 // library defines, get a grey diffuse default (kd 0.5).
 // Throws InputError for unreadable, binary, empty or malformed files (obj_scan.h, with
-// line numbers) and for faces too large to triangulate. Warnings: missing MTL files,
-// unknown material names, materials scaled for energy conservation, ignored
-// statements and textures.
+// line numbers) and for faces too large to triangulate; scene may then hold part of
+// the file. Warnings: missing MTL files, unknown material names, materials scaled for
+// energy conservation or partly transparent, ignored statements and textures.
 void loadObj(const std::string& path, Scene& scene, std::vector<std::string>& warnings,
              const ObjOptions& options = {});
 

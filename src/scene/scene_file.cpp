@@ -167,7 +167,8 @@ private:
     void material(WordCursor& in) {
         const std::string_view name = in.word("material name");
         if (const auto it = materials_.find(name); it != materials_.end())
-            in.fail("material " + inQuotes(name) + " redefined (first on line " + std::to_string(it->second.line) + ")");
+            in.fail("material " + inQuotes(name) + " redefined (first on line " +
+                    std::to_string(it->second.line) + ")");
         Material m;
         m.name = std::string(name);
         bool kmGiven = false;
@@ -195,7 +196,8 @@ private:
         const Spectrum sum = m.kd + m.ks + m.km;
         // A little slack for sums like 0.3 + 0.7 that round above 1.
         if (maxComponent(sum) > 1.0f + 1e-5f)
-            in.fail("kd+ks+km = " + formatNumber(maxComponent(sum)) + " > 1 (it must not reflect more than it receives)");
+            in.fail("kd+ks+km = " + formatNumber(maxComponent(sum)) +
+                    " > 1 (it must not reflect more than it receives)");
         materials_.emplace(m.name, MaterialEntry{scene_.addMaterial(m), in.line()});
     }
 

@@ -32,6 +32,16 @@ std::string_view dropPlus(std::string_view w) {
     return w;
 }
 
+std::string numberProblem(NumberStatus status, std::string_view word, const char* noun) {
+    switch (status) {
+        case NumberStatus::nonFinite: return std::string("non-finite ") + noun + " " + inQuotes(word);
+        case NumberStatus::overflow: return std::string(noun) + " " + inQuotes(word) + " overflows float";
+        case NumberStatus::ok:
+        case NumberStatus::bad: break;
+    }
+    return "bad number " + inQuotes(word);
+}
+
 }  // namespace
 
 TextFile readTextFile(const std::string& path, const char* kind) {
@@ -123,16 +133,6 @@ std::string formatNumber(double x) {
     char buffer[32];
     std::snprintf(buffer, sizeof buffer, "%.3g", x);
     return buffer;
-}
-
-std::string numberProblem(NumberStatus status, std::string_view word, const char* noun) {
-    switch (status) {
-        case NumberStatus::nonFinite: return std::string("non-finite ") + noun + " " + inQuotes(word);
-        case NumberStatus::overflow: return std::string(noun) + " " + inQuotes(word) + " overflows float";
-        case NumberStatus::ok:
-        case NumberStatus::bad: break;
-    }
-    return "bad number " + inQuotes(word);
 }
 
 bool WordCursor::nextIsNumber() const {

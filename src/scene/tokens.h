@@ -64,9 +64,11 @@ public:
     bool nextIsNumber() const;
 
     std::string_view word(const char* what);                // "missing WHAT"
-    float number(const char* noun = "number");              // any finite float
+    // Any finite float; errors "bad number 'x'", "non-finite NOUN 'nan'",
+    // "NOUN '1e39' overflows float".
+    float number(const char* noun = "number");
     long long integer();                                    // strict decimal integer
-    Vec3 vec3(const char* noun = "number") { return {number(noun), number(noun), number(noun)}; }
+    Vec3 vec3() { return {number(), number(), number()}; }  // braces: read left to right
     // R G B, or one number meaning grey.
     Spectrum color();
     void expectEnd() const;                                 // "unexpected 'x'"
@@ -82,10 +84,6 @@ private:
     size_t pos_;
     const char* usage_ = nullptr;
 };
-
-// The message for a word that failed parseFloat: "bad number 'x'",
-// "non-finite NOUN 'nan'", "NOUN '1e39' overflows float".
-std::string numberProblem(NumberStatus status, std::string_view word, const char* noun);
 
 // word in single quotes for messages, cut to a sane length, control bytes as '?'.
 std::string inQuotes(std::string_view word);

@@ -73,9 +73,9 @@ bool nearlyConvex(const Projection& proj) {
 
 // Ear clipping over a doubly linked ring (Eberly, "Triangulation by Ear Clipping",
 // 2002): an ear is a convex vertex whose triangle holds no reflex vertex, and only
-// reflex vertices need testing. Ear status changes only where a clip happened, so the
-// neighbours are re-examined and queued; stale queue entries are skipped by a stamp.
-// Clipping every other vertex of a round (the queue's order) gives a zigzag of
+// reflex vertices need testing. A clip changes the angles at its two neighbours only,
+// so those are re-examined and queued (stale queue entries are skipped by a stamp).
+// Taking the queue in order clips every other vertex of a round: a zigzag of
 // well-shaped triangles rather than a fan of slivers.
 class EarClipper {
 public:
@@ -97,8 +97,9 @@ public:
         uint32_t anyLive = 0;
         while (remaining > 3) {
             if (work_ > kWorkLimit) return false;
-            // Ears far from the last clips may have been freed without notice: when the
-            // queue runs dry look everywhere once; none at all means a tangled polygon.
+            // An ear far from the last clips, freed by a blocker turning convex, is not
+            // queued: when the queue runs dry look everywhere once; no ear at all means a
+            // tangled polygon, where the flattest vertex goes.
             uint32_t ear;
             if (!popEar(ear) && !(rescan(anyLive) && popEar(ear))) ear = flattestVertex(anyLive);
             const uint32_t a = prev_[ear], c = next_[ear];
