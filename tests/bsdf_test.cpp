@@ -153,162 +153,172 @@ const Vec3 kShadingNormals[] = {kNormal, directionAt(kNormal, 25.0f, 60.0f)};
 
 }  // namespace
 
-TEST_CASE("bsdf: sample() matches pdf(), eval() and the albedo for every non-delta material") {
-    std::vector<std::pair<std::string, ChiSquareResult>> chiSquares;
-    uint64_t stream = 0;
-    for (const MaterialCase& mc : kNonDeltaCases) {
-        const Material& m = mc.material;
-        const LobeProbabilities prob = lobeProbabilities(m);
-        const bool hasPhong = maxComponent(m.ks) > 0.0f;
-        for (const Vec3& ns : kShadingNormals) {
-            const bool flat = ns == kNormal;
-            for (float theta : kWoThetas) {
-                const std::string label = std::string(mc.name) + (flat ? "" : ", shading normal") +
-                                          ", wo at " + std::to_string(int(theta)) + " deg";
-                INFO(label);
-                const Vec3 wo = directionAt(kNormal, theta, 200.0f);
-                const Bsdf bsdf(m, kNormal, ns, wo);
-                const Sides side = sidesOf(kNormal, ns, wo);
-                const bool insideGlass = m.ior > 0.0f && !side.outside;
+namespace {
 
-                // Binned about the geometric normal (the horizon is a cell edge) unless the
-                // lobe is too sharp for those cells, and for sharp lobes about R, in a cap
-                // holding all but e^-16 of the lobe.
-                std::optional<SphericalHistogram> aroundNormal, aroundMirror;
-                if (!hasPhong || m.ns < 1000.0f) aroundNormal.emplace(Frame(side.geometric), 16, 32);
-                if (hasPhong && m.ns >= 90.0f) aroundMirror.emplace(Frame(side.mirror), 16, 32, 16.0 / (m.ns + 1.0));
-                auto add = [&](const Vec3* w) {
-                    for (std::optional<SphericalHistogram>* h : {&aroundNormal, &aroundMirror}) {
-                        if (!*h) continue;
-                        if (w) (*h)->add(*w);
-                        else (*h)->addOther();
-                    }
-                };
+using ChiSquares = std::vector<std::pair<std::string, ChiSquareResult>>;
 
-                Rng rng(17, ++stream, 0);
-                int nonDelta = 0, delta = 0, pdfMismatches = 0, badDeltas = 0;
-                double worstWeightError = 0.0;
-                DVec3 sum(0.0), sumSq(0.0);
-                for (int i = 0; i < kSamples; ++i) {
-                    const float uLobe = rng.next1D();
-                    BsdfSample s;
-                    const bool scattered = bsdf.sample(uLobe, next2D(rng), s);
-                    if (scattered) {
-                        sum += DVec3(s.weight);
-                        sumSq += DVec3(s.weight) * DVec3(s.weight);
-                    }
-                    if (!scattered || s.delta) add(nullptr);
-                    if (!scattered) continue;
-                    if (s.delta) {
-                        ++delta;
-                        // Mirror: wi = reflect(wo), weight km / P_spec. Glass: reflect with
-                        // probability F, else refract with the (eta_wo / eta_wi)^2 factor.
-                        const bool reflected = glm::dot(s.wi, side.geometric) > 0.0f;
-                        float choice = 1.0f, scale = 1.0f;
-                        if (m.ior > 0.0f) {
-                            const float eta = side.outside ? m.ior : 1.0f / m.ior;
-                            float cosT;
-                            const float f = fresnelDielectric(glm::dot(wo, side.shading), eta, cosT);
-                            choice = reflected ? f : 1.0f - f;
-                            scale = reflected ? 1.0f : 1.0f / (eta * eta);
-                        }
-                        const bool ok =
-                            (!reflected || glm::length(s.wi - reflect(wo, side.shading)) < 1e-6f) &&
-                            std::fabs(s.pdfW - float(prob.specular) * choice) <= 1e-6f * s.pdfW &&
+// Monte Carlo estimate of the integral of bsdf.pdf over the sphere and the variance of one
+// sample of it, with the defensive mixture q = (uniform sphere + power-cosine lobe about
+// axis) / 2, so that pdf / q stays bounded.
+std::pair<double, double> pdfIntegral(const Bsdf& bsdf, const Vec3& axis, double n, uint64_t stream) {
+    constexpr int kIntegrationSamples = 50000;
+    Rng rng(19, stream, 0);
+    const Frame lobe(axis);
+    double s1 = 0.0, s2 = 0.0;
+    for (int i = 0; i < kIntegrationSamples; ++i) {
+        const bool uniform = rng.next1D() < 0.5f;
+        const Vec2 u = next2D(rng);
+        const Vec3 w = uniform ? sampleUniformSphere(u) : lobe.toWorld(samplePowerCosine(u, float(n)));
+        const double ratio = bsdf.pdf(w) / (0.5 / (4.0 * kPiD) + 0.5 * powerCosineDensity(axis, w, n));
+        s1 += ratio;
+        s2 += ratio * ratio;
+    }
+    const double mean = s1 / kIntegrationSamples;
+    return {mean, std::fmax(0.0, s2 / kIntegrationSamples - mean * mean) / kIntegrationSamples};
+}
+
+// E[weight] without a shading normal: diffuse kd (its cut at cos 1e-6 removes 1e-12),
+// Phong by quadrature, mirror km, glass km (F + (1 - F) / eta^2).
+DVec3 flatAlbedo(const Material& m, const Vec3& wo, const Sides& side) {
+    const double cosO = glm::dot(wo, side.geometric);
+    double specular = 1.0;
+    if (m.ior > 0.0f) {
+        const float eta = side.outside ? m.ior : 1.0f / m.ior;
+        float cosT;
+        const double f = fresnelDielectric(float(cosO), eta, cosT);
+        specular = f + (1.0 - f) / sqr(eta);
+    }
+    const double phong = isBlack(m.ks) ? 0.0 : phongAlbedo(m.ns, std::acos(std::fmin(1.0, cosO)));
+    return DVec3(m.kd) + DVec3(m.ks) * phong + DVec3(m.km) * specular;
+}
+
+// One material, shading normal and wo: kSamples samples checked against pdf(), eval(),
+// the delta lobes' rules and the albedo; the chi-square results go to chiSquares, to be
+// judged together.
+void checkSampling(const MaterialCase& mc, const Vec3& ns, float theta, uint64_t stream, ChiSquares& chiSquares) {
+    const Material& m = mc.material;
+    const LobeProbabilities prob = lobeProbabilities(m);
+    const bool hasPhong = maxComponent(m.ks) > 0.0f;
+    const bool flat = ns == kNormal;
+    const std::string label =
+        std::string(mc.name) + (flat ? "" : ", shading normal") + ", wo at " + std::to_string(int(theta)) + " deg";
+    INFO(label);
+    const Vec3 wo = directionAt(kNormal, theta, 200.0f);
+    const Bsdf bsdf(m, kNormal, ns, wo);
+    const Sides side = sidesOf(kNormal, ns, wo);
+
+    // Binned about the geometric normal (the horizon is a cell edge) unless the lobe is
+    // too sharp for those cells, and for sharp lobes about R, in a cap holding all but
+    // e^-16 of the lobe.
+    std::optional<SphericalHistogram> aroundNormal, aroundMirror;
+    if (!hasPhong || m.ns < 1000.0f) aroundNormal.emplace(Frame(side.geometric), 16, 32);
+    if (hasPhong && m.ns >= 90.0f) aroundMirror.emplace(Frame(side.mirror), 16, 32, 16.0 / (m.ns + 1.0));
+    auto add = [&](const Vec3* w) {
+        for (std::optional<SphericalHistogram>* h : {&aroundNormal, &aroundMirror}) {
+            if (!*h) continue;
+            if (w)
+                (*h)->add(*w);
+            else
+                (*h)->addOther();
+        }
+    };
+
+    Rng rng(17, stream, 0);
+    int nonDelta = 0, delta = 0, pdfMismatches = 0, badDeltas = 0;
+    double worstWeightError = 0.0;
+    DVec3 sum(0.0), sumSq(0.0);
+    for (int i = 0; i < kSamples; ++i) {
+        const float uLobe = rng.next1D();
+        BsdfSample s;
+        const bool scattered = bsdf.sample(uLobe, next2D(rng), s);
+        if (!scattered || s.delta) add(nullptr);
+        if (!scattered) continue;
+        sum += DVec3(s.weight);
+        sumSq += DVec3(s.weight) * DVec3(s.weight);
+        if (s.delta) {
+            ++delta;
+            // Mirror: wi = reflect(wo), weight km / P_spec. Glass: reflect with
+            // probability F, else refract with the (eta_wo / eta_wi)^2 factor.
+            const bool reflected = glm::dot(s.wi, side.geometric) > 0.0f;
+            float choice = 1.0f, scale = 1.0f;
+            if (m.ior > 0.0f) {
+                const float eta = side.outside ? m.ior : 1.0f / m.ior;
+                float cosT;
+                const float f = fresnelDielectric(glm::dot(wo, side.shading), eta, cosT);
+                choice = reflected ? f : 1.0f - f;
+                scale = reflected ? 1.0f : 1.0f / (eta * eta);
+            }
+            const bool ok = (!reflected || glm::length(s.wi - reflect(wo, side.shading)) < 1e-6f) &&
+                            sameDensity(s.pdfW, float(prob.specular) * choice) &&
                             maxComponent(glm::abs(s.weight - m.km * scale / float(prob.specular))) <=
                                 1e-6f * maxComponent(s.weight);
-                        if (!ok) ++badDeltas;
-                        continue;
-                    }
-                    ++nonDelta;
-                    add(&s.wi);
-                    if (nonDelta > kConsistencySamples) continue;
-                    float evalPdfW;
-                    const Spectrum value = bsdf.eval(s.wi, &evalPdfW);
-                    if (!sameDensity(evalPdfW, s.pdfW) || !sameDensity(bsdf.pdf(s.wi), s.pdfW)) ++pdfMismatches;
-                    const Spectrum expected = value / evalPdfW;
-                    worstWeightError = std::fmax(worstWeightError, maxComponent(glm::abs(s.weight - expected)) /
-                                                                       std::fmax(maxComponent(expected), 1e-30f));
-                }
-                CHECK(pdfMismatches == 0);
-                CHECK(worstWeightError <= 1e-6);
-                CHECK(badDeltas == 0);
-
-                const auto pdfW = [&](const Vec3& w) { return bsdf.pdf(w); };
-                if (aroundNormal) chiSquares.emplace_back(label + ", cells about n", aroundNormal->test(pdfW));
-                if (aroundMirror) chiSquares.emplace_back(label + ", cells about R", aroundMirror->test(pdfW));
-
-                // Without a shading normal no delta sample is lost: the specular lobe is
-                // chosen with its probability.
-                if (flat) {
-                    const double p = prob.specular;
-                    CHECK(std::fabs(double(delta) / kSamples - p) <= kZ * std::sqrt(p * (1.0 - p) / kSamples) + 1e-12);
-                }
-
-                // The pdf integrates to the probability that sample() returns a non-delta
-                // direction. Monte Carlo with the defensive mixture q = (uniform sphere +
-                // the sharpest lobe) / 2, so that pdf / q stays bounded.
-                {
-                    Rng mcRng(19, stream, 0);
-                    constexpr int kIntegrationSamples = 50000;
-                    double s1 = 0.0, s2 = 0.0;
-                    const Vec3 lobeAxis = hasPhong ? side.mirror : side.shading;
-                    const double lobeN = hasPhong ? m.ns : 1.0;
-                    const Frame lobeFrame(lobeAxis);
-                    for (int i = 0; i < kIntegrationSamples; ++i) {
-                        const bool uniform = mcRng.next1D() < 0.5f;
-                        const Vec2 u = next2D(mcRng);
-                        const Vec3 w = uniform ? sampleUniformSphere(u)
-                                               : lobeFrame.toWorld(samplePowerCosine(u, float(lobeN)));
-                        const double q = 0.5 / (4.0 * kPiD) + 0.5 * powerCosineDensity(lobeAxis, w, lobeN);
-                        const double ratio = bsdf.pdf(w) / q;
-                        s1 += ratio;
-                        s2 += ratio * ratio;
-                    }
-                    const double integral = s1 / kIntegrationSamples;
-                    const double integralVar = std::fmax(0.0, s2 / kIntegrationSamples - integral * integral);
-                    // The binomial variance at the larger of the two estimates of p: the
-                    // observed fraction is 0 where p ~ 1e-9.
-                    const double fraction = double(nonDelta) / kSamples;
-                    const double p = std::fmin(1.0, std::fmax(fraction, integral));
-                    CHECK(std::fabs(integral - fraction) <=
-                          kZ * std::sqrt(integralVar / kIntegrationSamples + p * (1.0 - p) / kSamples));
-                    // Exactly normal incidence without a shading normal: no lobe reaches
-                    // below the horizon, so the pdf integrates to the non-delta selection
-                    // probability (less the cuts' (1e-3)^(n+1) < 1e-6).
-                    if (flat && theta == 0.0f)
-                        CHECK(std::fabs(integral - (prob.diffuse + prob.phong)) <=
-                              kZ * std::sqrt(integralVar / kIntegrationSamples) + 1e-6);
-                }
-
-                // Directional albedo E[weight]: at most kd + ks + km (+ noise), except inside
-                // glass, where refraction concentrates radiance by up to ior^2.
-                const DVec3 mean = sum / double(kSamples);
-                const DVec3 stdError = glm::sqrt(glm::max(sumSq / double(kSamples) - mean * mean, 0.0) / double(kSamples));
-                const DVec3 bound = DVec3(m.kd + m.ks) + DVec3(m.km) * (insideGlass ? double(sqr(m.ior)) : 1.0);
-                for (int c = 0; c < 3; ++c) CHECK(mean[c] <= bound[c] + kZ * stdError[c] + 1e-6);
-                if (flat) {
-                    // Exact expectation: diffuse kd (its cut at cos 1e-6 removes 1e-12),
-                    // Phong by quadrature, mirror km, glass km (F + (1 - F) / eta^2).
-                    const double cosO = std::fabs(glm::dot(wo, kNormal));
-                    double specular = 1.0;
-                    if (m.ior > 0.0f) {
-                        const float eta = side.outside ? m.ior : 1.0f / m.ior;
-                        float cosT;
-                        const double f = fresnelDielectric(float(cosO), eta, cosT);
-                        specular = f + (1.0 - f) / sqr(eta);
-                    }
-                    const double phong = hasPhong ? phongAlbedo(m.ns, std::acos(std::fmin(1.0, cosO))) : 0.0;
-                    const DVec3 expected = DVec3(m.kd) + DVec3(m.ks) * phong + DVec3(m.km) * specular;
-                    for (int c = 0; c < 3; ++c) CHECK(std::fabs(mean[c] - expected[c]) <= kZ * stdError[c] + 2e-5);
-                }
-                // Pure diffuse: every kept sample weighs exactly kd.
-                if (!hasPhong && isBlack(m.km))
-                    for (int c = 0; c < 3; ++c)
-                        CHECK(mean[c] == doctest::Approx(m.kd[c] * double(nonDelta) / kSamples).epsilon(1e-6));
-            }
+            if (!ok) ++badDeltas;
+            continue;
         }
+        ++nonDelta;
+        add(&s.wi);
+        if (nonDelta > kConsistencySamples) continue;
+        float evalPdfW;
+        const Spectrum value = bsdf.eval(s.wi, &evalPdfW);
+        if (!sameDensity(evalPdfW, s.pdfW) || !sameDensity(bsdf.pdf(s.wi), s.pdfW)) ++pdfMismatches;
+        const Spectrum expected = value / evalPdfW;
+        worstWeightError = std::fmax(worstWeightError, maxComponent(glm::abs(s.weight - expected)) /
+                                                           std::fmax(maxComponent(expected), 1e-30f));
     }
+    CHECK(pdfMismatches == 0);
+    CHECK(worstWeightError <= 1e-6);
+    CHECK(badDeltas == 0);
+
+    const auto pdfW = [&](const Vec3& w) { return bsdf.pdf(w); };
+    if (aroundNormal) chiSquares.emplace_back(label + ", cells about n", aroundNormal->test(pdfW));
+    if (aroundMirror) chiSquares.emplace_back(label + ", cells about R", aroundMirror->test(pdfW));
+
+    // Without a shading normal no delta sample is lost: the specular lobe is chosen with
+    // its probability.
+    if (flat) {
+        const double p = prob.specular;
+        CHECK(std::fabs(double(delta) / kSamples - p) <= kZ * std::sqrt(p * (1.0 - p) / kSamples) + 1e-12);
+    }
+
+    // The pdf integrates to the probability that sample() returns a non-delta direction;
+    // the binomial variance at the larger of the two estimates (the observed fraction is 0
+    // where p ~ 1e-9).
+    const auto [integral, integralVar] =
+        pdfIntegral(bsdf, hasPhong ? side.mirror : side.shading, hasPhong ? m.ns : 1.0, stream);
+    const double fraction = double(nonDelta) / kSamples;
+    const double p = std::fmin(1.0, std::fmax(fraction, integral));
+    CHECK(std::fabs(integral - fraction) <= kZ * std::sqrt(integralVar + p * (1.0 - p) / kSamples));
+    // Exactly normal incidence without a shading normal: no lobe reaches below the
+    // horizon, so the pdf integrates to the non-delta selection probability (less the
+    // cuts' (1e-3)^(n+1) < 1e-6).
+    if (flat && theta == 0.0f)
+        CHECK(std::fabs(integral - (prob.diffuse + prob.phong)) <= kZ * std::sqrt(integralVar) + 1e-6);
+
+    // Directional albedo E[weight]: at most kd + ks + km (+ noise), except inside glass,
+    // where refraction concentrates radiance by up to ior^2.
+    const DVec3 mean = sum / double(kSamples);
+    const DVec3 stdError = glm::sqrt(glm::max(sumSq / double(kSamples) - mean * mean, 0.0) / double(kSamples));
+    const bool insideGlass = m.ior > 0.0f && !side.outside;
+    const DVec3 bound = DVec3(m.kd + m.ks) + DVec3(m.km) * (insideGlass ? double(sqr(m.ior)) : 1.0);
+    for (int c = 0; c < 3; ++c) CHECK(mean[c] <= bound[c] + kZ * stdError[c] + 1e-6);
+    if (flat) {
+        const DVec3 expected = flatAlbedo(m, wo, side);
+        for (int c = 0; c < 3; ++c) CHECK(std::fabs(mean[c] - expected[c]) <= kZ * stdError[c] + 2e-5);
+    }
+    // Pure diffuse: every kept sample weighs exactly kd.
+    if (!hasPhong && isBlack(m.km))
+        for (int c = 0; c < 3; ++c)
+            CHECK(mean[c] == doctest::Approx(m.kd[c] * double(nonDelta) / kSamples).epsilon(1e-6));
+}
+
+}  // namespace
+
+TEST_CASE("bsdf: sample() matches pdf(), eval() and the albedo for every non-delta material") {
+    ChiSquares chiSquares;
+    uint64_t stream = 0;
+    for (const MaterialCase& mc : kNonDeltaCases)
+        for (const Vec3& ns : kShadingNormals)
+            for (float theta : kWoThetas) checkSampling(mc, ns, theta, ++stream, chiSquares);
     const double alpha = sidakAlpha(kAlpha, int(chiSquares.size()));
     for (const auto& labelled : chiSquares) {
         INFO(labelled.first);

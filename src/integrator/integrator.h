@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "accel/accel.h"
-#include "core/rng.h"
+#include "core/sampler.h"
 #include "light/light_set.h"
 #include "scene/scene.h"
 
@@ -35,9 +35,9 @@ struct IntegratorSettings {
 class Integrator {
 public:
     virtual ~Integrator() = default;
-    // Radiance arriving at the camera along ray (unit direction). rng is this
+    // Radiance arriving at the camera along ray (unit direction). sampler is this
     // sample's own stream.
-    virtual Spectrum Li(const Ray& ray, Rng& rng, PathCounters& counters) const = 0;
+    virtual Spectrum Li(const Ray& ray, Sampler& sampler, PathCounters& counters) const = 0;
 };
 
 struct IntegratorInfo {

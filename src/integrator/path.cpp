@@ -20,7 +20,7 @@ public:
           maxSegments_(settings.maxDepth > 0 ? std::min(settings.maxDepth, kMaxPathSegments)
                                              : kMaxPathSegments) {}
 
-    Spectrum Li(const Ray& cameraRay, Rng& rng, PathCounters& counters) const override {
+    Spectrum Li(const Ray& cameraRay, Sampler& sampler, PathCounters& counters) const override {
         const Scene& scene = view_.scene;
         Spectrum L(0.0f);
         Spectrum beta(1.0f);
@@ -58,13 +58,13 @@ public:
             if (bsdf.isBlack()) break;
             const float q = bsdf.continuationProbability();
             if (strategy_ != LightStrategy::BsdfOnly && bsdf.hasNonDelta())
-                L += beta * directLight(sp, bsdf, q, rng, counters);
+                L += beta * directLight(sp, bsdf, q, sampler, counters);
 
             // Russian roulette, lecture sec. 5: survive with the reflectance.
-            if (!(rng.next1D() < q)) break;
+            if (!(sampler.next1D() < q)) break;
             BsdfSample bs;
-            const float uLobe = rng.next1D();
-            const Vec2 u(rng.next1D(), rng.next1D());
+            const float uLobe = sampler.next1D();
+            const Vec2 u = sampler.next2D();
             if (!bsdf.sample(uLobe, u, bs)) break;
             beta *= bs.weight / q;
             if (isBlack(beta)) break;
@@ -89,11 +89,11 @@ private:
     }
 
     // Next-event estimation: one shadow ray to a point on one light picked by power.
-    Spectrum directLight(const SurfacePoint& sp, const Bsdf& bsdf, float q, Rng& rng,
+    Spectrum directLight(const SurfacePoint& sp, const Bsdf& bsdf, float q, Sampler& sampler,
                          PathCounters& counters) const {
         LightSample ls;
-        const float uSelect = rng.next1D();
-        const Vec2 u(rng.next1D(), rng.next1D());
+        const float uSelect = sampler.next1D();
+        const Vec2 u = sampler.next2D();
         if (!view_.lights.sample(sp.p, uSelect, u, ls)) return Spectrum(0.0f);
         float pdfBsdfW = 0.0f;
         const Spectrum f = bsdf.eval(ls.wi, &pdfBsdfW);

@@ -33,13 +33,12 @@ void renderTile(const Tiling& tiling, int tile, int firstSample, int endSample, 
         for (int x = x0; x < x1; ++x) {
             const uint64_t pixel = uint64_t(y) * film.width() + x;
             for (int s = firstSample; s < endSample; ++s) {
-                Rng rng(seed, pixel, uint64_t(s));
+                Sampler sampler(seed, pixel, uint64_t(s));
                 // Box filter: the pixel's own square, uniformly.
-                const float fx = float(x) + rng.next1D();
-                const float fy = float(y) + rng.next1D();
-                const Vec2 lens(rng.next1D(), rng.next1D());
-                const Ray ray = camera.generate(fx, fy, lens);
-                film.addSample(x, y, integrator.Li(ray, rng, counters.path), counters.film);
+                const Vec2 jitter = sampler.next2D();
+                const Vec2 lens = sampler.next2D();
+                const Ray ray = camera.generate(float(x) + jitter.x, float(y) + jitter.y, lens);
+                film.addSample(x, y, integrator.Li(ray, sampler, counters.path), counters.film);
             }
         }
     }
