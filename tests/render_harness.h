@@ -20,6 +20,8 @@ struct RenderJob {
     uint64_t seed = 1;
     int threads = 1;
     int tile = 16;
+    LightSelection lightSelection = LightSelection::Power;
+    std::vector<Film>* bounceFilms = nullptr;  // optional per-bounce split
 };
 
 struct Rendered {
@@ -29,7 +31,7 @@ struct Rendered {
 
 inline Rendered renderScene(const Scene& scene, const RenderJob& job) {
     const std::unique_ptr<Accel> accel = buildAccel(scene);
-    const LightSet lights(scene);
+    const LightSet lights(scene, job.lightSelection);
     const SceneView view{scene, *accel, lights};
     const std::unique_ptr<Integrator> integrator = makeIntegrator(job.integrator, view, job.integratorSettings);
     platform::setThreadCount(job.threads);
@@ -37,6 +39,7 @@ inline Rendered renderScene(const Scene& scene, const RenderJob& job) {
     settings.spp = job.spp;
     settings.seed = job.seed;
     settings.tileSize = job.tile;
+    settings.bounceFilms = job.bounceFilms;
     Rendered r{Film(scene.camera.width, scene.camera.height), {}};
     r.stats = render(view, *integrator, settings, r.film, nullptr);
     return r;

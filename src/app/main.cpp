@@ -69,6 +69,23 @@ std::vector<std::string> resolveOutputs(const Options& o, const std::string& sce
     return outs;
 }
 
+// --bounces K: <first output without extension>.bounce<k>.pfm for k = 0..K.
+std::vector<std::string> bounceOutputs(const Options& o, const std::string& firstOutput) {
+    std::vector<std::string> paths;
+    if (o.bounces < 0) return paths;
+    bool supported = false;
+    for (const IntegratorInfo& m : integrators())
+        if (m.name == o.integrator) supported = m.splitsBounces;
+    if (!supported) throw InputError("--bounces: integrator '" + o.integrator + "' does not split its light by bounce");
+    const std::string stem = std::filesystem::path(firstOutput).replace_extension().string();
+    for (int k = 0; k <= o.bounces; ++k) {
+        paths.push_back(stem + ".bounce" + std::to_string(k) + ".pfm");
+        const std::string problem = platform::checkWritable(paths.back());
+        if (!problem.empty()) throw InputError(problem);
+    }
+    return paths;
+}
+
 int run(int argc, char** argv) {
     const Options o = parseOptions(argc, argv);
     if (o.help) {
@@ -90,13 +107,15 @@ int run(int argc, char** argv) {
     if (scene.degenerateSkipped)
         warnings.push_back(std::to_string(scene.degenerateSkipped) + " degenerate triangles skipped");
     const std::unique_ptr<Accel> accel = buildAccel(scene);
-    const LightSet lights(scene);
+    const LightSet lights(scene, o.lightSelection);
     if (lights.empty()) warnings.push_back("the scene has no light and no background: the image will be black");
     for (const std::string& w : warnings) std::fprintf(stderr, "render: warning: %s\n", w.c_str());
 
     const SceneView view{scene, *accel, lights};
     const std::unique_ptr<Integrator> integrator = makeIntegrator(o.integrator, view, o.integratorSettings);
     if (!integrator) throw InputError("unknown integrator '" + o.integrator + "' (see render --help)");
+    std::vector<Film> bounceFilms;
+    const std::vector<std::string> bouncePaths = bounceOutputs(o, outputs.front());
 
     platform::setThreadCount(o.threads);
     RenderSettings settings;
@@ -104,6 +123,10 @@ int run(int argc, char** argv) {
     settings.timeSeconds = o.timeSeconds;
     settings.tileSize = o.tile;
     settings.seed = o.seed;
+    if (!bouncePaths.empty()) {
+        bounceFilms.assign(bouncePaths.size(), Film(scene.camera.width, scene.camera.height));
+        settings.bounceFilms = &bounceFilms;
+    }
     Film film(scene.camera.width, scene.camera.height);
     platform::installStopHandlers();
     ProgressBar bar(!o.quiet);
@@ -115,6 +138,15 @@ int run(int argc, char** argv) {
     const std::vector<float> rgb = film.resolve();
     for (const std::string& path : outputs) {
         const std::string problem = platform::writeImage(path, film.width(), film.height(), rgb.data(), o.exposure);
+        if (!problem.empty()) {
+            std::fprintf(stderr, "render: %s\n", problem.c_str());
+            return 1;
+        }
+    }
+
+    for (size_t k = 0; k < bouncePaths.size(); ++k) {
+        const std::vector<float> split = bounceFilms[k].resolve();
+        const std::string problem = platform::writeImage(bouncePaths[k], film.width(), film.height(), split.data());
         if (!problem.empty()) {
             std::fprintf(stderr, "render: %s\n", problem.c_str());
             return 1;

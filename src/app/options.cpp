@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstdlib>
 
+#include "render/renderer.h"
 #include "scene/input_error.h"
 
 namespace rt {
@@ -55,7 +56,8 @@ Vec3 parseVec3(const std::string& flag, const std::string& text) {
 
 const char* usageText() {
     return "usage: render [SCENE] [-o FILE]... [--spp N | --time S] [--threads N]\n"
-           "              [--integrator NAME] [--max-depth N] [--mis balance|power]\n"
+           "              [--integrator NAME] [--max-depth N] [--min-depth N] [--mis balance|power]\n"
+           "              [--rr reflectance|throughput|sampled] [--lights power|uniform|all] [--bounces K]\n"
            "              [--width W] [--height H] [--seed S] [--tile N] [--stats FILE.json]\n"
            "              [--exposure E] [--eye x,y,z] [--target x,y,z] [--up x,y,z] [--fov DEG]\n"
            "              [--quiet] [--list-scenes] [--help]\n"
@@ -69,7 +71,14 @@ const char* usageText() {
            "  --integrator M   rendering method (default pt-mis); see the list below\n"
            "  --max-depth N    longest path in segments from the camera (1: emitters seen\n"
            "                   directly, 2: plus direct light); default: no limit, roulette ends paths\n"
+           "  --min-depth N    segments before Russian roulette may end a path (default 0)\n"
            "  --mis H          MIS heuristic: balance (default) or power\n"
+           "  --rr R           roulette survival: reflectance (default, the lecture's), throughput,\n"
+           "                   or sampled (sample first, survive with min(1, fr cos / p))\n"
+           "  --lights L       light selection for NEE: power (default), uniform, or all (a shadow\n"
+           "                   ray to every light)\n"
+           "  --bounces K      also write <out>.bounce<k>.pfm for k = 0..K (K: K and more bounces);\n"
+           "                   they sum to the image (successive approximations)\n"
            "  --width, --height  image size (default: the scene's)\n"
            "  --seed S         random seed (default 0); same seed, same image, any thread count\n"
            "  --tile N         tile edge in pixels (default 16)\n"
@@ -95,6 +104,22 @@ Options parseOptions(int argc, const char* const* argv) {
         else if (arg == "--threads") o.threads = int(parseInteger(arg, value(), 1, 4096));
         else if (arg == "--integrator") o.integrator = value();
         else if (arg == "--max-depth") o.integratorSettings.maxDepth = int(parseInteger(arg, value(), 1, 1 << 16));
+        else if (arg == "--min-depth") o.integratorSettings.minDepth = int(parseInteger(arg, value(), 0, 1 << 16));
+        else if (arg == "--bounces") o.bounces = int(parseInteger(arg, value(), 0, kMaxBounceImages - 1));
+        else if (arg == "--rr") {
+            const std::string r = value();
+            if (r == "reflectance") o.integratorSettings.roulette = RouletteMode::Reflectance;
+            else if (r == "throughput") o.integratorSettings.roulette = RouletteMode::Throughput;
+            else if (r == "sampled") o.integratorSettings.roulette = RouletteMode::Sampled;
+            else usageError("--rr: '" + r + "' is not reflectance, throughput or sampled");
+        }
+        else if (arg == "--lights") {
+            const std::string l = value();
+            if (l == "power") o.lightSelection = LightSelection::Power;
+            else if (l == "uniform") o.lightSelection = LightSelection::Uniform;
+            else if (l == "all") o.lightSelection = LightSelection::All;
+            else usageError("--lights: '" + l + "' is not power, uniform or all");
+        }
         else if (arg == "--mis") {
             const std::string h = value();
             if (h == "balance") o.integratorSettings.mis = MisHeuristic::Balance;

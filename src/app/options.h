@@ -8,6 +8,7 @@
 
 #include "core/math.h"
 #include "integrator/integrator.h"
+#include "light/light_set.h"
 
 namespace rt {
 
@@ -19,6 +20,8 @@ struct Options {
     int threads = 0;  // 0: all hardware threads
     std::string integrator = "pt-mis";
     IntegratorSettings integratorSettings;
+    LightSelection lightSelection = LightSelection::Power;
+    int bounces = -1;  // >= 0: also write per-bounce images 0..bounces
     std::optional<int> width, height;
     uint64_t seed = 0;
     int tile = 16;

@@ -23,13 +23,27 @@ struct SceneView {
 struct PathCounters {
     uint64_t rays = 0;         // closest-hit and shadow rays traced
     uint64_t lengthCapped = 0; // paths stopped by the safety cap on length
+    // When set (render --bounces K), every contribution of the current sample is
+    // also added to bounceRadiance[min(bounces, bounceSlots - 1)], so the slots sum
+    // to the sample's radiance. Only the path tracers fill it.
+    Spectrum* bounceRadiance = nullptr;
+    int bounceSlots = 0;
 };
 
 enum class MisHeuristic { Balance, Power };
 
+// Russian roulette's survival probability q at a vertex (lecture sec. 5):
+//   Reflectance - q = rho, the surface's reflectance (the lecture's method);
+//   Throughput  - q = max channel of the path throughput so far, capped at 1;
+//   Sampled     - for BSDFs whose reflectance is unknown: sample wi first, then
+//                 q = min(1, fr cos / p), which equals the first for ideal sampling.
+enum class RouletteMode { Reflectance, Throughput, Sampled };
+
 struct IntegratorSettings {
     int maxDepth = 0;  // path segments from the camera, 0 = no limit (roulette ends paths)
+    int minDepth = 0;  // segments before roulette may end a path
     MisHeuristic mis = MisHeuristic::Balance;
+    RouletteMode roulette = RouletteMode::Reflectance;
 };
 
 class Integrator {
@@ -43,6 +57,7 @@ public:
 struct IntegratorInfo {
     const char* name;
     const char* description;
+    bool splitsBounces = false;  // fills PathCounters::bounceRadiance (render --bounces)
 };
 const std::vector<IntegratorInfo>& integrators();
 

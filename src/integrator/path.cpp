@@ -11,7 +11,17 @@ namespace rt {
 
 namespace {
 
+// Shadow rays stop this fraction short of their target: both ends are already off
+// their surfaces, the margin absorbs the rounding of the distance itself (pbrt's
+// ShadowEpsilon; relative, so scale-free).
 constexpr float kShadowEpsilon = 1e-4f;
+
+// Adds contribution c, made by a path with `bounces` scattering events, to the
+// sample's radiance and, when asked for, to its per-bounce split.
+void addContribution(Spectrum& L, const Spectrum& c, int bounces, PathCounters& counters) {
+    L += c;
+    if (counters.bounceRadiance) counters.bounceRadiance[std::min(bounces, counters.bounceSlots - 1)] += c;
+}
 
 class PathIntegrator final : public Integrator {
 public:
@@ -35,8 +45,9 @@ public:
             ++counters.rays;
             if (!view_.accel.intersect(ray, hit)) {
                 if (!isBlack(scene.background))
-                    L += beta * scene.background *
-                         emissionWeight(prevDelta, prevPdfW, view_.lights.pdfBackground());
+                    addContribution(L, beta * scene.background *
+                                           emissionWeight(prevDelta, prevPdfW, view_.lights.pdfBackground()),
+                                    segments - 1, counters);
                 break;
             }
             const SurfacePoint sp = surfaceAt(scene, ray, hit);
@@ -45,9 +56,10 @@ public:
             if (material.emits()) {
                 const Spectrum Le = emittedRadiance(material, sp.ng, wo);
                 if (!isBlack(Le))
-                    L += beta * Le *
-                         emissionWeight(prevDelta, prevPdfW,
-                                        view_.lights.pdfArea(sp.prim, ray.org, sp.p, sp.ng));
+                    addContribution(L, beta * Le *
+                                           emissionWeight(prevDelta, prevPdfW,
+                                                          view_.lights.pdfArea(sp.prim, ray.org, sp.p, sp.ng)),
+                                    segments - 1, counters);
             }
             if (segments >= maxSegments_) {
                 if (segments == kMaxPathSegments) ++counters.lengthCapped;
@@ -56,16 +68,16 @@ public:
 
             const Bsdf bsdf(material, sp.ng, sp.ns, wo);
             if (bsdf.isBlack()) break;
-            const float q = bsdf.continuationProbability();
+            const Survival survival = survivalAt(segments, bsdf, beta);
             if (strategy_ != LightStrategy::BsdfOnly && bsdf.hasNonDelta())
-                L += beta * directLight(sp, bsdf, q, sampler, counters);
+                addContribution(L, beta * directLight(sp, bsdf, survival, sampler, counters), segments, counters);
 
-            // Russian roulette, lecture sec. 5: survive with the reflectance.
-            if (!(sampler.next1D() < q)) break;
             BsdfSample bs;
             const float uLobe = sampler.next1D();
             const Vec2 u = sampler.next2D();
             if (!bsdf.sample(uLobe, u, bs)) break;
+            const float q = survival.probability(bs.weight);
+            if (!(sampler.next1D() < q)) break;
             beta *= bs.weight / q;
             if (isBlack(beta)) break;
             prevDelta = bs.delta;
@@ -78,6 +90,25 @@ public:
     }
 
 private:
+    // Russian roulette's survival probability at one vertex: fixed for the vertex,
+    // or (RouletteMode::Sampled) a function of the sampled direction's weight.
+    struct Survival {
+        float fixed;   // < 0: depends on the direction
+        float probability(const Spectrum& weight) const {
+            return fixed >= 0.0f ? fixed : std::min(1.0f, maxComponent(weight));
+        }
+    };
+
+    Survival survivalAt(int segments, const Bsdf& bsdf, const Spectrum& beta) const {
+        if (segments < settings_.minDepth) return {1.0f};
+        switch (settings_.roulette) {
+        case RouletteMode::Reflectance: return {bsdf.continuationProbability()};
+        case RouletteMode::Throughput: return {std::min(1.0f, maxComponent(beta))};
+        case RouletteMode::Sampled: return {-1.0f};
+        }
+        return {1.0f};
+    }
+
     // Weight of emission found by a BSDF-sampled ray, against light sampling.
     float emissionWeight(bool prevDelta, float pdfBsdfW, float pdfLightW) const {
         switch (strategy_) {
@@ -88,13 +119,29 @@ private:
         return 0.0f;
     }
 
-    // Next-event estimation: one shadow ray to a point on one light picked by power.
-    Spectrum directLight(const SurfacePoint& sp, const Bsdf& bsdf, float q, Sampler& sampler,
+    // Next-event estimation: a shadow ray to a point on one light picked by the light
+    // set's selection, or to every light under LightSelection::All.
+    Spectrum directLight(const SurfacePoint& sp, const Bsdf& bsdf, const Survival& survival, Sampler& sampler,
                          PathCounters& counters) const {
-        LightSample ls;
-        const float uSelect = sampler.next1D();
-        const Vec2 u = sampler.next2D();
-        if (!view_.lights.sample(sp.p, uSelect, u, ls)) return Spectrum(0.0f);
+        const LightSet& lights = view_.lights;
+        if (lights.selection() != LightSelection::All) {
+            LightSample ls;
+            const float uSelect = sampler.next1D();
+            const Vec2 u = sampler.next2D();
+            if (!lights.sample(sp.p, uSelect, u, ls)) return Spectrum(0.0f);
+            return shadowedContribution(sp, bsdf, survival, ls, counters);
+        }
+        Spectrum sum(0.0f);
+        for (size_t i = 0; i < lights.size(); ++i) {
+            LightSample ls;
+            const Vec2 u = sampler.next2D();
+            if (lights.sampleLight(i, sp.p, u, ls)) sum += shadowedContribution(sp, bsdf, survival, ls, counters);
+        }
+        return sum;
+    }
+
+    Spectrum shadowedContribution(const SurfacePoint& sp, const Bsdf& bsdf, const Survival& survival,
+                                  const LightSample& ls, PathCounters& counters) const {
         float pdfBsdfW = 0.0f;
         const Spectrum f = bsdf.eval(ls.wi, &pdfBsdfW);
         if (isBlack(f)) return Spectrum(0.0f);
@@ -102,8 +149,6 @@ private:
         Ray shadow;
         shadow.org = offsetRayOrigin(sp.p, sp.pError, sp.ng, ls.wi);
         if (ls.finite) {
-            // Both ends are already off their surfaces; the relative margin absorbs the
-            // rounding of the distance itself (pbrt's ShadowEpsilon, scale-free).
             const Vec3 d = ls.target - shadow.org;
             const float dist = glm::length(d);
             shadow.dir = d / dist;
@@ -114,10 +159,13 @@ private:
         }
         ++counters.rays;
         if (view_.accel.occluded(shadow)) return Spectrum(0.0f);
-        // The BSDF technique would have reached this direction with density q * pdf.
-        const float w = (strategy_ == LightStrategy::Mis && !ls.delta)
-                            ? misWeight(settings_.mis, ls.pdf, q * pdfBsdfW)
-                            : 1.0f;
+        float w = 1.0f;
+        if (strategy_ == LightStrategy::Mis && !ls.delta && pdfBsdfW > 0.0f) {
+            // The BSDF technique reaches this direction with density q * pdf
+            // (continuing is part of the technique, lecture sec. 6).
+            const float q = survival.probability(f / pdfBsdfW);
+            w = misWeight(settings_.mis, ls.pdf, q * pdfBsdfW);
+        }
         return f * ls.emitted * (w / ls.pdf);
     }
 

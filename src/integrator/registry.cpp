@@ -6,9 +6,9 @@ namespace rt {
 
 const std::vector<IntegratorInfo>& integrators() {
     static const std::vector<IntegratorInfo> list = {
-        {"pt-mis", "path tracing, light and BSDF sampling combined by MIS (default)"},
-        {"pt-nee", "path tracing, light sampling for direct light, no MIS"},
-        {"pt-bsdf", "path tracing, BSDF sampling only: light counted when a path hits it"},
+        {"pt-mis", "path tracing, light and BSDF sampling combined by MIS (default)", true},
+        {"pt-nee", "path tracing, light sampling for direct light, no MIS", true},
+        {"pt-bsdf", "path tracing, BSDF sampling only: light counted when a path hits it", true},
     };
     return list;
 }

@@ -1,5 +1,7 @@
 #include "light/light_set.h"
 
+#include <algorithm>
+
 #include "core/spawn.h"
 #include "core/warp.h"
 #include "scene/surface.h"
@@ -29,7 +31,7 @@ double areaLightPower(const Material& m, float area) {
     return kPi * double(average(m.ke)) * area * (m.twoSidedEmission ? 2.0 : 1.0);
 }
 
-LightSet::LightSet(const Scene& scene) : scene_(scene) {
+LightSet::LightSet(const Scene& scene, LightSelection selection) : scene_(scene), selection_(selection) {
     std::vector<double> power;
     const uint32_t primCount = static_cast<uint32_t>(scene.primitiveCount());
     for (uint32_t prim = 0; prim < primCount; ++prim) {
@@ -62,17 +64,20 @@ LightSet::LightSet(const Scene& scene) : scene_(scene) {
         power.push_back(4.0 * kPi * kPi * double(r) * r * average(scene.background));
     }
     for (double phi : power) totalPower_ += phi;
-    if (lights_.size() > 1) select_ = Distribution1D(power);
-    for (size_t i = 0; i < lights_.size(); ++i) {
-        if (lights_[i].kind == Kind::Background) {
-            const float pick = lights_.size() > 1 ? select_.pmf(i) : 1.0f;
-            backgroundPdf_ = pick * uniformSpherePdfW();
-        }
-    }
+    if (lights_.size() > 1 && selection_ == LightSelection::Power) select_ = Distribution1D(power);
+    for (size_t i = 0; i < lights_.size(); ++i)
+        if (lights_[i].kind == Kind::Background) backgroundPdf_ = pickProbability(i) * uniformSpherePdfW();
+}
+
+float LightSet::pickProbability(size_t i) const {
+    if (lights_.size() == 1 || selection_ == LightSelection::All) return 1.0f;
+    if (selection_ == LightSelection::Uniform) return 1.0f / float(lights_.size());
+    return select_.pmf(i);
 }
 
 float LightSet::selectionProbability(uint32_t prim) const {
-    if (lights_.size() == 1) return lights_[0].kind == Kind::Area && lights_[0].index == prim ? 1.0f : 0.0f;
+    if (lights_.size() == 1 || selection_ == LightSelection::All) return 1.0f;
+    if (selection_ == LightSelection::Uniform) return 1.0f / float(lights_.size());
     const uint32_t mat = prim < scene_.triangles.size()
                              ? scene_.triangles[prim].material
                              : scene_.spheres[prim - scene_.triangles.size()].material;
@@ -84,17 +89,21 @@ float LightSet::selectionProbability(uint32_t prim) const {
 bool LightSet::sample(const Vec3& p, float uSelect, Vec2 u, LightSample& out) const {
     if (lights_.empty()) return false;
     size_t pick = 0;
-    float pickProb = 1.0f;
     if (lights_.size() > 1) {
-        pick = select_.sample(uSelect);
-        pickProb = select_.pmf(pick);
+        pick = selection_ == LightSelection::Power
+                   ? select_.sample(uSelect)
+                   : std::min(size_t(uSelect * float(lights_.size())), lights_.size() - 1);
     }
-    const Light& light = lights_[pick];
+    if (!sampleLight(pick, p, u, out)) return false;
+    out.pdf *= pickProbability(pick);
+    return true;
+}
+
+bool LightSet::sampleLight(size_t i, const Vec3& p, Vec2 u, LightSample& out) const {
+    const Light& light = lights_[i];
     switch (light.kind) {
     case Kind::Area:
-        if (!sampleArea(light, p, u, out)) return false;
-        out.pdf *= pickProb;
-        return true;
+        return sampleArea(light, p, u, out);
     case Kind::Point: {
         const PointLight& pl = scene_.pointLights[light.index];
         const Vec3 d = pl.position - p;
@@ -104,7 +113,7 @@ bool LightSet::sample(const Vec3& p, float uSelect, Vec2 u, LightSample& out) co
         out.target = pl.position;
         out.finite = true;
         out.emitted = pl.intensity / dist2;
-        out.pdf = pickProb;
+        out.pdf = 1.0f;
         out.delta = true;
         return true;
     }
@@ -113,7 +122,7 @@ bool LightSet::sample(const Vec3& p, float uSelect, Vec2 u, LightSample& out) co
         out.wi = -dl.direction;
         out.finite = false;
         out.emitted = dl.irradiance;
-        out.pdf = pickProb;
+        out.pdf = 1.0f;
         out.delta = true;
         return true;
     }
@@ -121,7 +130,7 @@ bool LightSet::sample(const Vec3& p, float uSelect, Vec2 u, LightSample& out) co
         out.wi = sampleUniformSphere(u);
         out.finite = false;
         out.emitted = scene_.background;
-        out.pdf = pickProb * uniformSpherePdfW();
+        out.pdf = uniformSpherePdfW();
         out.delta = false;
         return true;
     }

@@ -22,16 +22,26 @@ struct LightSample {
     bool delta = false;    // point and directional lights: no BSDF sample can find them
 };
 
+// How next-event estimation chooses lights (lecture sec. 6): one light picked with
+// probability proportional to its power (option 2, the default), one picked
+// uniformly, or every light with a shadow ray each (option 1).
+enum class LightSelection { Power, Uniform, All };
+
 class LightSet {
 public:
-    LightSet(const Scene& scene);
+    explicit LightSet(const Scene& scene, LightSelection selection = LightSelection::Power);
 
     bool empty() const { return lights_.empty(); }
     size_t size() const { return lights_.size(); }
+    LightSelection selection() const { return selection_; }
 
-    // Picks a light by power and a point on it, as seen from p. False when the
-    // chosen light cannot light p (back side, zero distance).
+    // Picks one light (by power or uniformly) and a point on it, as seen from p.
+    // False when the chosen light cannot light p (back side, zero distance).
+    // With LightSelection::All, use sampleLight for each light instead.
     bool sample(const Vec3& p, float uSelect, Vec2 u, LightSample& out) const;
+    // A point on light i, its density not multiplied by any selection probability
+    // (the selection probability is 1 under LightSelection::All).
+    bool sampleLight(size_t i, const Vec3& p, Vec2 u, LightSample& out) const;
 
     // Solid-angle density with which sample() would have produced the direction from
     // `from` to the point pLight with geometric normal nLight on emitting primitive prim.
@@ -39,7 +49,7 @@ public:
     // Density with which sample() produces a given background direction.
     float pdfBackground() const { return backgroundPdf_; }
 
-    // Selection probability of emitting primitive prim (0 if it is not a light).
+    // Selection probability of emitting primitive prim (which must be a light).
     float selectionProbability(uint32_t prim) const;
 
 private:
@@ -50,10 +60,12 @@ private:
     };
 
     bool sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample& out) const;
+    float pickProbability(size_t i) const;
 
     const Scene& scene_;
+    LightSelection selection_;
     std::vector<Light> lights_;
-    Distribution1D select_;   // empty when there is one light: no table needed
+    Distribution1D select_;   // by power; empty when there is one light or no choice by power
     double totalPower_ = 0.0;
     float backgroundPdf_ = 0.0f;
 };

@@ -24,7 +24,13 @@ struct Tiling {
 };
 
 void renderTile(const Tiling& tiling, int tile, int firstSample, int endSample, const CameraRays& camera,
-                const Integrator& integrator, uint64_t seed, Film& film, WorkerCounters& counters) {
+                const Integrator& integrator, const RenderSettings& settings, Film& film, WorkerCounters& counters) {
+    Spectrum bounces[kMaxBounceImages];
+    const int bounceSlots = settings.bounceFilms ? int(settings.bounceFilms->size()) : 0;
+    if (bounceSlots) {
+        counters.path.bounceRadiance = bounces;
+        counters.path.bounceSlots = bounceSlots;
+    }
     const int x0 = (tile % tiling.columns) * tiling.size;
     const int y0 = (tile / tiling.columns) * tiling.size;
     const int x1 = std::min(x0 + tiling.size, film.width());
@@ -33,15 +39,21 @@ void renderTile(const Tiling& tiling, int tile, int firstSample, int endSample, 
         for (int x = x0; x < x1; ++x) {
             const uint64_t pixel = uint64_t(y) * film.width() + x;
             for (int s = firstSample; s < endSample; ++s) {
-                Sampler sampler(seed, pixel, uint64_t(s));
+                Sampler sampler(settings.seed, pixel, uint64_t(s));
                 // Box filter: the pixel's own square, uniformly.
                 const Vec2 jitter = sampler.next2D();
                 const Vec2 lens = sampler.next2D();
                 const Ray ray = camera.generate(float(x) + jitter.x, float(y) + jitter.y, lens);
+                std::fill(bounces, bounces + bounceSlots, Spectrum(0.0f));
                 film.addSample(x, y, integrator.Li(ray, sampler, counters.path), counters.film);
+                FilmCounters uncounted;  // the image's own samples are the ones reported
+                for (int k = 0; k < bounceSlots; ++k)
+                    (*settings.bounceFilms)[k].addSample(x, y, bounces[k], uncounted);
             }
         }
     }
+    counters.path.bounceRadiance = nullptr;
+    counters.path.bounceSlots = 0;
 }
 
 }  // namespace
@@ -66,7 +78,7 @@ RenderStats render(const SceneView& view, const Integrator& integrator, const Re
     while (timed ? (done == first || timer.seconds() < settings.timeSeconds) : done < target) {
         const int end = timed ? done + 1 : std::min(target, done + passSize);
         platform::parallelFor(tiling.count(), [&](int tile, int worker) {
-            renderTile(tiling, tile, done, end, camera, integrator, settings.seed, film, counters[worker]);
+            renderTile(tiling, tile, done, end, camera, integrator, settings, film, counters[worker]);
         });
         done = end;
         passSize = std::min(passSize * 2, 16);

@@ -4,17 +4,25 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <vector>
 
 #include "integrator/integrator.h"
 #include "render/film.h"
 
 namespace rt {
 
+// Most per-bounce images one render can split its samples into (--bounces K: K+1).
+constexpr int kMaxBounceImages = 64;
+
 struct RenderSettings {
     int spp = 64;              // samples per pixel (ignored when timeSeconds > 0)
     double timeSeconds = 0.0;  // > 0: passes of one sample until the time is spent
     int tileSize = 16;
     uint64_t seed = 0;
+    // Optional: film k receives the light of paths with k bounces, the last one all
+    // longer paths too, so the films sum to the image (successive approximations,
+    // lecture sec. 4). At most kMaxBounceImages films, each of the image's size.
+    std::vector<Film>* bounceFilms = nullptr;
 };
 
 struct RenderStats {
