@@ -76,6 +76,36 @@ wait $pid
 rc=$?
 if [ $rc -eq 130 ] && [ -s int.pfm ] && grep -q "stopped by signal 2" int.txt; then ok; else bad "SIGINT: rc $rc $(cat int.txt)"; fi
 
+# Checkpoint on SIGINT, then --resume: bit-identical to an uninterrupted render.
+args="cornell --width 48 --height 48 --quiet"
+"$render" $args --spp 2000 -o whole.pfm 2>/dev/null
+"$render" $args --spp 2000 -o cut.pfm --checkpoint cut.film --threads 1 --tile 64 2>/dev/null &
+pid=$!
+sleep 1
+sleep 0.5
+kill -TERM $pid
+wait $pid
+rc=$?
+if [ $rc -eq 143 ] && [ -s cut.film ]; then ok; else bad "SIGTERM checkpoint: rc $rc"; fi
+"$render" $args --spp 2000 --resume cut.film -o resumed.pfm 2>/dev/null
+if cmp -s whole.pfm resumed.pfm; then ok; else bad "resumed render differs from the uninterrupted one"; fi
+"$render" cornell-sun --width 48 --height 48 --spp 2000 --resume cut.film -o other.pfm --quiet 2>stderr.txt
+if [ $? -eq 2 ] && grep -q "another scene or other settings" stderr.txt && [ ! -e other.pfm ]; then ok; else bad "foreign checkpoint accepted"; fi
+
+# Shards merged in any order equal the single render bit for bit.
+for k in 1 2 3; do "$render" $args --spp 2000 --shard $k/3 -o shard$k.film 2>/dev/null; done
+for order in "1 2 3" "3 1 2" "2 3 1"; do
+    files=""
+    for k in $order; do files="$files shard$k.film"; done
+    "$render" merge $files -o merged.pfm 2>/dev/null
+    if cmp -s whole.pfm merged.pfm; then ok; else bad "merge order $order differs"; fi
+done
+"$render" merge shard1.film shard1.film -o dup.pfm 2>stderr.txt
+if [ $? -eq 2 ] && grep -q "overlap" stderr.txt && [ ! -e dup.pfm ]; then ok; else bad "overlapping shards accepted"; fi
+"$render" cornell-sun --width 48 --height 48 --spp 2000 --shard 1/3 -o sun1.film --quiet 2>/dev/null
+"$render" merge shard2.film sun1.film -o mixed.pfm 2>stderr.txt
+if [ $? -eq 2 ] && grep -q "another scene" stderr.txt; then ok; else bad "mixed-scene merge accepted"; fi
+
 "$render" --list-scenes >list.txt
 if grep -q "^  cornell " list.txt && grep -q "cornell-background" list.txt; then ok; else bad "--list-scenes"; fi
 "$render" --help >help.txt && grep -q -- "--integrator" help.txt && ok || bad "--help"

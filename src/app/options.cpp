@@ -60,11 +60,14 @@ const char* usageText() {
            "              [--rr reflectance|throughput|sampled] [--lights power|uniform|all] [--bounces K]\n"
            "              [--width W] [--height H] [--seed S] [--tile N] [--stats FILE.json]\n"
            "              [--exposure E] [--eye x,y,z] [--target x,y,z] [--up x,y,z] [--fov DEG]\n"
+           "              [--checkpoint FILE] [--checkpoint-every S] [--resume FILE] [--shard K/N]\n"
            "              [--quiet] [--list-scenes] [--help]\n"
+           "       render merge FILE.film... -o OUT...\n"
            "\n"
            "  SCENE            a .scene file, an .obj file, or a built-in name (default: cornell)\n"
-           "  -o FILE          output image; repeatable; .png (sRGB 8-bit), .ppm (P6), .pfm (linear\n"
-           "                   float); default out/<scene>.png\n"
+           "  -o FILE          output; repeatable; .png (sRGB 8-bit), .ppm (P6), .pfm (linear\n"
+           "                   float), .film (exact fixed-point film, for --resume and merge);\n"
+           "                   default out/<scene>.png\n"
            "  --spp N          samples per pixel (default 64)\n"
            "  --time S         render progressive passes until S seconds are spent\n"
            "  --threads N      worker threads (default: all logical cores)\n"
@@ -85,6 +88,13 @@ const char* usageText() {
            "  --stats FILE     write the summary as JSON\n"
            "  --exposure E     scale before PNG/PPM encoding (PFM stays linear)\n"
            "  --eye, --target, --up, --fov   camera override (vertical fov in degrees)\n"
+           "  --checkpoint F   where checkpoints go (default <first output>.checkpoint.film); one is\n"
+           "                   written when SIGINT/SIGTERM stops the render (exit 130/143)\n"
+           "  --checkpoint-every S  also write the checkpoint every S seconds\n"
+           "  --resume F       continue a checkpointed render (same scene and settings) up to --spp;\n"
+           "                   the result equals an uninterrupted render bit for bit\n"
+           "  --shard K/N      render only shard K of N of the samples (write -o NAME.film, then\n"
+           "                   `render merge` the N films: the same image as one render)\n"
            "  --quiet          no progress bar\n"
            "  --list-scenes    print the built-in scenes\n";
 }
@@ -131,6 +141,16 @@ Options parseOptions(int argc, const char* const* argv) {
         else if (arg == "--seed") o.seed = uint64_t(parseInteger(arg, value(), 0, (1ll << 62)));
         else if (arg == "--tile") o.tile = int(parseInteger(arg, value(), 1, 4096));
         else if (arg == "--stats") o.statsPath = value();
+        else if (arg == "--checkpoint") o.checkpointPath = value();
+        else if (arg == "--checkpoint-every") o.checkpointEvery = parseReal(arg, value(), 1e-3, 1e9);
+        else if (arg == "--resume") o.resumePath = value();
+        else if (arg == "--shard") {
+            const std::string v = value();
+            const size_t slash = v.find('/');
+            if (slash == std::string::npos) usageError("--shard: expected K/N, got '" + v + "'");
+            o.shardCount = int(parseInteger(arg, v.substr(slash + 1), 1, 1 << 20));
+            o.shardIndex = int(parseInteger(arg, v.substr(0, slash), 1, o.shardCount));
+        }
         else if (arg == "--exposure") o.exposure = float(parseReal(arg, value(), 0.0, 1e30));
         else if (arg == "--eye") o.eye = parseVec3(arg, value());
         else if (arg == "--target") o.target = parseVec3(arg, value());
@@ -144,6 +164,8 @@ Options parseOptions(int argc, const char* const* argv) {
         else { o.scene = arg; sceneGiven = true; }
     }
     if (sppGiven && o.timeSeconds > 0.0) usageError("--spp and --time exclude each other");
+    if (o.shardCount && o.timeSeconds > 0.0) usageError("--shard needs --spp, not --time");
+    if (o.shardCount && !o.resumePath.empty()) usageError("--shard and --resume exclude each other");
     return o;
 }
 

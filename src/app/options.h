@@ -26,6 +26,10 @@ struct Options {
     uint64_t seed = 0;
     int tile = 16;
     std::string statsPath;
+    std::string checkpointPath;     // default: <first output>.checkpoint.film
+    double checkpointEvery = 0.0;   // > 0: write the checkpoint every so many seconds
+    std::string resumePath;
+    int shardIndex = 0, shardCount = 0;  // --shard K/N: K in 1..N; 0/0 = not sharded
     float exposure = 1.0f;
     bool quiet = false;
     bool listScenes = false;

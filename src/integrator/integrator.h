@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "accel/accel.h"
+#include "core/fingerprint.h"
 #include "core/sampler.h"
 #include "light/light_set.h"
 #include "scene/scene.h"
@@ -44,6 +45,8 @@ struct IntegratorSettings {
     int minDepth = 0;  // segments before roulette may end a path
     MisHeuristic mis = MisHeuristic::Balance;
     RouletteMode roulette = RouletteMode::Reflectance;
+    bool shadows = false;  // local: shadow rays to its point lights (render --shadows)
+    int lightSamples = 1;  // distributed: light samples per hit, >= 1 (render --light-samples)
 };
 
 class Integrator {
@@ -53,6 +56,9 @@ public:
     // sample's own stream.
     virtual Spectrum Li(const Ray& ray, Sampler& sampler, PathCounters& counters) const = 0;
 };
+
+// Every setting above enters the fingerprint of checkpoints and shard films.
+void addToFingerprint(Fingerprint& fp, const IntegratorSettings& settings);
 
 struct IntegratorInfo {
     const char* name;

@@ -49,7 +49,9 @@ Spectrum Bsdf::evalNonDelta(const Vec3& wi, float (&lobePdfW)[kNonDeltaLobes]) c
 
     const float cosShading = glm::dot(wi, frame_.n);
     Spectrum f(0.0f);
-    if (lobeProb_[kDiffuse] > 0.0f) {
+    // The diffuse lobe lives in the shading hemisphere, where its sampling density
+    // does: otherwise BSDF sampling alone could never find light that eval promises.
+    if (lobeProb_[kDiffuse] > 0.0f && cosShading > 0.0f) {
         f += m_.kd * kInvPi;
         lobePdfW[kDiffuse] = lobeProb_[kDiffuse] * cosineHemispherePdfW(cosShading);
     }

@@ -21,17 +21,26 @@ void Film::addSample(int x, int y, const Spectrum& L, FilmCounters& counters) {
             v = kMaxSample;
             saturated = true;
         }
-        const uint64_t q = uint64_t(v * kScale + 0.5);  // round to nearest
-        const uint64_t total = s[c] + q;
-        if (total < s[c] || total > (uint64_t(1) << 63)) {
-            s[c] = uint64_t(1) << 63;
-            saturated = true;
-        } else {
-            s[c] = total;
-        }
+        s[c] = saturatingAdd(s[c], uint64_t(v * kScale + 0.5), saturated);  // rounded to nearest
     }
     if (saturated) ++counters.saturated;
     ++count_[index(x, y)];
+}
+
+uint64_t Film::saturatingAdd(uint64_t a, uint64_t b, bool& saturated) {
+    constexpr uint64_t kTop = uint64_t(1) << 63;
+    const uint64_t total = a + b;
+    if (total < a || total > kTop) {
+        saturated = true;
+        return kTop;
+    }
+    return total;
+}
+
+void Film::merge(const Film& other) {
+    bool saturated = false;
+    for (size_t i = 0; i < sum_.size(); ++i) sum_[i] = saturatingAdd(sum_[i], other.sum_[i], saturated);
+    for (size_t i = 0; i < count_.size(); ++i) count_[i] += other.count_[i];
 }
 
 std::vector<float> Film::resolve() const {

@@ -41,8 +41,19 @@ public:
     // Mean radiance per pixel as float RGB, row 0 = top.
     std::vector<float> resolve() const;
 
+    // Adds another film of the same size, pixel by pixel (saturating): the films of
+    // disjoint sample ranges merge into exactly the film of their union.
+    void merge(const Film& other);
+
+    // The raw fixed-point state, for film files: 3 sums per pixel, then the counts.
+    std::vector<uint64_t>& rawSums() { return sum_; }
+    std::vector<uint32_t>& rawCounts() { return count_; }
+    const std::vector<uint64_t>& rawSums() const { return sum_; }
+    const std::vector<uint32_t>& rawCounts() const { return count_; }
+
 private:
     size_t index(int x, int y) const { return size_t(y) * width_ + x; }
+    static uint64_t saturatingAdd(uint64_t a, uint64_t b, bool& saturated);
 
     int width_, height_;
     std::vector<uint64_t> sum_;

@@ -69,7 +69,7 @@ RenderStats render(const SceneView& view, const Integrator& integrator, const Re
 
     const bool timed = settings.timeSeconds > 0.0;
     const int target = timed ? 0 : settings.spp;
-    const int first = int(film.sampleCount(0, 0));
+    const int first = settings.firstSample;
     int done = first;
     platform::Timer timer;
     // Passes grow 1, 2, 4, ... samples (at most 16) so progress is seen early and a
@@ -90,7 +90,9 @@ RenderStats render(const SceneView& view, const Integrator& integrator, const Re
     RenderStats stats;
     stats.width = film.width();
     stats.height = film.height();
-    stats.spp = done;
+    stats.spp = int(film.sampleCount(0, 0));
+    stats.firstSample = first;
+    stats.endSample = done;
     stats.seconds = timer.seconds();
     stats.paths = uint64_t(done - first) * uint64_t(film.width()) * film.height();
     stats.threads = threads;

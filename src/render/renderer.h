@@ -15,7 +15,8 @@ namespace rt {
 constexpr int kMaxBounceImages = 64;
 
 struct RenderSettings {
-    int spp = 64;              // samples per pixel (ignored when timeSeconds > 0)
+    int firstSample = 0;       // samples [firstSample, spp) are rendered (shards, resume)
+    int spp = 64;              // end of the sample range (ignored when timeSeconds > 0)
     double timeSeconds = 0.0;  // > 0: passes of one sample until the time is spent
     int tileSize = 16;
     uint64_t seed = 0;
@@ -27,7 +28,8 @@ struct RenderSettings {
 
 struct RenderStats {
     int width = 0, height = 0;
-    int spp = 0;
+    int spp = 0;                       // samples per pixel now in the film
+    int firstSample = 0, endSample = 0; // the range this call rendered
     double seconds = 0.0;
     uint64_t paths = 0;
     uint64_t rays = 0;
@@ -41,9 +43,10 @@ struct RenderStats {
 // Called after every pass with the samples done so far and the elapsed seconds.
 using ProgressFn = std::function<void(int sppDone, int sppTotal, double seconds)>;
 
-// Renders samples [film's current count, ...) into film. The camera comes from the
-// scene; the image is a pure function of (scene, integrator, seed, spp), whatever the
-// thread count or tile size.
+// Adds samples [firstSample, spp) of every pixel to film (with a time budget: from
+// firstSample on, one sample per pass, until the time is spent). The camera comes from
+// the scene; the film is a pure function of (scene, integrator, seed, sample range),
+// whatever the thread count or tile size.
 RenderStats render(const SceneView& view, const Integrator& integrator, const RenderSettings& settings,
                    Film& film, const ProgressFn& progress);
 

@@ -1,0 +1,219 @@
+// render [SCENE] [options]: load, build, render (resuming or as one shard if asked),
+// write the outputs, report.
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "accel/accel.h"
+#include "app/commands.h"
+#include "app/options.h"
+#include "app/outputs.h"
+#include "app/progress.h"
+#include "app/summary.h"
+#include "core/fingerprint.h"
+#include "integrator/integrator.h"
+#include "light/light_set.h"
+#include "platform/cpu.h"
+#include "platform/image.h"
+#include "platform/signals.h"
+#include "platform/threads.h"
+#include "platform/timer.h"
+#include "render/renderer.h"
+#include "scene/builtin.h"
+#include "scene/input_error.h"
+#include "scene/load.h"
+#include "scene/scene_fingerprint.h"
+
+namespace rt {
+namespace {
+
+void printLists() {
+    std::printf("built-in scenes:\n");
+    for (const BuiltinSceneInfo& s : builtinScenes()) std::printf("  %-22s %s\n", s.name, s.description);
+}
+
+void printIntegrators() {
+    std::printf("\nintegrators:\n");
+    for (const IntegratorInfo& m : integrators()) std::printf("  %-22s %s\n", m.name, m.description);
+}
+
+void applyCameraOverrides(const Options& o, Camera& camera) {
+    if (o.width) camera.width = *o.width;
+    if (o.height) camera.height = *o.height;
+    if (o.eye || o.target) {
+        const Vec3 eye = o.eye.value_or(camera.eye);
+        const Vec3 target = o.target.value_or(camera.eye + camera.forward);
+        if (glm::length(target - eye) == 0.0f) throw InputError("--eye and --target are the same point");
+        camera.eye = eye;
+        camera.forward = target - eye;
+    }
+    if (o.up) camera.up = *o.up;
+    if (o.fov) camera.vfovDegrees = *o.fov;
+    if (glm::length(glm::cross(camera.forward, camera.up)) == 0.0f)
+        throw InputError("camera up direction is parallel to the view direction");
+}
+
+std::string stemOf(const std::string& path) { return std::filesystem::path(path).replace_extension().string(); }
+
+// --bounces K: <first output without extension>.bounce<k>.pfm for k = 0..K.
+std::vector<std::string> bounceOutputs(const Options& o, const std::string& firstOutput) {
+    std::vector<std::string> paths;
+    if (o.bounces < 0) return paths;
+    bool supported = false;
+    for (const IntegratorInfo& m : integrators())
+        if (m.name == o.integrator) supported = m.splitsBounces;
+    if (!supported) throw InputError("--bounces: integrator '" + o.integrator + "' does not split its light by bounce");
+    for (int k = 0; k <= o.bounces; ++k) paths.push_back(stemOf(firstOutput) + ".bounce" + std::to_string(k) + ".pfm");
+    checkOutputs(paths);
+    return paths;
+}
+
+// Everything the film depends on besides the sample range: a checkpoint or shard
+// made from anything else is refused.
+uint64_t renderFingerprint(const Scene& scene, const Options& o) {
+    Fingerprint fp;
+    addToFingerprint(fp, scene);
+    fp.add(o.integrator);
+    addToFingerprint(fp, o.integratorSettings);
+    fp.add(int(o.lightSelection));
+    fp.add(o.seed);
+    return fp.value();
+}
+
+// The film to continue from (--resume), checked against this render's input.
+Film resumeFilm(const Options& o, const Scene& scene, uint64_t fingerprint, FilmInfo& info) {
+    Film film = readFilmFile(o.resumePath, info);
+    if (info.fingerprint != fingerprint)
+        throw InputError(o.resumePath, 0, "checkpoint of another scene or other settings; refusing to resume");
+    if (film.width() != scene.camera.width || film.height() != scene.camera.height)
+        throw InputError(o.resumePath, 0, "checkpoint has another resolution");
+    if (info.samples.size() != 1 || info.samples[0].first != 0)
+        throw InputError(o.resumePath, 0, "checkpoint does not hold samples 0..N (a shard? use render merge)");
+    return film;
+}
+
+}  // namespace
+
+int renderCommand(int argc, char** argv) {
+    const Options o = parseOptions(argc, argv);
+    if (o.help) {
+        std::fputs(usageText(), stdout);
+        std::printf("\n");
+        printLists();
+        printIntegrators();
+        return 0;
+    }
+    if (o.listScenes) {
+        printLists();
+        return 0;
+    }
+    std::vector<std::string> warnings;
+    Scene scene = loadScene(o.scene, warnings);
+    applyCameraOverrides(o, scene.camera);
+
+    std::vector<std::string> outputs = o.outputs;
+    if (outputs.empty()) {
+        std::filesystem::create_directories("out");
+        outputs.push_back("out/" + scene.name + ".png");
+    }
+    checkOutputs(outputs);
+    const std::string checkpointPath =
+        o.checkpointPath.empty() ? stemOf(outputs.front()) + ".checkpoint.film" : o.checkpointPath;
+    checkOutputs({checkpointPath});
+    if (!o.statsPath.empty()) {
+        const std::string problem = platform::checkWritable(o.statsPath);
+        if (!problem.empty()) throw InputError(problem);
+    }
+    const std::vector<std::string> bouncePaths = bounceOutputs(o, outputs.front());
+    if (!bouncePaths.empty() && !o.resumePath.empty())
+        throw InputError("--bounces cannot be resumed: the bounce images are not in the checkpoint");
+
+    const uint64_t fingerprint = renderFingerprint(scene, o);
+    FilmInfo previous;
+    Film film = o.resumePath.empty() ? Film(scene.camera.width, scene.camera.height)
+                                     : resumeFilm(o, scene, fingerprint, previous);
+
+    if (scene.degenerateSkipped)
+        warnings.push_back(std::to_string(scene.degenerateSkipped) + " degenerate triangles skipped");
+    const std::unique_ptr<Accel> accel = buildAccel(scene);
+    const LightSet lights(scene, o.lightSelection);
+    if (lights.empty()) warnings.push_back("the scene has no light and no background: the image will be black");
+    for (const std::string& w : warnings) std::fprintf(stderr, "render: warning: %s\n", w.c_str());
+
+    const SceneView view{scene, *accel, lights};
+    const std::unique_ptr<Integrator> integrator = makeIntegrator(o.integrator, view, o.integratorSettings);
+    if (!integrator) throw InputError("unknown integrator '" + o.integrator + "' (see render --help)");
+
+    platform::setThreadCount(o.threads);
+    RenderSettings settings;
+    settings.spp = o.spp;
+    settings.timeSeconds = o.timeSeconds;
+    settings.tileSize = o.tile;
+    settings.seed = o.seed;
+    if (o.shardCount) {
+        settings.firstSample = int(int64_t(o.shardIndex - 1) * o.spp / o.shardCount);
+        settings.spp = int(int64_t(o.shardIndex) * o.spp / o.shardCount);
+    } else if (!previous.samples.empty()) {
+        settings.firstSample = previous.samples[0].second;
+        if (!o.timeSeconds) settings.spp = std::max(o.spp, settings.firstSample);
+    }
+    std::vector<Film> bounceFilms;
+    if (!bouncePaths.empty()) {
+        bounceFilms.assign(bouncePaths.size(), Film(scene.camera.width, scene.camera.height));
+        settings.bounceFilms = &bounceFilms;
+    }
+
+    // The film's sample ranges after samples [first, end) have been added.
+    auto infoAfter = [&](int first, int end) {
+        FilmInfo info{fingerprint, previous.samples};
+        if (end > first) mergeSampleRanges(info.samples, {{first, end}}, "film");
+        return info;
+    };
+    platform::installStopHandlers();
+    ProgressBar bar(!o.quiet);
+    platform::Timer sinceCheckpoint;
+    const RenderStats stats = render(view, *integrator, settings, film, [&](int done, int total, double s) {
+        bar.update(done, total, s, o.timeSeconds);
+        if (o.checkpointEvery > 0.0 && sinceCheckpoint.seconds() >= o.checkpointEvery) {
+            const std::string problem = writeFilmFile(checkpointPath, film, infoAfter(settings.firstSample, done));
+            if (!problem.empty()) std::fprintf(stderr, "\nrender: warning: %s\n", problem.c_str());
+            sinceCheckpoint.reset();
+        }
+    });
+    bar.finish();
+
+    const FilmInfo info = infoAfter(stats.firstSample, stats.endSample);
+    std::string problem = writeOutputs(outputs, film, info, o.exposure);
+    for (size_t k = 0; k < bouncePaths.size() && problem.empty(); ++k)
+        problem = writeOutputs({bouncePaths[k]}, bounceFilms[k], info, 1.0f);
+    if (problem.empty() && stats.stopped) problem = writeFilmFile(checkpointPath, film, info);
+
+    RunFacts facts;
+    facts.scene = scene.name;
+    facts.integrator = o.integrator;
+    facts.render = stats;
+    facts.accel = accel->stats();
+    facts.triangles = scene.triangles.size();
+    facts.spheres = scene.spheres.size();
+    facts.lights = lights.size();
+    facts.degenerateSkipped = scene.degenerateSkipped;
+    facts.simd = platform::simdLevel();
+    facts.threadBackend = platform::threadBackendName();
+    facts.seed = o.seed;
+    if (problem.empty() && !o.statsPath.empty()) problem = platform::replaceFileContents(o.statsPath, summaryJson(facts));
+    if (!problem.empty()) {
+        std::fprintf(stderr, "render: %s\n", problem.c_str());
+        return 1;
+    }
+    std::fprintf(stderr, "%s\n", summaryLine(facts).c_str());
+    if (stats.stopped) {
+        // The image so far and a checkpoint are written; the status says it was cut short.
+        std::fprintf(stderr, "render: stopped by signal %d after %d spp; resume with --resume %s\n",
+                     platform::stopSignal(), stats.spp, checkpointPath.c_str());
+        return 128 + platform::stopSignal();
+    }
+    return 0;
+}
+
+}  // namespace rt

@@ -1,0 +1,62 @@
+#include "scene/scene_fingerprint.h"
+
+namespace rt {
+
+namespace {
+
+void addVec(Fingerprint& fp, const Vec3& v) {
+    fp.add(v.x);
+    fp.add(v.y);
+    fp.add(v.z);
+}
+
+}  // namespace
+
+void addToFingerprint(Fingerprint& fp, const Scene& s) {
+    for (size_t count : {s.materials.size(), s.positions.size(), s.normals.size(), s.triangles.size(),
+                         s.spheres.size(), s.pointLights.size(), s.directionalLights.size()})
+        fp.add(uint64_t(count));
+    for (const Material& m : s.materials) {
+        addVec(fp, m.kd);
+        addVec(fp, m.ks);
+        fp.add(m.ns);
+        addVec(fp, m.km);
+        fp.add(m.ior);
+        addVec(fp, m.ke);
+        fp.add(m.twoSidedEmission);
+    }
+    for (const Vec3& p : s.positions) addVec(fp, p);
+    for (const Vec3& n : s.normals) addVec(fp, n);
+    for (const Triangle& t : s.triangles) {
+        for (int i = 0; i < 3; ++i) {
+            fp.add(t.v[i]);
+            fp.add(t.n[i]);
+        }
+        fp.add(t.material);
+    }
+    for (const Sphere& sp : s.spheres) {
+        addVec(fp, sp.center);
+        fp.add(sp.radius);
+        fp.add(sp.material);
+    }
+    for (const PointLight& l : s.pointLights) {
+        addVec(fp, l.position);
+        addVec(fp, l.intensity);
+    }
+    for (const DirectionalLight& l : s.directionalLights) {
+        addVec(fp, l.direction);
+        addVec(fp, l.irradiance);
+    }
+    addVec(fp, s.background);
+    const Camera& c = s.camera;
+    addVec(fp, c.eye);
+    addVec(fp, c.forward);
+    addVec(fp, c.up);
+    fp.add(c.vfovDegrees);
+    fp.add(c.lensRadius);
+    fp.add(c.focusDistance);
+    fp.add(c.width);
+    fp.add(c.height);
+}
+
+}  // namespace rt
