@@ -1,11 +1,12 @@
-# Plain GNU make. Targets: all (build/render), render, test, bench, deps, clean.
+# Plain GNU make. Targets: all (build/render), render, test, bench, fuzz, deps, clean.
 # Options: OPENMP=0|1  SIMD=auto|scalar|sse4|avx2|avx512  DEBUG=1
-#          SANITIZE=address,undefined  CXX=clang++
+#          SANITIZE=address,undefined  CXX=clang++  MPI=1 (also build/render-mpi)  FUZZ_SECONDS=60
 CXX ?= g++
 OPENMP ?= 1
 SIMD ?= auto
 DEBUG ?= 0
 SANITIZE ?=
+MPI ?= 0
 
 BUILD := build
 SCENE ?= cornell
@@ -15,6 +16,17 @@ DEP_PACKAGES := libglm-dev libtinyobjloader-dev libstb-dev doctest-dev
 DEP_HEADERS := /usr/include/glm/glm.hpp /usr/include/tiny_obj_loader.h \
                /usr/include/stb/stb_image_write.h /usr/include/doctest/doctest.h
 MISSING_HEADERS := $(strip $(foreach h,$(DEP_HEADERS),$(if $(wildcard $h),,$h)))
+# MPI: Debian's OpenMPI, used through its compiler wrapper's flags. make test tests
+# render-mpi wherever mpicxx and mpirun are installed (.ci/run installs them).
+HAVE_MPI := $(and $(shell command -v mpicxx 2>/dev/null),$(shell command -v mpirun 2>/dev/null))
+ifeq ($(MPI),1)
+  DEP_PACKAGES += libopenmpi-dev openmpi-bin
+  MISSING_HEADERS += $(if $(HAVE_MPI),,mpicxx)
+endif
+MPI_BIN := $(if $(filter 1,$(MPI))$(HAVE_MPI),$(BUILD)/render-mpi)
+# Recursive: read when used, after make deps may have installed mpicxx.
+MPI_CXXFLAGS = $(shell mpicxx --showme:compile) -DOMPI_SKIP_MPICXX
+MPI_LDLIBS = $(shell mpicxx --showme:link)
 
 # --- flags -------------------------------------------------------------------
 CXXFLAGS := -std=c++17 -Wall -Wextra -Wshadow -ffp-contract=off -Isrc -I. -MMD -MP
@@ -61,7 +73,7 @@ endif
 FLAGS_STAMP := $(BUILD)/flags.$(shell printf '%s' '$(CXX) $(CXXFLAGS) $(LDFLAGS)' | md5sum | cut -c1-12)
 
 # --- sources -----------------------------------------------------------------
-LIB_SRC := $(filter-out src/app/main.cpp,$(wildcard src/*/*.cpp platform/*.cpp))
+LIB_SRC := $(filter-out src/app/main.cpp src/app/mpi_main.cpp,$(wildcard src/*/*.cpp platform/*.cpp))
 APP_SRC := src/app/main.cpp
 TEST_SRC := $(wildcard tests/*.cpp)
 BENCH_SRC := $(wildcard bench/*.cpp)
@@ -70,25 +82,46 @@ LIB_OBJ := $(LIB_SRC:%.cpp=$(BUILD)/obj/%.o)
 APP_OBJ := $(APP_SRC:%.cpp=$(BUILD)/obj/%.o)
 TEST_OBJ := $(TEST_SRC:%.cpp=$(BUILD)/obj/%.o)
 BENCH_BIN := $(BENCH_SRC:bench/%.cpp=$(BUILD)/bench/%)
+FUZZ_SRC := $(wildcard tests/fuzz/fuzz_*.cpp)
+FUZZ_OBJ := $(FUZZ_SRC:%.cpp=$(BUILD)/obj/%.o)
+FUZZ_BIN := $(FUZZ_SRC:tests/fuzz/%.cpp=$(BUILD)/%)
 
-.PHONY: all render test unit-test cli-test bench deps clean
+.PHONY: all render test unit-test cli-test fuzz fuzz-targets fuzz-smoke bench deps clean
 
-all: $(BUILD)/render
+all: $(BUILD)/render $(if $(filter 1,$(MPI)),$(BUILD)/render-mpi)
 
 render: $(BUILD)/render
 	@mkdir -p out
 	$(BUILD)/render $(SCENE) -o out/$(SCENE).png
 
-test: unit-test cli-test
+test: unit-test cli-test fuzz-smoke
 
 unit-test: $(BUILD)/unit_tests
 	$(BUILD)/unit_tests
 
-cli-test: $(BUILD)/render
-	bash tests/cli_test.sh $(BUILD)/render
+cli-test: $(BUILD)/render $(MPI_BIN)
+	bash tests/cli_test.sh $(BUILD)/render $(MPI_BIN)
+	bash tests/cli_corpus_test.sh $(BUILD)/render
 
 bench: $(BENCH_BIN) $(BUILD)/render
 	@for b in $(BENCH_BIN); do echo "== $$b"; $$b || exit 1; done
+
+# Convergence report (bench/converge): error against time of the path tracers with
+# both samplers on cornell and a glossy scene, into out/report/ (references cached in
+# .cache/references/). make test runs it end to end on a tiny budget.
+.PHONY: report report-test
+report: $(BUILD)/bench/converge
+	$(BUILD)/bench/converge --out out/report
+
+test: report-test
+report-test: $(BUILD)/bench/converge
+	$(BUILD)/bench/converge --scenes furnace,cornell --size 16 --budget 0.2 --reference-spp 32 \
+	    --out $(BUILD)/report-test --cache $(BUILD)/report-test/references > /dev/null
+	@test $$(grep -c '^cornell,pt-bsdf,sobol,' $(BUILD)/report-test/convergence.csv) -ge 3
+	@grep -q '^| pt-mis | independent |' $(BUILD)/report-test/convergence.md
+	@echo "report-test: passed"
+
+$(BUILD)/bench/converge: $(wildcard bench/*.h)
 
 deps:
 ifeq ($(MISSING_HEADERS),)
@@ -105,7 +138,7 @@ endif
 
 # Headers missing: install them before anything compiles.
 ifneq ($(MISSING_HEADERS),)
-$(LIB_OBJ) $(APP_OBJ) $(TEST_OBJ) $(BENCH_BIN): | deps
+$(LIB_OBJ) $(APP_OBJ) $(TEST_OBJ) $(BENCH_BIN) $(FUZZ_OBJ) $(BUILD)/obj/src/app/mpi_main.o: | deps
 endif
 
 $(FLAGS_STAMP):
@@ -124,6 +157,13 @@ $(BUILD)/librender.a: $(LIB_OBJ)
 $(BUILD)/render: $(APP_OBJ) $(BUILD)/librender.a
 	$(CXX) $(LDFLAGS) $^ $(LDLIBS) -o $@
 
+$(BUILD)/obj/src/app/mpi_main.o: src/app/mpi_main.cpp $(FLAGS_STAMP)
+	@mkdir -p $(dir $@)
+	$(CXX) $(CXXFLAGS) $(MPI_CXXFLAGS) -c $< -o $@
+
+$(BUILD)/render-mpi: $(BUILD)/obj/src/app/mpi_main.o $(BUILD)/librender.a
+	$(CXX) $(LDFLAGS) $^ $(LDLIBS) $(MPI_LDLIBS) -o $@
+
 $(BUILD)/unit_tests: $(TEST_OBJ) $(BUILD)/librender.a
 	$(CXX) $(LDFLAGS) $^ $(LDLIBS) -o $@
 
@@ -131,7 +171,30 @@ $(BUILD)/bench/%: bench/%.cpp $(BUILD)/librender.a $(FLAGS_STAMP)
 	@mkdir -p $(dir $@)
 	$(CXX) $(CXXFLAGS) $< $(BUILD)/librender.a $(LDFLAGS) $(LDLIBS) -o $@
 
+# --- fuzzing: libFuzzer targets of the loaders (tests/fuzz/), built by clang with ASan
+# and UBSan in a build of their own, then run FUZZ_SECONDS each; make test runs them
+# briefly where clang has libFuzzer. ------------------------------------------------
+FUZZ_CXX ?= clang++
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_PROBE = printf 'extern "C" int LLVMFuzzerTestOneInput(const char*, unsigned long) { return 0; }' | \
+             $(FUZZ_CXX) -fsanitize=fuzzer -x c++ - -o /dev/null 2>/dev/null
+
+fuzz:
+	$(MAKE) --no-print-directory CXX=$(FUZZ_CXX) OPENMP=0 SANITIZE=fuzzer-no-link,address,undefined \
+	    BUILD=$(FUZZ_BUILD) fuzz-targets
+	bash tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
+fuzz-targets: $(FUZZ_BIN)
+
+$(FUZZ_BIN): $(BUILD)/fuzz_%: $(BUILD)/obj/tests/fuzz/fuzz_%.o $(BUILD)/librender.a
+	$(CXX) $(LDFLAGS) -fsanitize=fuzzer $^ $(LDLIBS) -o $@
+
+fuzz-smoke:
+	@if $(FUZZ_PROBE); then $(MAKE) --no-print-directory fuzz FUZZ_SECONDS=3; \
+	else echo "fuzz-smoke: skipped: no $(FUZZ_CXX) with libFuzzer (apt-get install clang libclang-rt-dev)"; fi
+
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(FUZZ_BUILD)
 
 -include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)

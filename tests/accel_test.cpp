@@ -1,22 +1,30 @@
 // Tests of the ray kernels and the BVH. The brute-force intersector below loops
 // over every primitive with the same triangle and sphere tests; it stays here as
-// the permanent reference every accelerator layout is checked against.
+// the permanent reference every accelerator layout (kAccelLayouts) and kernel
+// (single ray, packet, any-hit) is checked against.
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
 #include "accel/accel.h"
 #include "accel/bvh_build.h"
+#include "accel/quantize.h"
 #include "accel/sphere_test.h"
 #include "accel/triangle_test.h"
+#include "accel/wide_bvh.h"
+#include "accel/wide_traverse.h"
 #include "core/rng.h"
 #include "core/warp.h"
+#include "platform/cpu.h"
+#include "platform/simd.h"
 
 using namespace rt;
 
@@ -150,11 +158,109 @@ Ray randomRay(Rng& rng, const Scene& scene, float scale = 1.0f, Vec3 offset = Ve
     return ray;
 }
 
+// The scene in every layout: each test runs against all of them.
+std::vector<std::unique_ptr<Accel>> buildAllLayouts(const Scene& scene) {
+    std::vector<std::unique_ptr<Accel>> accels;
+    for (AccelLayout layout : kAccelLayouts) accels.push_back(buildAccel(scene, layout));
+    return accels;
+}
+
+bool sameBits(float a, float b) { return std::memcmp(&a, &b, sizeof(float)) == 0; }
+
+// Consecutive rays in packets, with all lanes, a random subset and no lane active:
+// every active lane gets the single-ray answer (the same t bit for bit; the same
+// primitive and barycentrics unless another one ties at that t), and lanes outside
+// the active mask, or that miss, keep what the caller put there.
+void checkPacketsAgainstSingleRays(const Scene& scene, const Accel& accel, const std::vector<Ray>& rays, Rng& rng) {
+    const Hit untouched{-7.0f, 0xdeadbeefu, -3.0f, -5.0f};
+    int wrongHits = 0, wrongOcclusion = 0, touchedLanes = 0, packets = 0;
+    for (size_t first = 0; first < rays.size(); first += kPacketSize) {
+        RayPacket packet;
+        PacketMask filled = 0;
+        for (int lane = 0; lane < kPacketSize; ++lane) {
+            // Lanes past the end hold a ray no kernel can trace: they must never be read.
+            const bool inRange = first + lane < rays.size();
+            packet.set(lane, inRange ? rays[first + lane] : Ray{Vec3(NAN), Vec3(0.0f), NAN});
+            filled |= static_cast<PacketMask>(inRange) << lane;
+        }
+        for (const PacketMask active : {filled, filled & rng.nextU32(), PacketMask(0)}) {
+            ++packets;
+            HitPacket hits;
+            for (int lane = 0; lane < kPacketSize; ++lane) hits.set(lane, untouched);
+            const PacketMask hitLanes = accel.intersectPacket(packet, active, hits);
+            const PacketMask occludedLanes = accel.occludedPacket(packet, active);
+            touchedLanes += platform::bitCount(hitLanes & ~active) + platform::bitCount(occludedLanes & ~active);
+            for (int lane = 0; lane < kPacketSize; ++lane) {
+                const Hit got = hits.hit(lane);
+                const bool gotHit = hitLanes >> lane & 1u;
+                if (!(active >> lane & 1u)) {
+                    touchedLanes += !sameBits(got.t, untouched.t) || got.prim != untouched.prim;
+                    continue;
+                }
+                const Ray& ray = rays[first + lane];
+                Hit single;
+                const bool singleHit = accel.intersect(ray, single);
+                if (gotHit != singleHit) {
+                    ++wrongHits;
+                } else if (!gotHit) {
+                    touchedLanes += !sameBits(got.t, untouched.t) || got.prim != untouched.prim ||
+                                    !sameBits(got.u, untouched.u) || !sameBits(got.v, untouched.v);
+                } else if (!sameBits(got.t, single.t)) {
+                    ++wrongHits;
+                } else if (got.prim == single.prim) {
+                    wrongHits += !sameBits(got.u, single.u) || !sameBits(got.v, single.v);
+                } else {
+                    wrongHits += intersectPrimitive(scene, got.prim, ray, WatertightRay(ray.org, ray.dir)).t != single.t;
+                }
+                wrongOcclusion += static_cast<bool>(occludedLanes >> lane & 1u) != accel.occluded(ray);
+            }
+        }
+    }
+    CAPTURE(packets);
+    CHECK(wrongHits == 0);
+    CHECK(wrongOcclusion == 0);
+    CHECK(touchedLanes == 0);
+}
+
+// Camera rays from `eye` through a grid of width x width points around `target`,
+// ordered in 4x4 pixel blocks (packet order); the last block row and column are
+// partial when width is not a multiple of 4.
+std::vector<Ray> blockOrderedCameraRays(const Vec3& eye, const Vec3& target, float halfWidth, int width) {
+    const Vec3 forward = target - eye;
+    const Vec3 right = halfWidth * glm::normalize(glm::cross(forward, std::fabs(forward.y) < 0.9f * glm::length(forward) ? Vec3(0, 1, 0) : Vec3(1, 0, 0)));
+    const Vec3 up = halfWidth * glm::normalize(glm::cross(right, forward));
+    std::vector<Ray> rays;
+    for (int by = 0; by < width; by += 4) {
+        for (int bx = 0; bx < width; bx += 4) {
+            for (int y = by; y < std::min(by + 4, width); ++y) {
+                for (int x = bx; x < std::min(bx + 4, width); ++x) {
+                    const float sx = (2.0f * x + 1.0f) / width - 1.0f, sy = (2.0f * y + 1.0f) / width - 1.0f;
+                    rays.push_back(Ray{eye, glm::normalize(forward + sx * right + sy * up)});
+                }
+            }
+        }
+    }
+    return rays;
+}
+
 void checkRandomRays(const Scene& scene, uint64_t seed, int rayCount, float scale = 1.0f,
                      Vec3 offset = Vec3(0.0f)) {
-    const std::unique_ptr<Accel> accel = buildAccel(scene);
-    Rng rng(seed, 1, 0);
-    for (int i = 0; i < rayCount; ++i) checkAgainstBruteForce(scene, *accel, randomRay(rng, scene, scale, offset));
+    for (const auto& accel : buildAllLayouts(scene)) {
+        const std::string layout = accel->stats().layout;
+        CAPTURE(layout);
+        Rng rng(seed, 1, 0);
+        std::vector<Ray> rays;
+        for (int i = 0; i < rayCount; ++i) {
+            rays.push_back(randomRay(rng, scene, scale, offset));
+            checkAgainstBruteForce(scene, *accel, rays.back());
+        }
+        checkPacketsAgainstSingleRays(scene, *accel, rays, rng);
+        // Coherent packets: camera rays at the scene from two sides.
+        const Vec3 center = offset + Vec3(0.5f * scale);
+        for (const Vec3& eye : {center + scale * Vec3(0.3f, 0.4f, -2.5f), center + scale * Vec3(2.0f, -1.5f, 1.0f)}) {
+            checkPacketsAgainstSingleRays(scene, *accel, blockOrderedCameraRays(eye, center, 0.4f * scale, 30), rng);
+        }
+    }
 }
 
 // The icosahedron subdivided `levels` times with its vertices pushed onto the
@@ -339,6 +445,155 @@ TEST_CASE("sphere test: rays leaving surface points do not find the sphere again
     }
 }
 
+TEST_CASE("simd lanes: width, NaN rules of min and max, masks, bytes, reductions") {
+    using platform::vfloat;
+    using platform::vmask;
+    constexpr int W = platform::kSimdWidth;
+    CHECK(platform::simdWidthFloats() == W);  // platform/cpu.h reports the same build
+    CHECK(std::string(platform::simdLevel()) == platform::kSimdName);
+    alignas(64) float a[W], b[W], out[W];
+    alignas(64) uint8_t bytes[W];
+    for (int i = 0; i < W; ++i) {
+        a[i] = i % 3 == 0 ? NAN : static_cast<float>(i) - 2.5f;
+        b[i] = i % 2 == 0 ? NAN : 1.0f - static_cast<float>(i);
+        bytes[i] = static_cast<uint8_t>(255 - 17 * i);
+    }
+    const vfloat va = vfloat::load(a), vb = vfloat::load(b);
+    int wrong = 0;
+    min(va, vb).store(out);
+    for (int i = 0; i < W; ++i) wrong += !sameBits(out[i], a[i] < b[i] ? a[i] : b[i]);
+    max(va, vb).store(out);
+    for (int i = 0; i < W; ++i) wrong += !sameBits(out[i], a[i] > b[i] ? a[i] : b[i]);
+    (va * vb + va / vb - vb).store(out);
+    for (int i = 0; i < W; ++i) wrong += !sameBits(out[i], a[i] * b[i] + a[i] / b[i] - b[i]);
+    vfloat::loadBytes(bytes).store(out);
+    for (int i = 0; i < W; ++i) wrong += out[i] != static_cast<float>(bytes[i]);
+    const uint32_t lt = (va < vb).bits(), le = (va <= vb).bits(), gt = (va > vb).bits(), ge = (va >= vb).bits(),
+                   eq = (va == va).bits();
+    for (int i = 0; i < W; ++i) {
+        wrong += static_cast<bool>(lt >> i & 1u) != (a[i] < b[i]);
+        wrong += static_cast<bool>(le >> i & 1u) != (a[i] <= b[i]);
+        wrong += static_cast<bool>(gt >> i & 1u) != (a[i] > b[i]);
+        wrong += static_cast<bool>(ge >> i & 1u) != (a[i] >= b[i]);
+        wrong += static_cast<bool>(eq >> i & 1u) != (a[i] == a[i]);  // false on NaN
+    }
+    const uint32_t all = W == 32 ? ~0u : (1u << W) - 1u;
+    for (const uint32_t bits : {0u, all, 0x5555u & all, 0x8001u & all, 1u}) {
+        const vmask m = vmask::fromBits(bits);
+        wrong += m.bits() != bits || (!m).bits() != (~bits & all);
+        wrong += (m & vmask::fromBits(lt)).bits() != (bits & lt) || (m | vmask::fromBits(lt)).bits() != (bits | lt);
+        wrong += platform::any(m) != (bits != 0) || platform::none(m) != (bits == 0);
+        select(m, va, vb).store(out);
+        for (int i = 0; i < W; ++i) wrong += !sameBits(out[i], bits >> i & 1u ? a[i] : b[i]);
+    }
+    for (int i = 0; i < W; ++i) a[i] = static_cast<float>((i * 7) % W) - 3.0f;
+    CHECK(platform::reduceMin(vfloat::load(a)) == -3.0f);
+    CHECK(platform::reduceMax(vfloat::load(a)) == static_cast<float>(W - 1) - 3.0f);
+    CHECK(platform::lowestBit(0x50u) == 4);
+    CHECK(platform::bitCount(0x51u) == 3);
+    CHECK(wrong == 0);
+}
+
+TEST_CASE("quantized bounds: rounded outward, and never a step looser than needed") {
+    Rng rng(110, 0, 0);
+    int loose = 0, cut = 0, cases = 0;
+    for (float scale : {1e-30f, 1e-6f, 1.0f, 1e6f, 1e30f}) {
+        for (float offset : {0.0f, -3.0f, 1000.0f}) {
+            for (int i = 0; i < 2000; ++i) {
+                // A parent span and a child span inside it; a tenth of them flat.
+                float lo = scale * (offset + 2.0f * rng.next1D() - 1.0f);
+                float hi = i % 10 == 0 ? lo : lo + scale * rng.next1D() * (i % 3 == 0 ? 1e-5f : 1.0f);
+                if (i % 7 == 0) hi = std::nextafter(lo, kInfinity);
+                float a = lo + (hi - lo) * rng.next1D(), b = lo + (hi - lo) * rng.next1D();
+                if (a > b) std::swap(a, b);
+                a = std::max(a, lo);
+                b = std::min(b, hi);
+                const QuantizedAxis axis = makeQuantizedAxis(lo, hi);
+                const uint8_t qa = quantizeDown(axis, a), qb = quantizeUp(axis, b);
+                ++cases;
+                cut += !(axis.origin == lo) || !(axis.dequantize(255) >= hi);
+                cut += !(axis.dequantize(qa) <= a) || !(axis.dequantize(qb) >= b);
+                loose += qa < 255 && axis.dequantize(static_cast<uint8_t>(qa + 1)) <= a;
+                loose += qb > 0 && axis.dequantize(static_cast<uint8_t>(qb - 1)) >= b;
+                // The step is the smallest power of two that spans the parent.
+                if (axis.exponent > QuantizedAxis::kMinExponent) {
+                    QuantizedAxis finer = axis;
+                    --finer.exponent;
+                    loose += finer.dequantize(255) >= hi;
+                }
+            }
+        }
+    }
+    CAPTURE(cases);
+    CHECK(cut == 0);
+    CHECK(loose == 0);
+}
+
+TEST_CASE("wide nodes: the planes a traversal reads contain every child box; unused slots are never hit") {
+    Rng rng(111, 0, 0);
+    for (int count : {1, kWideWidth / 2 + 1, kWideWidth}) {
+        CAPTURE(count);
+        WideBuildNode build;
+        for (int slot = 0; slot < count; ++slot) {
+            const Vec3 center = 10.0f * random3(rng) - 5.0f;
+            build.bounds[slot] = boxAround(center, 0.001f + rng.next1D());
+            build.child[slot] = ChildRef::triangles(static_cast<uint32_t>(slot), 1);
+            build.count = slot + 1;
+        }
+        const FloatNode floatNode(build);
+        const QuantizedNode quantizedNode(build);
+        CHECK(quantizedNode.validChildren() == (1u << count) - 1u);
+        int escaping = 0;
+        alignas(64) float planes[2][6][kWideWidth];
+        for (int p = 0; p < 6; ++p) {
+            for (int chunk = 0; chunk < kWideChunks; ++chunk) {
+                floatNode.plane(p, chunk).store(planes[0][p] + chunk * platform::kSimdWidth);
+                quantizedNode.plane(p, chunk).store(planes[1][p] + chunk * platform::kSimdWidth);
+            }
+        }
+        for (int slot = 0; slot < count; ++slot) {
+            for (int axis = 0; axis < 3; ++axis) {
+                for (int layout = 0; layout < 2; ++layout) {
+                    escaping += !(planes[layout][2 * axis][slot] <= build.bounds[slot].lo[axis]);
+                    escaping += !(planes[layout][2 * axis + 1][slot] >= build.bounds[slot].hi[axis]);
+                }
+                escaping += planes[0][2 * axis][slot] != build.bounds[slot].lo[axis];  // floats: exact
+            }
+        }
+        CHECK(escaping == 0);
+        // Rays from everywhere, zero direction components included: hits only in used slots.
+        int unusedHit = 0;
+        for (int i = 0; i < 2000; ++i) {
+            Vec3 dir = randomDirection(rng);
+            if (i % 3 == 0) dir[i % 9 / 3] = 0.0f;
+            const WideRay ray(Ray{20.0f * random3(rng) - 10.0f, dir});
+            alignas(64) float tEntry[kWideWidth];
+            unusedHit += hitChildren(floatNode, ray, kInfinity, tEntry) >> count != 0;
+            unusedHit += hitChildren(quantizedNode, ray, kInfinity, tEntry) >> count != 0;
+        }
+        CHECK(unusedHit == 0);
+    }
+}
+
+TEST_CASE("accel layouts: names, RT_BVH_LAYOUT, and the default") {
+    for (AccelLayout layout : kAccelLayouts) CHECK(parseAccelLayout(accelLayoutName(layout)) == layout);
+    CHECK_FALSE(parseAccelLayout("wide").has_value());
+    const char* saved = std::getenv("RT_BVH_LAYOUT");
+    const std::string savedValue = saved ? saved : "";
+    Scene scene;
+    addTriangle(scene, Vec3(0, 0, 1), Vec3(1, 0, 1), Vec3(0, 1, 1));
+    for (AccelLayout layout : kAccelLayouts) {
+        setenv("RT_BVH_LAYOUT", accelLayoutName(layout), 1);
+        CHECK(defaultAccelLayout() == layout);
+        CHECK(std::string(buildAccel(scene)->stats().layout) == accelLayoutName(layout));
+    }
+    setenv("RT_BVH_LAYOUT", "octree", 1);
+    CHECK_THROWS_AS(defaultAccelLayout(), std::invalid_argument);
+    unsetenv("RT_BVH_LAYOUT");
+    CHECK(std::string(buildAccel(scene)->stats().layout) == accelLayoutName(defaultAccelLayout()));
+    if (saved) setenv("RT_BVH_LAYOUT", savedValue.c_str(), 1);
+}
+
 // ---- Builder -------------------------------------------------------------------
 
 TEST_CASE("BVH build: zero, one and two primitives") {
@@ -456,12 +711,15 @@ TEST_CASE("BVH matches brute force at huge and tiny scales") {
 TEST_CASE("BVH with zero, one and two primitives") {
     SUBCASE("empty scene") {
         const Scene empty;
-        const std::unique_ptr<Accel> accel = buildAccel(empty);
-        Hit hit{-1.0f, 7u};
-        CHECK_FALSE(accel->intersect(Ray{Vec3(0), Vec3(0, 0, 1)}, hit));
-        CHECK(hit.prim == 7u);
-        CHECK_FALSE(accel->occluded(Ray{Vec3(0), Vec3(0, 0, 1)}));
-        CHECK(accel->stats().nodes == 0);
+        for (const auto& accel : buildAllLayouts(empty)) {
+            const std::string layout = accel->stats().layout;
+        CAPTURE(layout);
+            Hit hit{-1.0f, 7u};
+            CHECK_FALSE(accel->intersect(Ray{Vec3(0), Vec3(0, 0, 1)}, hit));
+            CHECK(hit.prim == 7u);
+            CHECK_FALSE(accel->occluded(Ray{Vec3(0), Vec3(0, 0, 1)}));
+            CHECK(accel->stats().nodes == 0);
+        }
     }
     SUBCASE("one triangle, one sphere, one of each") {
         Scene triangle;
@@ -472,17 +730,20 @@ TEST_CASE("BVH with zero, one and two primitives") {
         both.spheres = sphere.spheres;
         for (const Scene* scene : {&triangle, &sphere, &both}) checkRandomRays(*scene, 50, 2000);
 
-        const std::unique_ptr<Accel> accel = buildAccel(both);
-        Hit hit;
-        REQUIRE(accel->intersect(Ray{Vec3(0.5f, 0.5f, -1), Vec3(0, 0, 1)}, hit));
-        CHECK(hit.prim == 1u);  // the sphere: ids continue after the triangles
-        CHECK(hit.t == 1.25f);
-        REQUIRE(accel->intersect(Ray{Vec3(0.1f, 0.1f, -1), Vec3(0, 0, 1)}, hit));
-        CHECK(hit.prim == 0u);
-        CHECK(hit.t == 2.0f);
-        const AccelStats stats = accel->stats();
-        CHECK(stats.nodes == 2 * stats.leaves - 1);
-        CHECK(stats.bytes > 0);
+        for (const auto& accel : buildAllLayouts(both)) {
+            const std::string layout = accel->stats().layout;
+        CAPTURE(layout);
+            Hit hit;
+            REQUIRE(accel->intersect(Ray{Vec3(0.5f, 0.5f, -1), Vec3(0, 0, 1)}, hit));
+            CHECK(hit.prim == 1u);  // the sphere: ids continue after the triangles
+            CHECK(hit.t == 1.25f);
+            REQUIRE(accel->intersect(Ray{Vec3(0.1f, 0.1f, -1), Vec3(0, 0, 1)}, hit));
+            CHECK(hit.prim == 0u);
+            CHECK(hit.t == 2.0f);
+            const AccelStats stats = accel->stats();
+            CHECK(stats.nodes == (stats.width == 2 ? 2 * stats.leaves - 1 : 1));  // wide: one node, two leaves
+            CHECK(stats.bytes > 0);
+        }
     }
 }
 
@@ -502,15 +763,73 @@ TEST_CASE("BVH over degenerate geometry") {
             const uint32_t first = static_cast<uint32_t>(3 * i);
             scene.triangles.push_back(Triangle{{first, first + 1, first + 2}});
         }
-        const std::unique_ptr<Accel> accel = buildAccel(scene);
-        Rng rng(61, 0, 0);
-        for (int i = 0; i < 1000; ++i) {
-            Ray ray = randomRay(rng, scene);
-            Hit hit;
-            CHECK_FALSE(accel->intersect(ray, hit));
-            CHECK_FALSE(accel->occluded(ray));
-            ray.dir = Vec3(0.1f * rng.next1D() * 40, 0, 0) - ray.org;  // through the line
-            CHECK_FALSE(accel->intersect(ray, hit));
+        for (const auto& accel : buildAllLayouts(scene)) {
+            const std::string layout = accel->stats().layout;
+        CAPTURE(layout);
+            Rng rng(61, 0, 0);
+            for (int i = 0; i < 1000; ++i) {
+                Ray ray = randomRay(rng, scene);
+                Hit hit;
+                CHECK_FALSE(accel->intersect(ray, hit));
+                CHECK_FALSE(accel->occluded(ray));
+                ray.dir = Vec3(0.1f * rng.next1D() * 40, 0, 0) - ray.org;  // through the line
+                CHECK_FALSE(accel->intersect(ray, hit));
+            }
+        }
+    }
+}
+
+TEST_CASE("wide BVH: a tree at the depth limit, and every leaf size") {
+    SUBCASE("a binary tree over 40 levels deep") {
+        // Nested triangles of halving size; with two bins and leaves of one, every
+        // split peels off one or two of the largest.
+        Scene scene;
+        // (Sizes 2^30 .. 2^-37: the area test squares the area, which must stay finite and non-zero.)
+        for (int i = 0; i < 68; ++i) {
+            const float size = std::ldexp(1.0f, 30 - i);
+            addTriangle(scene, Vec3(0.0f), Vec3(size, 0, 0.5f * size), Vec3(0, size, size));
+        }
+        REQUIRE(scene.triangles.size() == 68);
+        WideBvhConfig config;
+        config.binary.binCount = 2;
+        config.binary.maxLeafSize = 1;
+        config.maxLeafPrimitives = 1;
+        std::vector<Aabb> bounds;
+        for (const Triangle& tri : scene.triangles) {
+            Aabb box;
+            for (uint32_t v : tri.v) box.extend(scene.positions[v]);
+            bounds.push_back(box);
+        }
+        CHECK(buildFromBoxes(bounds, config.binary).depth > 40);
+        for (WideNodeKind kind : {WideNodeKind::floatBoxes, WideNodeKind::quantizedBoxes}) {
+            const std::unique_ptr<Accel> accel = buildWideBvh(scene, kind, config);
+            CHECK(wideStackEntries(accel->stats().depth) <= kWideStackCapacity);
+            Rng rng(62, 0, 0);
+            std::vector<Ray> rays;
+            for (int i = 0; i < 2000; ++i) {
+                rays.push_back(randomRay(rng, scene));
+                checkAgainstBruteForce(scene, *accel, rays.back());
+            }
+            checkPacketsAgainstSingleRays(scene, *accel, rays, rng);
+        }
+    }
+    SUBCASE("leaves of one primitive up to a full block") {
+        const Scene scene = randomSoup(63, 700, 30);
+        for (int leaf : {1, 2, kWideWidth / 2, kWideWidth}) {
+            for (WideNodeKind kind : {WideNodeKind::floatBoxes, WideNodeKind::quantizedBoxes}) {
+                CAPTURE(leaf);
+                WideBvhConfig config;
+                config.maxLeafPrimitives = leaf;
+                config.binary.maxLeafSize = std::min(leaf, config.binary.maxLeafSize);
+                const std::unique_ptr<Accel> accel = buildWideBvh(scene, kind, config);
+                Rng rng(64, 0, 0);
+                std::vector<Ray> rays;
+                for (int i = 0; i < 800; ++i) {
+                    rays.push_back(randomRay(rng, scene));
+                    checkAgainstBruteForce(scene, *accel, rays.back());
+                }
+                checkPacketsAgainstSingleRays(scene, *accel, rays, rng);
+            }
         }
     }
 }
@@ -524,36 +843,43 @@ TEST_CASE("closed icosphere: rays from inside never escape") {
         const Scene sphere = icosphere(4, scale, center);
         REQUIRE(sphere.triangles.size() == 5120);
         REQUIRE(isClosed(sphere));
-        const std::unique_ptr<Accel> accel = buildAccel(sphere);
+        for (const auto& accel : buildAllLayouts(sphere)) {
+            const std::string layout = accel->stats().layout;
+        CAPTURE(layout);
 
-        // Directions through every vertex and every edge midpoint, plus random ones,
-        // from the centre and from off-centre points.
-        std::vector<Vec3> targets(sphere.positions);
-        for (const Triangle& tri : sphere.triangles) {
-            for (int i = 0; i < 3; ++i)
-                targets.push_back(0.5f * (sphere.positions[tri.v[i]] + sphere.positions[tri.v[(i + 1) % 3]]));
-        }
-        Rng rng(70, 0, 0);
-        int escaped = 0, wrongDistance = 0, rays = 0;
-        for (const Vec3& org : {center, center + scale * Vec3(0.3f, -0.2f, 0.1f), center + scale * Vec3(0, 0, -0.9f)}) {
-            std::vector<Vec3> dirs;
-            for (const Vec3& target : targets) dirs.push_back(target - org);
-            for (int i = 0; i < 3000; ++i) dirs.push_back(randomDirection(rng));
-            for (const Vec3& dir : dirs) {
-                const Ray ray{org, dir};
-                Hit hit;
-                ++rays;
-                if (!accel->intersect(ray, hit) || !accel->occluded(ray)) {
-                    ++escaped;
-                } else {
-                    const float radiusAtHit = glm::length(org + hit.t * dir - center);
-                    wrongDistance += std::fabs(radiusAtHit - scale) > 0.01f * scale;
-                }
+            // Directions through every vertex and every edge midpoint, plus random ones,
+            // from the centre and from off-centre points.
+            std::vector<Vec3> targets(sphere.positions);
+            for (const Triangle& tri : sphere.triangles) {
+                for (int i = 0; i < 3; ++i)
+                    targets.push_back(0.5f * (sphere.positions[tri.v[i]] + sphere.positions[tri.v[(i + 1) % 3]]));
             }
+            Rng rng(70, 0, 0);
+            int escaped = 0, wrongDistance = 0, rays = 0;
+            for (const Vec3& org : {center, center + scale * Vec3(0.3f, -0.2f, 0.1f), center + scale * Vec3(0, 0, -0.9f)}) {
+                std::vector<Vec3> dirs;
+                for (const Vec3& target : targets) dirs.push_back(target - org);
+                for (int i = 0; i < 3000; ++i) dirs.push_back(randomDirection(rng));
+                std::vector<Ray> packetRays;
+                for (const Vec3& dir : dirs) {
+                    const Ray ray{org, dir};
+                    packetRays.push_back(ray);
+                    Hit hit;
+                    ++rays;
+                    if (!accel->intersect(ray, hit) || !accel->occluded(ray)) {
+                        ++escaped;
+                    } else {
+                        const float radiusAtHit = glm::length(org + hit.t * dir - center);
+                        wrongDistance += std::fabs(radiusAtHit - scale) > 0.01f * scale;
+                    }
+                }
+                // So packets never let a ray escape either.
+                checkPacketsAgainstSingleRays(sphere, *accel, packetRays, rng);
+            }
+            CAPTURE(rays);
+            CHECK(escaped == 0);
+            CHECK(wrongDistance == 0);
         }
-        CAPTURE(rays);
-        CHECK(escaped == 0);
-        CHECK(wrongDistance == 0);
     }
 }
 
@@ -582,50 +908,57 @@ TEST_CASE("planar grids: rays through shared vertices and edges always hit") {
                 grid.addTriangle(Triangle{{vertex(i, j), vertex(i + 1, j + 1), vertex(i, j + 1)}});
             }
         }
-        const std::unique_ptr<Accel> accel = buildAccel(grid);
-        const Vec3 normal = rotation * Vec3(0, 0, 1);
+        for (const auto& accel : buildAllLayouts(grid)) {
+            const std::string layout = accel->stats().layout;
+        CAPTURE(layout);
+            const Vec3 normal = rotation * Vec3(0, 0, 1);
 
-        // Targets: interior vertices and points on interior edges; origins on both sides.
-        std::vector<Vec3> targets;
-        for (int j = 1; j < kCells; ++j) {
-            for (int i = 1; i < kCells; ++i) {
-                const Vec3& v = grid.positions[vertex(i, j)];
-                targets.push_back(v);
-                for (const uint32_t other : {vertex(i + 1, j), vertex(i, j + 1), vertex(i + 1, j + 1)}) {
-                    targets.push_back(glm::mix(v, grid.positions[other], rng.next1D()));
-                }
-            }
-        }
-        int missed = 0, wrongDistance = 0;
-        for (const Vec3& target : targets) {
-            const float side = rng.next1D() < 0.5f ? 1.0f : -1.0f;
-            const float height = 0.2f + rng.next1D();
-            const Vec3 org = target + side * height * normal + 0.3f * (random3(rng) - 0.5f);
-            const Ray ray{org, target - org};
-            Hit hit;
-            if (!accel->intersect(ray, hit) || !accel->occluded(ray)) {
-                ++missed;
-            } else {
-                wrongDistance += std::fabs(hit.t - 1.0f) > 1e-4f;  // the target is at t = 1
-            }
-        }
-        if (!rotated) {
-            // Straight down through grid lines and vertices: edge functions exactly 0.
+            // Targets: interior vertices and points on interior edges; origins on both sides.
+            std::vector<Vec3> targets;
             for (int j = 1; j < kCells; ++j) {
                 for (int i = 1; i < kCells; ++i) {
                     const Vec3& v = grid.positions[vertex(i, j)];
-                    for (const Vec3& org : {Vec3(v.x, v.y, 1), Vec3(v.x, v.y + 0.05f * rng.next1D(), 1),
-                                            Vec3(v.x + 0.05f * rng.next1D(), v.y, 1)}) {
-                        Hit hit;
-                        missed += !accel->intersect(Ray{org, Vec3(0, 0, -1)}, hit);
-                        missed += !accel->occluded(Ray{org, Vec3(0, 0, -1)});
+                    targets.push_back(v);
+                    for (const uint32_t other : {vertex(i + 1, j), vertex(i, j + 1), vertex(i + 1, j + 1)}) {
+                        targets.push_back(glm::mix(v, grid.positions[other], rng.next1D()));
                     }
                 }
             }
+            int missed = 0, wrongDistance = 0;
+            std::vector<Ray> packetRays;
+            for (const Vec3& target : targets) {
+                const float side = rng.next1D() < 0.5f ? 1.0f : -1.0f;
+                const float height = 0.2f + rng.next1D();
+                const Vec3 org = target + side * height * normal + 0.3f * (random3(rng) - 0.5f);
+                const Ray ray{org, target - org};
+                packetRays.push_back(ray);
+                Hit hit;
+                if (!accel->intersect(ray, hit) || !accel->occluded(ray)) {
+                    ++missed;
+                } else {
+                    wrongDistance += std::fabs(hit.t - 1.0f) > 1e-4f;  // the target is at t = 1
+                }
+            }
+            if (!rotated) {
+                // Straight down through grid lines and vertices: edge functions exactly 0.
+                for (int j = 1; j < kCells; ++j) {
+                    for (int i = 1; i < kCells; ++i) {
+                        const Vec3& v = grid.positions[vertex(i, j)];
+                        for (const Vec3& org : {Vec3(v.x, v.y, 1), Vec3(v.x, v.y + 0.05f * rng.next1D(), 1),
+                                                Vec3(v.x + 0.05f * rng.next1D(), v.y, 1)}) {
+                            packetRays.push_back(Ray{org, Vec3(0, 0, -1)});  // zero direction components
+                            Hit hit;
+                            missed += !accel->intersect(Ray{org, Vec3(0, 0, -1)}, hit);
+                            missed += !accel->occluded(Ray{org, Vec3(0, 0, -1)});
+                        }
+                    }
+                }
+            }
+            checkPacketsAgainstSingleRays(grid, *accel, packetRays, rng);
+            CAPTURE(targets.size());
+            CHECK(missed == 0);
+            CHECK(wrongDistance == 0);
         }
-        CAPTURE(targets.size());
-        CHECK(missed == 0);
-        CHECK(wrongDistance == 0);
     }
 }
 
@@ -639,48 +972,57 @@ TEST_CASE("rays starting on a surface never hit it at t <= 0") {
         for (float scale : {1e-6f, 1.0f, 1e6f}) {
             Scene scene;
             addTriangle(scene, Vec3(0, 0, 0), Vec3(scale, 0, 0), Vec3(0, scale, 0));
-            const std::unique_ptr<Accel> accel = buildAccel(scene);
-            for (int i = 0; i < 3000; ++i) {
-                const Vec2 b = sampleUniformTriangle(random2(rng));
-                Vec3 dir = randomDirection(rng);
-                if (i % 4 == 0) dir.z = 0.0f;  // in the plane
-                const bool alongZ = std::fabs(dir.z) >= std::fmax(std::fabs(dir.x), std::fabs(dir.y));
-                for (float tMax : {1e-3f * scale, kInfinity}) {
-                    const Ray ray{scale * Vec3(b, 0.0f), dir, tMax};
-                    Hit hit;
-                    if (accel->intersect(ray, hit)) {
-                        CHECK_FALSE(alongZ);
-                        CHECK(hit.t > 0.0f);
-                        CHECK(hit.t <= 1e-6f * scale);
+            for (const auto& accel : buildAllLayouts(scene)) {
+                const std::string layout = accel->stats().layout;
+        CAPTURE(layout);
+                for (int i = 0; i < 3000; ++i) {
+                    const Vec2 b = sampleUniformTriangle(random2(rng));
+                    Vec3 dir = randomDirection(rng);
+                    if (i % 4 == 0) dir.z = 0.0f;  // in the plane
+                    const bool alongZ = std::fabs(dir.z) >= std::fmax(std::fabs(dir.x), std::fabs(dir.y));
+                    for (float tMax : {1e-3f * scale, kInfinity}) {
+                        const Ray ray{scale * Vec3(b, 0.0f), dir, tMax};
+                        Hit hit;
+                        if (accel->intersect(ray, hit)) {
+                            CHECK_FALSE(alongZ);
+                            CHECK(hit.t > 0.0f);
+                            CHECK(hit.t <= 1e-6f * scale);
+                        }
+                        if (alongZ || dir.z == 0.0f) CHECK_FALSE(accel->occluded(ray));
                     }
-                    if (alongZ || dir.z == 0.0f) CHECK_FALSE(accel->occluded(ray));
                 }
             }
         }
     }
     SUBCASE("from the vertices of a closed mesh") {
         const Scene scene = icosphere(3, 1.0f, Vec3(0.5f, 0.25f, 0));
-        const std::unique_ptr<Accel> accel = buildAccel(scene);
-        for (const Vec3& v : scene.positions) {
-            const Vec3 outward = v - Vec3(0.5f, 0.25f, 0);
-            Hit hit;
-            CHECK_FALSE(accel->intersect(Ray{v, outward}, hit));
-            CHECK_FALSE(accel->occluded(Ray{v, outward, 1e-3f}));
-            CHECK_FALSE(accel->intersect(Ray{v, -outward, 1e-3f}, hit));
-            REQUIRE(accel->intersect(Ray{v, -outward}, hit));
-            CHECK(hit.t > 1.9f);  // across the whole sphere
+        for (const auto& accel : buildAllLayouts(scene)) {
+            const std::string layout = accel->stats().layout;
+        CAPTURE(layout);
+            for (const Vec3& v : scene.positions) {
+                const Vec3 outward = v - Vec3(0.5f, 0.25f, 0);
+                Hit hit;
+                CHECK_FALSE(accel->intersect(Ray{v, outward}, hit));
+                CHECK_FALSE(accel->occluded(Ray{v, outward, 1e-3f}));
+                CHECK_FALSE(accel->intersect(Ray{v, -outward, 1e-3f}, hit));
+                REQUIRE(accel->intersect(Ray{v, -outward}, hit));
+                CHECK(hit.t > 1.9f);  // across the whole sphere
+            }
         }
     }
     SUBCASE("from points on triangles (rounded off the plane): any hit is in (0, tMax]") {
         const Scene scene = icosphere(3, 1.0f, Vec3(0));
-        const std::unique_ptr<Accel> accel = buildAccel(scene);
-        for (const Triangle& tri : scene.triangles) {
-            const Vec2 b = sampleUniformTriangle(random2(rng));
-            const Vec3 org = (1.0f - b.x - b.y) * scene.positions[tri.v[0]] + b.x * scene.positions[tri.v[1]] +
-                             b.y * scene.positions[tri.v[2]];
-            const Ray ray{org, randomDirection(rng), 1e-3f};
-            Hit hit;
-            if (accel->intersect(ray, hit)) CHECK((hit.t > 0.0f && hit.t <= ray.tMax));
+        for (const auto& accel : buildAllLayouts(scene)) {
+            const std::string layout = accel->stats().layout;
+        CAPTURE(layout);
+            for (const Triangle& tri : scene.triangles) {
+                const Vec2 b = sampleUniformTriangle(random2(rng));
+                const Vec3 org = (1.0f - b.x - b.y) * scene.positions[tri.v[0]] + b.x * scene.positions[tri.v[1]] +
+                                 b.y * scene.positions[tri.v[2]];
+                const Ray ray{org, randomDirection(rng), 1e-3f};
+                Hit hit;
+                if (accel->intersect(ray, hit)) CHECK((hit.t > 0.0f && hit.t <= ray.tMax));
+            }
         }
     }
 }
@@ -689,22 +1031,37 @@ TEST_CASE("occluded is open at tMax, intersect closed") {
     Scene scene;
     addTriangle(scene, Vec3(-1, -1, 3), Vec3(1, -1, 3), Vec3(0, 1, 3));
     scene.spheres.push_back(Sphere{Vec3(5, 0, 3), 1.0f});
-    const std::unique_ptr<Accel> accel = buildAccel(scene);
-    for (const Vec3& org : {Vec3(0.1f, 0.2f, 0.3f), Vec3(5.2f, 0.1f, -0.7f)}) {
-        Ray ray{org, glm::normalize(Vec3(org.x < 2 ? 0.0f : 5.0f, 0, 3) - org)};
-        Hit hit;
-        REQUIRE(accel->intersect(ray, hit));
-        const float tHit = hit.t;
-        ray.tMax = tHit;
-        CHECK(accel->intersect(ray, hit));
-        CHECK_FALSE(accel->occluded(ray));  // the blocker at exactly tMax is the target itself
-        ray.tMax = std::nextafter(tHit, 0.0f);
-        CHECK_FALSE(accel->intersect(ray, hit));
-        CHECK_FALSE(accel->occluded(ray));
-        ray.tMax = 0.999f * tHit;
-        CHECK_FALSE(accel->occluded(ray));
-        ray.tMax = std::nextafter(tHit, kInfinity);
-        CHECK(accel->occluded(ray));
+    for (const auto& accel : buildAllLayouts(scene)) {
+        const std::string layout = accel->stats().layout;
+        CAPTURE(layout);
+        std::vector<Ray> packetRays;
+        for (const Vec3& org : {Vec3(0.1f, 0.2f, 0.3f), Vec3(5.2f, 0.1f, -0.7f)}) {
+            Ray ray{org, glm::normalize(Vec3(org.x < 2 ? 0.0f : 5.0f, 0, 3) - org)};
+            Hit hit;
+            REQUIRE(accel->intersect(ray, hit));
+            const float tHit = hit.t;
+            ray.tMax = tHit;
+            CHECK(accel->intersect(ray, hit));
+            CHECK_FALSE(accel->occluded(ray));  // the blocker at exactly tMax is the target itself
+            packetRays.push_back(ray);
+            ray.tMax = std::nextafter(tHit, 0.0f);
+            CHECK_FALSE(accel->intersect(ray, hit));
+            CHECK_FALSE(accel->occluded(ray));
+            packetRays.push_back(ray);
+            ray.tMax = 0.999f * tHit;
+            CHECK_FALSE(accel->occluded(ray));
+            ray.tMax = std::nextafter(tHit, kInfinity);
+            CHECK(accel->occluded(ray));
+            packetRays.push_back(ray);
+        }
+        // The same limits in packets, in one group and in two.
+        Rng rng(95, 0, 0);
+        checkPacketsAgainstSingleRays(scene, *accel, packetRays, rng);
+        std::vector<Ray> oneGroup;
+        for (const Ray& ray : packetRays) {
+            if (ray.org.x < 2) oneGroup.push_back(ray);
+        }
+        checkPacketsAgainstSingleRays(scene, *accel, oneGroup, rng);
     }
 }
 
@@ -742,30 +1099,42 @@ TEST_CASE("Stanford bunny: build statistics, rays at every triangle hit, brute f
         return;
     }
     REQUIRE(bunny.triangles.size() == 75408);
-    const std::unique_ptr<Accel> accel = buildAccel(bunny);
-    const AccelStats stats = accel->stats();
-    MESSAGE("bunny: " << stats.nodes << " nodes, " << stats.leaves << " leaves, depth " << stats.depth
-                      << ", SAH cost " << stats.sahCost << ", " << stats.bytes / 1024 << " KiB, built in "
-                      << stats.buildSeconds * 1e3 << " ms");
-    CHECK(stats.nodes == 2 * stats.leaves - 1);
-    CHECK(stats.sahCost < 100.0);
-
-    // From outside toward the centroid of every triangle, however tiny: the first
-    // hit may be nearer (the bunny hides itself) but is never missing. (Not toward
-    // vertices: one on the silhouette can be missed by a ray rounded past it.)
-    // t may exceed 1 a little where the ray grazes the triangle.
-    int missed = 0;
-    for (const Vec3& eye : {Vec3(2, 1.5f, 2.5f), Vec3(-2.5f, -1, -2), Vec3(0.1f, 3, 0.2f)}) {
-        for (const Triangle& tri : bunny.triangles) {
-            const Vec3 centroid =
-                (bunny.positions[tri.v[0]] + bunny.positions[tri.v[1]] + bunny.positions[tri.v[2]]) / 3.0f;
-            const Ray ray{eye, centroid - eye};
-            Hit hit;
-            missed += !accel->intersect(ray, hit) || hit.t > 1.001f;
+    for (const auto& accel : buildAllLayouts(bunny)) {
+        const std::string layout = accel->stats().layout;
+        CAPTURE(layout);
+        const AccelStats stats = accel->stats();
+        MESSAGE("bunny, " << layout << " (width " << stats.width << "): " << stats.nodes << " nodes, "
+                          << stats.leaves << " leaves, depth " << stats.depth << ", SAH cost " << stats.sahCost << ", "
+                          << stats.bytes / 1024 << " KiB (" << double(stats.bytes) / bunny.triangles.size()
+                          << " B/triangle), built in " << stats.buildSeconds * 1e3 << " ms");
+        if (stats.width == 2) {
+            CHECK(stats.nodes == 2 * stats.leaves - 1);
+        } else {
+            CHECK(stats.leaves <= static_cast<size_t>(stats.width) * stats.nodes);
+            CHECK(stats.nodes < stats.leaves);
         }
-    }
-    CHECK(missed == 0);
+        CHECK(stats.sahCost < 100.0);
 
-    Rng rng(100, 0, 0);
-    for (int i = 0; i < 60; ++i) checkAgainstBruteForce(bunny, *accel, randomRay(rng, bunny, 1.0f, Vec3(-0.5f)));
+        // From outside toward the centroid of every triangle, however tiny: the first
+        // hit may be nearer (the bunny hides itself) but is never missing. (Not toward
+        // vertices: one on the silhouette can be missed by a ray rounded past it.)
+        // t may exceed 1 a little where the ray grazes the triangle.
+        // In triangle order the rays are roughly coherent: packets of them must agree too.
+        int missed = 0;
+        Rng rng(100, 0, 0);
+        for (const Vec3& eye : {Vec3(2, 1.5f, 2.5f), Vec3(-2.5f, -1, -2), Vec3(0.1f, 3, 0.2f)}) {
+            std::vector<Ray> rays;
+            for (const Triangle& tri : bunny.triangles) {
+                const Vec3 centroid =
+                    (bunny.positions[tri.v[0]] + bunny.positions[tri.v[1]] + bunny.positions[tri.v[2]]) / 3.0f;
+                rays.push_back(Ray{eye, centroid - eye});
+                Hit hit;
+                missed += !accel->intersect(rays.back(), hit) || hit.t > 1.001f;
+            }
+            checkPacketsAgainstSingleRays(bunny, *accel, rays, rng);
+        }
+        CHECK(missed == 0);
+
+        for (int i = 0; i < 60; ++i) checkAgainstBruteForce(bunny, *accel, randomRay(rng, bunny, 1.0f, Vec3(-0.5f)));
+    }
 }

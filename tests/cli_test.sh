@@ -106,6 +106,29 @@ if [ $? -eq 2 ] && grep -q "overlap" stderr.txt && [ ! -e dup.pfm ]; then ok; el
 "$render" merge shard2.film sun1.film -o mixed.pfm 2>stderr.txt
 if [ $? -eq 2 ] && grep -q "another scene" stderr.txt; then ok; else bad "mixed-scene merge accepted"; fi
 
+# render-mpi (the second argument, if built): 2 ranks on this machine give the bits of
+# one process, for --spp, for the pass count the ranks agreed on under --time, and when
+# resuming; bad input exits 2 with one line.
+if [ -z "${2:-}" ] || ! command -v mpirun >/dev/null; then
+    echo "cli: render-mpi tests skipped (render-mpi not built or no mpirun)"
+else
+    render_mpi=$(realpath "$2")
+    mpi=(mpirun --allow-run-as-root --oversubscribe -np 2 "$render_mpi")
+    "$render" $args --spp 37 -o single37.pfm 2>/dev/null
+    "${mpi[@]}" $args --spp 37 -o mpi37.pfm 2>stderr.txt
+    if [ $? -eq 0 ] && cmp -s single37.pfm mpi37.pfm; then ok; else bad "mpirun -np 2 differs: $(cat stderr.txt)"; fi
+    "${mpi[@]}" $args --time 1 -o mpitime.pfm --stats mpitime.json 2>stderr.txt
+    spp=$(sed -n 's/.*"spp": \([0-9]*\).*/\1/p' mpitime.json)
+    "$render" $args --spp "${spp:-1}" -o singletime.pfm 2>/dev/null
+    if cmp -s singletime.pfm mpitime.pfm; then ok; else bad "mpirun --time ($spp spp) differs: $(cat stderr.txt)"; fi
+    "${mpi[@]}" $args --spp 2000 --resume cut.film -o mpiresumed.pfm 2>stderr.txt
+    if cmp -s whole.pfm mpiresumed.pfm; then ok; else bad "mpirun --resume differs: $(cat stderr.txt)"; fi
+    "${mpi[@]}" missing.scene -o mpibad.png --quiet 2>stderr.txt
+    rc=$?
+    if [ $rc -eq 2 ] && [ "$(grep -c '^render: ' stderr.txt)" -eq 1 ] && grep -q "missing.scene: no such file" stderr.txt &&
+        [ ! -e mpibad.png ]; then ok; else bad "mpirun bad input: rc $rc $(cat stderr.txt)"; fi
+fi
+
 "$render" --list-scenes >list.txt
 if grep -q "^  cornell " list.txt && grep -q "cornell-background" list.txt; then ok; else bad "--list-scenes"; fi
 "$render" --help >help.txt && grep -q -- "--integrator" help.txt && ok || bad "--help"

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <map>
 
+#include "render/film_file.h"
 #include "scene/input_error.h"
 #include "scene/load.h"
 #include "scratch_dir.h"
@@ -21,7 +22,7 @@ namespace fs = std::filesystem;
 const fs::path kCorpus = fs::path(__FILE__).parent_path() / "bad";
 
 // File -> what its error message must contain. The .mtl files are reached through
-// the .obj file of the same name.
+// the .obj file of the same name; .film files are read as --resume and merge read them.
 const std::map<std::string, std::string> kExpected = {
     // OBJ numbers
     {"nan-vertex.obj", "nan-vertex.obj:2: non-finite coordinate 'nan'"},
@@ -108,13 +109,19 @@ const std::map<std::string, std::string> kExpected = {
     {"point-light-keyword.scene", "point-light-keyword.scene:1: expected 'intensity', not 'power'"},
     {"truncated.scene", "truncated.scene:3: missing number (usage: camera eye"},
     {"binary.scene", "binary.scene: not a text scene file"},
+    // film files: what fuzzing (tests/fuzz/) and review found in readFilmFile
+    {"film-fingerprint-not-hex.film", "film-fingerprint-not-hex.film: bad fingerprint line"},
+    {"film-size-huge.film", "film-size-huge.film: truncated or oversized film data"},
+    {"film-samples-odd.film", "film-samples-odd.film: bad sample range"},
 };
 
 // The message of the InputError that loading path throws; fails the test if none.
 std::string errorOf(const std::string& path) {
     std::vector<std::string> warnings;
+    FilmInfo info;
     try {
-        loadScene(path, warnings);
+        if (fs::path(path).extension() == ".film") readFilmFile(path, info);
+        else loadScene(path, warnings);
     } catch (const InputError& e) {
         return e.what();
     }

@@ -21,6 +21,7 @@ struct RenderJob {
     IntegratorSettings integratorSettings;
     int spp = 16;
     uint64_t seed = 1;
+    SamplerKind sampler = SamplerKind::Independent;
     int threads = 1;
     int tile = 16;
     LightSelection lightSelection = LightSelection::Power;
@@ -41,6 +42,7 @@ inline Rendered renderScene(const Scene& scene, const RenderJob& job) {
     RenderSettings settings;
     settings.spp = job.spp;
     settings.seed = job.seed;
+    settings.sampler = job.sampler;
     settings.tileSize = job.tile;
     settings.bounceFilms = job.bounceFilms;
     Rendered r{Film(scene.camera.width, scene.camera.height), {}};
@@ -101,23 +103,30 @@ inline MeanEstimate regionDifference(const Film& a, const Film& b, int channel, 
     return e;
 }
 
-// Two estimators of the same image: per quadrant and channel, the mean difference is
-// within 5 standard errors of zero (a false alarm about once in 2 million per check),
-// plus a relative slack for floating-point rounding where both are deterministic.
-inline void checkQuadrantsAgree(const Film& reference, const Film& other, const std::string& what,
-                                double relativeSlack = 1e-5) {
+// Two estimators of the same image: in each cell of a grid x grid split of the image and
+// each channel, the mean difference is within 5 standard errors of zero (a false alarm
+// about once in 2 million per check), plus a relative slack for floating-point rounding
+// where both are deterministic. Finer grids catch errors confined to a small region.
+inline void checkRegionsAgree(const Film& reference, const Film& other, const std::string& what, int grid,
+                              double relativeSlack = 1e-5) {
     const int w = reference.width(), h = reference.height();
-    for (int quadrant = 0; quadrant < 4; ++quadrant) {
-        const int x0 = (quadrant & 1) * w / 2, y0 = (quadrant >> 1) * h / 2;
-        const int x1 = x0 + w / 2, y1 = y0 + h / 2;
+    for (int cell = 0; cell < grid * grid; ++cell) {
+        const int x0 = (cell % grid) * w / grid, y0 = (cell / grid) * h / grid;
+        const int x1 = (cell % grid + 1) * w / grid, y1 = (cell / grid + 1) * h / grid;
         for (int c = 0; c < 3; ++c) {
             const MeanEstimate ref = regionMean(reference, c, x0, y0, x1, y1);
             const MeanEstimate d = regionDifference(other, reference, c, x0, y0, x1, y1);
-            INFO(what << ", quadrant " << quadrant << ", channel " << c << ": reference " << ref.mean
-                      << ", other - reference " << d.mean << " (standard error " << d.standardError << ")");
+            INFO(what << ", cell " << cell << " of " << grid << "x" << grid << ", channel " << c << ": reference "
+                      << ref.mean << ", other - reference " << d.mean << " (standard error " << d.standardError
+                      << ")");
             CHECK(std::fabs(d.mean) < 5.0 * d.standardError + relativeSlack * std::fabs(ref.mean) + 1e-7);
         }
     }
+}
+
+inline void checkQuadrantsAgree(const Film& reference, const Film& other, const std::string& what,
+                                double relativeSlack = 1e-5) {
+    checkRegionsAgree(reference, other, what, 2, relativeSlack);
 }
 
 // A built-in scene at size x size pixels.

@@ -1,11 +1,13 @@
-// The scalar binary BVH behind Accel: a binned-SAH tree (bvh_build.h) over the
+// The scalar binary BVH (AccelLayout::binary): a binned-SAH tree (bvh_build.h) over the
 // scene's triangles and spheres, traversed near child first with an explicit stack.
 #include <array>
 #include <cassert>
 #include <cmath>
 
-#include "accel/accel.h"
+#include "accel/binary_bvh.h"
 #include "accel/bvh_build.h"
+#include "accel/primitives.h"
+#include "accel/slab_test.h"
 #include "accel/sphere_test.h"
 #include "accel/triangle_test.h"
 #include "platform/timer.h"
@@ -13,10 +15,7 @@
 namespace rt {
 namespace {
 
-// The per-ray part of the slab test. Near and far planes are picked by the sign
-// of the inverse direction (Williams et al., "An Efficient and Robust Ray-Box
-// Intersection Algorithm", JGT 2005), so a zero direction component, whose
-// inverse is +-inf, needs no special case.
+// The per-ray part of the slab test (slab_test.h).
 struct BoxRay {
     Vec3 org;
     Vec3 invDir;
@@ -27,14 +26,7 @@ struct BoxRay {
     }
 };
 
-// Widening the far distance by 1 + 2 gamma(3) makes the float slab test
-// conservative: a box the exact ray touches is never missed (Ize, "Robust BVH Ray
-// Traversal", JCGT 2013), which the watertight triangle test relies on.
-constexpr float kFarWidening = 1.0f + 2.0f * (3.0f * 0x1p-24f) / (1.0f - 3.0f * 0x1p-24f);
-
 // Whether the ray meets the box for some t in [0, tMax]; tEntry is where it enters.
-// A ray parallel to a slab that starts on one of its planes gives 0 * inf = NaN;
-// the comparisons below ignore a NaN, which counts the origin as inside (closed box).
 inline bool hitBox(const Aabb& box, const BoxRay& ray, float tMax, float& tEntry) {
     float tNear = 0.0f;
     float tFar = tMax;
@@ -98,52 +90,17 @@ private:
     AccelStats stats_;
 };
 
-// Primitives without a surface are left out of the tree: a zero-area triangle
-// (Scene::addTriangle rejects them, a hand-filled Scene may not) could still be
-// hit through rounding in the shear, with no normal to shade with.
 BvhAccel::BvhAccel(const Scene& scene) {
     const platform::Timer timer;
     const size_t triangleCount = scene.triangles.size();
-    std::vector<uint32_t> primIds;  // the primitives in the tree, as scene ids
-    std::vector<Aabb> bounds;
-    primIds.reserve(scene.primitiveCount());
-    bounds.reserve(scene.primitiveCount());
-    for (size_t i = 0; i < triangleCount; ++i) {
-        const Triangle& tri = scene.triangles[i];
-        const Vec3& p0 = scene.positions[tri.v[0]];
-        const Vec3& p1 = scene.positions[tri.v[1]];
-        const Vec3& p2 = scene.positions[tri.v[2]];
-        if (!(glm::length(glm::cross(p1 - p0, p2 - p0)) > 0.0f)) continue;
-        Aabb box;
-        box.extend(p0);
-        box.extend(p1);
-        box.extend(p2);
-        primIds.push_back(static_cast<uint32_t>(i));
-        bounds.push_back(box);
-    }
-    for (size_t i = 0; i < scene.spheres.size(); ++i) {
-        const Sphere& sphere = scene.spheres[i];
-        if (!(sphere.radius > 0.0f)) continue;
-        // Rounded outward: centre +- radius in float may cut off the sphere's extremes.
-        Aabb box;
-        for (int axis = 0; axis < 3; ++axis) {
-            box.lo[axis] = std::nextafter(sphere.center[axis] - sphere.radius, -kInfinity);
-            box.hi[axis] = std::nextafter(sphere.center[axis] + sphere.radius, kInfinity);
-        }
-        primIds.push_back(static_cast<uint32_t>(triangleCount + i));
-        bounds.push_back(box);
-    }
-    std::vector<Vec3> centroids;
-    centroids.reserve(bounds.size());
-    for (const Aabb& box : bounds) centroids.push_back(box.center());
-
-    Bvh bvh = buildBvh(bounds, centroids);
+    const AccelPrimitives prims = collectPrimitives(scene);
+    Bvh bvh = buildBvh(prims.bounds, prims.centroids);
     assert(bvh.depth <= kBvhMaxDepth);  // the traversal stack's size
     nodes_ = std::move(bvh.nodes);
 
-    trianglesBefore_.reserve(primIds.size() + 1);
+    trianglesBefore_.reserve(prims.size() + 1);
     for (uint32_t index : bvh.primOrder) {
-        const uint32_t id = primIds[index];
+        const uint32_t id = prims.ids[index];
         trianglesBefore_.push_back(static_cast<uint32_t>(triangles_.size()));
         if (id < triangleCount) {
             const Triangle& tri = scene.triangles[id];
@@ -158,6 +115,7 @@ BvhAccel::BvhAccel(const Scene& scene) {
     }
     trianglesBefore_.push_back(static_cast<uint32_t>(triangles_.size()));
 
+    stats_.layout = accelLayoutName(AccelLayout::binary);
     stats_.nodes = nodes_.size();
     stats_.leaves = bvh.leafCount;
     stats_.depth = bvh.depth;
@@ -203,7 +161,7 @@ bool BvhAccel::traverse(const Ray& ray, float tMax, Hit& closest) const {
     if (nodes_.empty()) return false;
     const BoxRay boxRay(ray);
     float tEntry;
-    if (!hitBox(nodes_[0].bounds, boxRay, tMax, tEntry)) return false;
+    if (!hitBox(nodes_[0].bounds, boxRay, cullDistance(tMax), tEntry)) return false;
     const WatertightRay triangleRay(ray.org, ray.dir);
 
     struct Deferred {
@@ -223,8 +181,8 @@ bool BvhAccel::traverse(const Ray& ray, float tMax, Hit& closest) const {
             }
         } else {
             float tLeft, tRight;
-            const bool hitLeft = hitBox(nodes_[node.first].bounds, boxRay, tMax, tLeft);
-            const bool hitRight = hitBox(nodes_[node.first + 1].bounds, boxRay, tMax, tRight);
+            const bool hitLeft = hitBox(nodes_[node.first].bounds, boxRay, cullDistance(tMax), tLeft);
+            const bool hitRight = hitBox(nodes_[node.first + 1].bounds, boxRay, cullDistance(tMax), tRight);
             if (hitLeft && hitRight) {
                 const bool leftFirst = tLeft <= tRight;
                 assert(stackSize < stack.size());
@@ -239,13 +197,13 @@ bool BvhAccel::traverse(const Ray& ray, float tMax, Hit& closest) const {
         }
         do {
             if (stackSize == 0) return found;
-        } while (stack[--stackSize].tEntry > tMax);
+        } while (stack[--stackSize].tEntry > cullDistance(tMax));
         nodeIndex = stack[stackSize].node;
     }
 }
 
 }  // namespace
 
-std::unique_ptr<Accel> buildAccel(const Scene& scene) { return std::make_unique<BvhAccel>(scene); }
+std::unique_ptr<Accel> buildBinaryBvh(const Scene& scene) { return std::make_unique<BvhAccel>(scene); }
 
 }  // namespace rt

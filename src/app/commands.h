@@ -1,10 +1,21 @@
 // The two commands of the `render` program. Each returns the exit status; bad
 // input throws InputError (exit 2).
 #pragma once
+#include <functional>
+
+#include "render/renderer.h"
 
 namespace rt {
 
-int renderCommand(int argc, char** argv);  // render [SCENE] [options]
-int mergeCommand(int argc, char** argv);   // render merge FILE.film... -o OUT...
+// Where a render's samples are rendered: all in this process by default; render-mpi
+// (mpi_main.cpp) shares them among processes, of which one reports and writes.
+struct SampleRendering {
+    std::function<RenderStats(const SceneView&, const Integrator&, const RenderSettings&, Film&, const ProgressFn&)>
+        render = rt::render;
+    bool reports = true;  // prints the warnings and the summary, writes the outputs
+};
+
+int renderCommand(int argc, char** argv, const SampleRendering& rendering = {});  // render [SCENE] [options]
+int mergeCommand(int argc, char** argv);  // render merge FILE.film... -o OUT...
 
 }  // namespace rt

@@ -84,6 +84,7 @@ const char* usageText() {
            "                   they sum to the image (successive approximations)\n"
            "  --width, --height  image size (default: the scene's)\n"
            "  --seed S         random seed (default 0); same seed, same image, any thread count\n"
+           "  --sampler S      random numbers: independent (default) or sobol (Owen-scrambled Sobol)\n"
            "  --tile N         tile edge in pixels (default 16)\n"
            "  --stats FILE     write the summary as JSON\n"
            "  --exposure E     scale before PNG/PPM encoding (PFM stays linear)\n"
@@ -139,6 +140,10 @@ Options parseOptions(int argc, const char* const* argv) {
         else if (arg == "--width") o.width = int(parseInteger(arg, value(), 1, kMaxResolution));
         else if (arg == "--height") o.height = int(parseInteger(arg, value(), 1, kMaxResolution));
         else if (arg == "--seed") o.seed = uint64_t(parseInteger(arg, value(), 0, (1ll << 62)));
+        else if (arg == "--sampler") {
+            const std::string s = value();
+            if (!parseSamplerKind(s, o.sampler)) usageError("--sampler: '" + s + "' is not independent or sobol");
+        }
         else if (arg == "--tile") o.tile = int(parseInteger(arg, value(), 1, 4096));
         else if (arg == "--stats") o.statsPath = value();
         else if (arg == "--checkpoint") o.checkpointPath = value();

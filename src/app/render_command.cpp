@@ -78,6 +78,7 @@ uint64_t renderFingerprint(const Scene& scene, const Options& o) {
     addToFingerprint(fp, o.integratorSettings);
     fp.add(int(o.lightSelection));
     fp.add(o.seed);
+    fp.add(int(o.sampler));
     return fp.value();
 }
 
@@ -95,7 +96,7 @@ Film resumeFilm(const Options& o, const Scene& scene, uint64_t fingerprint, Film
 
 }  // namespace
 
-int renderCommand(int argc, char** argv) {
+int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     const Options o = parseOptions(argc, argv);
     if (o.help) {
         std::fputs(usageText(), stdout);
@@ -139,7 +140,8 @@ int renderCommand(int argc, char** argv) {
     const std::unique_ptr<Accel> accel = buildAccel(scene);
     const LightSet lights(scene, o.lightSelection);
     if (lights.empty()) warnings.push_back("the scene has no light and no background: the image will be black");
-    for (const std::string& w : warnings) std::fprintf(stderr, "render: warning: %s\n", w.c_str());
+    if (rendering.reports)
+        for (const std::string& w : warnings) std::fprintf(stderr, "render: warning: %s\n", w.c_str());
 
     const SceneView view{scene, *accel, lights};
     const std::unique_ptr<Integrator> integrator = makeIntegrator(o.integrator, view, o.integratorSettings);
@@ -151,6 +153,7 @@ int renderCommand(int argc, char** argv) {
     settings.timeSeconds = o.timeSeconds;
     settings.tileSize = o.tile;
     settings.seed = o.seed;
+    settings.sampler = o.sampler;
     if (o.shardCount) {
         settings.firstSample = int(int64_t(o.shardIndex - 1) * o.spp / o.shardCount);
         settings.spp = int(int64_t(o.shardIndex) * o.spp / o.shardCount);
@@ -173,7 +176,7 @@ int renderCommand(int argc, char** argv) {
     platform::installStopHandlers();
     ProgressBar bar(!o.quiet);
     platform::Timer sinceCheckpoint;
-    const RenderStats stats = render(view, *integrator, settings, film, [&](int done, int total, double s) {
+    const RenderStats stats = rendering.render(view, *integrator, settings, film, [&](int done, int total, double s) {
         bar.update(done, total, s, o.timeSeconds);
         if (o.checkpointEvery > 0.0 && sinceCheckpoint.seconds() >= o.checkpointEvery) {
             const std::string problem = writeFilmFile(checkpointPath, film, infoAfter(settings.firstSample, done));
@@ -182,6 +185,7 @@ int renderCommand(int argc, char** argv) {
         }
     });
     bar.finish();
+    if (!rendering.reports) return 0;
 
     const FilmInfo info = infoAfter(stats.firstSample, stats.endSample);
     std::string problem = writeOutputs(outputs, film, info, o.exposure);

@@ -40,6 +40,10 @@ enum class MisHeuristic { Balance, Power };
 //                 q = min(1, fr cos / p), which equals the first for ideal sampling.
 enum class RouletteMode { Reflectance, Throughput, Sampled };
 
+// Radiosity: the linear system's solver, and how its form factors are computed.
+enum class RadiositySolver { Jacobi, GaussSeidel, Shooting };
+enum class FormFactorMethod { MonteCarlo, Hemicube };
+
 struct IntegratorSettings {
     int maxDepth = 0;  // path segments from the camera, 0 = no limit (roulette ends paths)
     int minDepth = 0;  // segments before roulette may end a path
@@ -47,6 +51,12 @@ struct IntegratorSettings {
     RouletteMode roulette = RouletteMode::Reflectance;
     bool shadows = false;  // local: shadow rays to its point lights (render --shadows)
     int lightSamples = 1;  // distributed: light samples per hit, >= 1 (render --light-samples)
+    // radiosity, radiosity-stochastic (see integrator/radiosity.h)
+    float patchSize = 0.0f;  // longest patch edge in scene units; 0 = 1/16 of the bounding-box diagonal
+    RadiositySolver solver = RadiositySolver::GaussSeidel;
+    FormFactorMethod formFactors = FormFactorMethod::MonteCarlo;
+    int formFactorRays = 256;  // per patch (hemicube: about this many pixels; stochastic: in the first sweep)
+    bool interpolate = false;  // display vertex radiosity interpolated over each patch, not its constant
 };
 
 class Integrator {

@@ -77,22 +77,17 @@ RadiosityMesh::RadiosityMesh(const Scene& scene, float patchSize, size_t maxPatc
     }
     shareCorners();
 
-    // One warning per approximation, naming the materials it concerns.
+    // One warning naming the materials cut down to their diffuse part.
     std::vector<bool> used(scene.materials.size(), false);
     for (const Patch& p : patches_) used[p.material] = true;
-    std::vector<std::string> nonDiffuse, twoSided;
+    std::vector<std::string> nonDiffuse;
     for (size_t m = 0; m < used.size(); ++m) {
-        if (!used[m]) continue;
         const Material& mat = scene.materials[m];
-        if (!isBlack(mat.ks) || !isBlack(mat.km)) nonDiffuse.push_back(mat.name);
-        if (mat.emits() && mat.twoSidedEmission) twoSided.push_back(mat.name);
+        if (used[m] && (!isBlack(mat.ks) || !isBlack(mat.km))) nonDiffuse.push_back(mat.name);
     }
     if (!nonDiffuse.empty())
         warnings_.push_back("radiosity: material(s) " + quotedList(nonDiffuse) +
                             " have glossy, mirror or glass parts: treated as their diffuse part kd only");
-    if (!twoSided.empty())
-        warnings_.push_back("radiosity: two-sided emitter(s) " + quotedList(twoSided) +
-                            " light the solution from the front side only");
 }
 
 void RadiosityMesh::addPatch(uint32_t prim, const std::array<Vec3, 4>& corners, float area, const Vec3& centre,
@@ -134,8 +129,13 @@ Vec3 RadiosityMesh::triangleGridPoint(const Triangle& tri, uint32_t n, uint32_t 
 void RadiosityMesh::meshTriangle(uint32_t prim) {
     const Triangle& tri = scene_.triangles[prim];
     const uint32_t n = static_cast<uint32_t>(gridSize(scene_, prim, patchSize_).n);
-    grids_[prim] = {static_cast<uint32_t>(patches_.size()), n, 0};
     const Vec3& p0 = scene_.positions[tri.v[0]];
+    // A point in the plane has no rounding error along the normal when the plane is a
+    // coordinate plane (z = 0), yet the intersection test rounds at the scale of the
+    // vertex coordinates: offset by that scale too (pbrt's conservative t test, in the origin).
+    const Vec3 extent = glm::max(glm::abs(p0), glm::max(glm::abs(scene_.positions[tri.v[1]]),
+                                                        glm::abs(scene_.positions[tri.v[2]])));
+    grids_[prim] = {static_cast<uint32_t>(patches_.size()), n, 0, errorGamma(16) * maxComponent(extent)};
     const Vec3 cross = glm::cross(scene_.positions[tri.v[1]] - p0, scene_.positions[tri.v[2]] - p0);
     const Vec3 normal = glm::normalize(cross);
     const float area = 0.5f * glm::length(cross) / float(n * n);
@@ -209,7 +209,7 @@ PatchSample RadiosityMesh::sample(uint32_t i, Vec2 u) const {
     const float b0 = 1.0f - b.x - b.y;
     PatchSample ps;
     ps.p = b0 * c[0] + b.x * c[1] + b.y * c[2];
-    ps.pError = errorGamma(7) * (glm::abs(b0 * c[0]) + glm::abs(b.x * c[1]) + glm::abs(b.y * c[2]));
+    ps.pError = errorGamma(7) * (glm::abs(b0 * c[0]) + glm::abs(b.x * c[1]) + glm::abs(b.y * c[2])) + Vec3(g.margin);
     ps.n = patch.normal;
     return ps;
 }
@@ -220,7 +220,7 @@ PatchSample RadiosityMesh::centrePoint(uint32_t i) const {
     const std::array<Vec3, 4>& c = corners_[i];
     PatchSample ps;
     ps.p = patch.centre;
-    ps.pError = errorGamma(7) * (glm::abs(c[0]) + glm::abs(c[1]) + glm::abs(c[2]));
+    ps.pError = errorGamma(7) * (glm::abs(c[0]) + glm::abs(c[1]) + glm::abs(c[2])) + Vec3(grids_[patch.prim].margin);
     ps.n = patch.normal;
     return ps;
 }
@@ -261,7 +261,7 @@ void RadiosityMesh::shareCorners() {
     std::vector<Corner> all;
     all.reserve(4 * patches_.size());
     for (uint32_t p = 0; p < patches_.size(); ++p) {
-        const int count = isSphere(patches_[p].prim) ? 4 : 3;
+        const int count = cornerCount(p);
         for (int k = 0; k < count; ++k) all.push_back({positionKey(corners_[p][k]), p, uint32_t(k)});
     }
     std::sort(all.begin(), all.end(), [](const Corner& x, const Corner& y) {
@@ -296,7 +296,7 @@ std::vector<Spectrum> RadiosityMesh::cornerAverages(const std::vector<Spectrum>&
     std::vector<double> weight(vertexCount_, 0.0);
     for (uint32_t p = 0; p < patches_.size(); ++p) {
         const std::array<uint32_t, 4>& v = vertexOf_[p];
-        const int count = isSphere(patches_[p].prim) ? 4 : 3;
+        const int count = cornerCount(p);
         for (int k = 0; k < count; ++k) {
             // A pole cell has two corners on one vertex: count the patch there once.
             if (std::find(v.begin(), v.begin() + k, v[k]) != v.begin() + k) continue;
@@ -305,11 +305,13 @@ std::vector<Spectrum> RadiosityMesh::cornerAverages(const std::vector<Spectrum>&
         }
     }
     std::vector<Spectrum> out(4 * patches_.size(), Spectrum(0.0f));
-    for (uint32_t p = 0; p < patches_.size(); ++p)
-        for (int k = 0; k < 4; ++k) {
+    for (uint32_t p = 0; p < patches_.size(); ++p) {
+        const int count = cornerCount(p);
+        for (int k = 0; k < count; ++k) {
             const uint32_t v = vertexOf_[p][k];
             if (weight[v] > 0.0) out[4 * p + k] = Spectrum(sum[v] / weight[v]);
         }
+    }
     return out;
 }
 

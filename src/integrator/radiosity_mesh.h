@@ -51,7 +51,7 @@ public:
     size_t size() const { return patches_.size(); }
     const Patch& operator[](size_t i) const { return patches_[i]; }
     float patchSize() const { return patchSize_; }
-    // One line per approximation made (non-diffuse materials, two-sided emitters).
+    // Lines for the user about approximations made (non-diffuse materials).
     const std::vector<std::string>& warnings() const { return warnings_; }
 
     // The patch containing sp (a hit of primitive hit.prim, any side).
@@ -73,9 +73,11 @@ private:
         uint32_t firstPatch = 0;
         uint32_t n = 1;     // triangle: parts per edge; sphere: latitude bands
         uint32_t nPhi = 0;  // sphere: longitude sectors (0 for triangles)
+        float margin = 0.0f;  // triangle: extra origin offset against finding itself again
     };
 
     bool isSphere(uint32_t prim) const { return prim >= scene_.triangles.size(); }
+    int cornerCount(uint32_t patch) const { return isSphere(patches_[patch].prim) ? 4 : 3; }
     void meshTriangle(uint32_t prim);
     void meshSphere(uint32_t prim);
     void addPatch(uint32_t prim, const std::array<Vec3, 4>& corners, float area, const Vec3& centre,

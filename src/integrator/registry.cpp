@@ -2,6 +2,7 @@
 #include "integrator/baselines.h"
 #include "integrator/integrator.h"
 #include "integrator/path.h"
+#include "integrator/radiosity.h"
 
 namespace rt {
 
@@ -22,6 +23,13 @@ const std::vector<IntegratorInfo>& integrators() {
         {"local", "local illumination (OpenGL-style): emission, point lights and area-light centres on "
                   "diffuse/Phong at the first hit, shadows only with --shadows; no indirect light: mirrors "
                   "and glass are black"},
+        {"radiosity", "classic radiosity (Goral 1984): the scene meshed into patches (--patch-size), form "
+                      "factors by ray casting or hemicube, solved by Jacobi, Gauss-Seidel or shooting; diffuse "
+                      "interreflection only (glossy/mirror/glass as their diffuse part), radiosity constant per "
+                      "patch, one-sided patches: the image depends on the meshing"},
+        {"radiosity-stochastic", "stochastic radiosity (Bekaert): the same patches, no form factors: power shot "
+                                 "by rays in stochastic Jacobi sweeps; diffuse only, constant per patch, "
+                                 "meshing-sensitive, and noisy per patch"},
     };
     return list;
 }
@@ -31,6 +39,11 @@ void addToFingerprint(Fingerprint& fp, const IntegratorSettings& s) {
     fp.add(s.minDepth);
     fp.add(int(s.mis));
     fp.add(int(s.roulette));
+    fp.add(s.patchSize);
+    fp.add(int(s.solver));
+    fp.add(int(s.formFactors));
+    fp.add(s.formFactorRays);
+    fp.add(s.interpolate);
 }
 
 std::unique_ptr<Integrator> makeIntegrator(const std::string& name, const SceneView& view,
@@ -42,6 +55,8 @@ std::unique_ptr<Integrator> makeIntegrator(const std::string& name, const SceneV
     if (name == "distributed") return makeDistributedIntegrator(view, settings);
     if (name == "whitted") return makeWhittedIntegrator(view, settings);
     if (name == "local") return makeLocalIntegrator(view, settings);
+    if (name == "radiosity") return makeRadiosityIntegrator(view, settings);
+    if (name == "radiosity-stochastic") return makeStochasticRadiosityIntegrator(view, settings);
     return nullptr;
 }
 

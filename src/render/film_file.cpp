@@ -67,27 +67,31 @@ Film readFilmFile(const std::string& path, FilmInfo& info) {
     const size_t dataMark = bytes.find("\ndata\n");
     if (bytes.compare(0, 10, "rt-film 1\n") != 0 || dataMark == std::string::npos)
         throw bad("not an rt film file");
-    std::istringstream header(bytes.substr(10, dataMark - 10));
+    // With the line end kept, a number cut short by the end of the header still fails.
+    std::istringstream header(bytes.substr(10, dataMark + 1 - 10));
     std::string word, hex;
     int w = 0, h = 0;
     if (!(header >> word >> w >> h) || word != "size" || w < 1 || h < 1 || w > kMaxFilmSide || h > kMaxFilmSide)
         throw bad("bad size line");
-    if (!(header >> word >> hex) || word != "fingerprint" || hex.size() != 16) throw bad("bad fingerprint line");
+    if (!(header >> word >> hex) || word != "fingerprint" || hex.size() != 16 ||
+        hex.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
+        throw bad("bad fingerprint line");
     info.fingerprint = std::stoull(hex, nullptr, 16);
     if (!(header >> word) || word != "samples") throw bad("bad samples line");
     info.samples.clear();
     std::vector<std::pair<int, int>> ranges;
-    for (int b, e; header >> b >> e;) {
-        if (b < 0 || e <= b) throw bad("bad sample range");
+    for (int b, e; header >> b;) {
+        if (!(header >> e) || b < 0 || e <= b) throw bad("bad sample range");
         ranges.push_back({b, e});
     }
     if (!header.eof()) throw bad("bad samples line");
     mergeSampleRanges(info.samples, ranges, path);
 
-    Film film(w, h);
-    const size_t sums = film.rawSums().size(), counts = film.rawCounts().size();
+    // The size is checked before the film is made: the header may claim 2^32 pixels.
+    const size_t pixels = size_t(w) * size_t(h), sums = 3 * pixels, counts = pixels;
     const size_t start = dataMark + 6;
     if (bytes.size() != start + sums * 8 + counts * 4) throw bad("truncated or oversized film data");
+    Film film(w, h);
     for (size_t i = 0; i < sums; ++i) film.rawSums()[i] = readLittleEndian<uint64_t>(bytes, start + 8 * i);
     for (size_t i = 0; i < counts; ++i)
         film.rawCounts()[i] = readLittleEndian<uint32_t>(bytes, start + 8 * sums + 4 * i);

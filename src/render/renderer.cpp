@@ -39,7 +39,7 @@ void renderTile(const Tiling& tiling, int tile, int firstSample, int endSample, 
         for (int x = x0; x < x1; ++x) {
             const uint64_t pixel = uint64_t(y) * film.width() + x;
             for (int s = firstSample; s < endSample; ++s) {
-                Sampler sampler(settings.seed, pixel, uint64_t(s));
+                Sampler sampler(settings.sampler, settings.seed, pixel, uint64_t(s));
                 // Box filter: the pixel's own square, uniformly.
                 const Vec2 jitter = sampler.next2D();
                 const Vec2 lens = sampler.next2D();

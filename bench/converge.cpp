@@ -1,0 +1,227 @@
+// Error against run time: every method and sampler renders each scene progressively
+// for a time budget; at spp 1, 2, 4, ... the image is compared with the scene's
+// reference (exact, or a cached long render: bench/reference_image.h). Writes
+// OUT/convergence.csv, OUT/convergence.md and, when gnuplot is installed, OUT/SCENE.png.
+//
+//   build/bench/converge [--scenes A,B,...] [--methods M,...] [--samplers S,...]
+//                        [--budget SECONDS] [--size N] [--reference-spp N] [--regenerate]
+//                        [--target-relmse X] [--seed S] [--threads N] [--out DIR] [--cache DIR]
+//
+// Scenes: built-in names, .scene/.obj files, or `furnace` (analytic: exact reference).
+// Methods: any name of `render --help`'s list. Without arguments: the default report.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "accel/accel.h"
+#include "bench/convergence_report.h"
+#include "bench/reference_image.h"
+#include "integrator/integrator.h"
+#include "light/light_set.h"
+#include "platform/cpu.h"
+#include "platform/image.h"
+#include "platform/threads.h"
+#include "platform/timer.h"
+#include "render/renderer.h"
+#include "scene/input_error.h"
+#include "scene/load.h"
+
+namespace rt::bench {
+namespace {
+
+struct Config {
+    std::vector<std::string> scenes = {"cornell", "cornell-mirror-area"};
+    std::vector<std::string> methods = {"pt-mis", "pt-nee", "pt-bsdf"};
+    std::vector<SamplerKind> samplers = {SamplerKind::Independent, SamplerKind::Sobol};
+    double budget = 4.0;  // seconds per method and sampler, about (see measure)
+    int size = 128;       // image width and height
+    ReferenceRequest reference;
+    double targetRelMse = 0.0;  // 0: automaticTarget (bench/convergence_report.h)
+    uint64_t seed = 1;          // of the measured renders (the references use their own)
+    int threads = 0;            // 0: all
+    std::string outDir = "out/report";
+};
+
+constexpr int kMaxSpp = 1 << 20;
+
+// The white furnace (lecture sec. 4): the camera inside a closed sphere, diffuse of
+// albedo rho and emitting Le on its inside, sees Le / (1 - rho) in every pixel.
+constexpr float kFurnaceAlbedo = 0.8f, kFurnaceLe = 1.0f;
+
+Scene furnaceScene() {
+    Scene s;
+    s.name = "furnace";
+    Material m;
+    m.kd = Spectrum(kFurnaceAlbedo);
+    m.ke = Spectrum(kFurnaceLe);
+    m.twoSidedEmission = true;
+    s.addMaterial(m);
+    s.spheres.push_back({Vec3(0.0f), 1.0f, 0});
+    s.camera.eye = Vec3(0.0f);
+    s.camera.forward = Vec3(0.0f, 0.0f, 1.0f);
+    s.camera.vfovDegrees = 90.0f;
+    s.cameraSet = true;
+    return s;
+}
+
+std::vector<std::string> splitList(const std::string& text) {
+    std::vector<std::string> items;
+    size_t start = 0;
+    while (start <= text.size()) {
+        const size_t comma = std::min(text.find(',', start), text.size());
+        if (comma > start) items.push_back(text.substr(start, comma - start));
+        start = comma + 1;
+    }
+    return items;
+}
+
+double parseNumber(const std::string& flag, const std::string& text, double lo, double hi) {
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || *end != '\0' || !(v >= lo && v <= hi))
+        throw InputError(flag + ": '" + text + "' is not a number in [" + std::to_string(lo) + ", " +
+                         std::to_string(hi) + "]");
+    return v;
+}
+
+Config parseArguments(int argc, char** argv) {
+    Config c;
+    for (int i = 1; i < argc; ++i) {
+        const std::string arg = argv[i];
+        auto value = [&]() -> std::string {
+            if (i + 1 >= argc) throw InputError(arg + " needs a value");
+            return argv[++i];
+        };
+        if (arg == "--scenes") c.scenes = splitList(value());
+        else if (arg == "--methods") c.methods = splitList(value());
+        else if (arg == "--samplers") {
+            c.samplers.clear();
+            for (const std::string& name : splitList(value())) {
+                SamplerKind kind;
+                if (!parseSamplerKind(name, kind)) throw InputError("--samplers: '" + name + "' is not independent or sobol");
+                c.samplers.push_back(kind);
+            }
+        }
+        else if (arg == "--budget") c.budget = parseNumber(arg, value(), 1e-3, 1e6);
+        else if (arg == "--size") c.size = int(parseNumber(arg, value(), 1, 4096));
+        else if (arg == "--reference-spp") c.reference.spp = 2 * int(parseNumber(arg, value(), 2, 1 << 24) / 2);
+        else if (arg == "--regenerate") c.reference.regenerate = true;
+        else if (arg == "--target-relmse") c.targetRelMse = parseNumber(arg, value(), 1e-12, 1e12);
+        else if (arg == "--seed") c.seed = uint64_t(parseNumber(arg, value(), 0, 1e15));
+        else if (arg == "--threads") c.threads = int(parseNumber(arg, value(), 1, 4096));
+        else if (arg == "--out") c.outDir = value();
+        else if (arg == "--cache") c.reference.cacheDir = value();
+        else throw InputError("unknown argument '" + arg + "' (see the top of bench/converge.cpp)");
+    }
+    if (c.scenes.empty() || c.methods.empty() || c.samplers.empty())
+        throw InputError("--scenes, --methods and --samplers need at least one name each");
+    return c;
+}
+
+// One method with one sampler, progressively to the budget: a checkpoint at every
+// power of two, stopped when the next one (twice the work) would overrun the budget.
+Curve measure(const SceneView& view, const std::string& method, SamplerKind sampler, const Config& config,
+              const Reference& reference) {
+    platform::Timer setup;
+    const std::unique_ptr<Integrator> integrator = makeIntegrator(method, view, IntegratorSettings{});
+    if (!integrator) throw InputError("unknown method '" + method + "' (see render --help)");
+    double seconds = setup.seconds();
+    Film film(view.scene.camera.width, view.scene.camera.height);
+    RenderSettings settings;
+    settings.seed = config.seed;
+    settings.sampler = sampler;
+    Curve curve{method, sampler, {}};
+    for (int spp = 1; spp <= kMaxSpp; spp *= 2) {
+        settings.spp = spp;
+        seconds += render(view, *integrator, settings, film, nullptr).seconds;
+        settings.firstSample = spp;
+        curve.points.push_back({spp, seconds, imageErrors(film.resolve(), reference.rgb, reference.variance)});
+        if (2.0 * seconds > config.budget) break;
+    }
+    const Checkpoint& last = curve.points.back();
+    std::fprintf(stderr, "converge: %s %s %s: %d spp in %.2f s, relMSE %.4g\n", view.scene.name.c_str(),
+                 method.c_str(), samplerName(sampler), last.spp, last.seconds, last.errors.relMse);
+    return curve;
+}
+
+SceneResult measureScene(const std::string& name, const Config& config) {
+    std::vector<std::string> warnings;
+    Scene scene = name == "furnace" ? furnaceScene() : loadScene(name, warnings);
+    scene.camera.width = scene.camera.height = config.size;
+    const std::unique_ptr<Accel> accel = buildAccel(scene);
+    const LightSet lights(scene);
+    const SceneView view{scene, *accel, lights};
+    const Reference reference =
+        name == "furnace" ? exactReference(config.size, config.size, double(kFurnaceLe) / (1.0 - double(kFurnaceAlbedo)))
+                          : renderedReference(scene, view, config.reference);
+    SceneResult result{scene.name, config.size, config.size, reference.description, reference.spp, {}};
+    for (const std::string& method : config.methods)
+        for (SamplerKind sampler : config.samplers) result.curves.push_back(measure(view, method, sampler, config, reference));
+    return result;
+}
+
+void write(const std::string& path, const std::string& contents) {
+    const std::string problem = platform::replaceFileContents(path, contents);
+    if (!problem.empty()) throw InputError(problem);
+}
+
+std::string header(int argc, char** argv) {
+    std::string command = "build/bench/converge";
+    for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+    char text[2048];
+    std::snprintf(text, sizeof text,
+                  "# Convergence report\n\n`%s` on %s, %d threads (%s), SIMD %s.\n\n"
+                  "Checkpoints at spp 1, 2, 4, ...; seconds = the method's setup plus its rendering, wall clock. "
+                  "relMSE = mean over pixels and channels of ((x - r)^2 - var r) / (r^2 + eps), eps = %g, "
+                  "where var r, the reference's own variance (estimated from its two independent halves), is "
+                  "subtracted so a finite reference does not put a floor under the curves (exact references: "
+                  "var r = 0). Bias of the mean: mean of x - r. Efficiency: 1 / (relMSE x seconds) at the last "
+                  "checkpoint. Slope: least-squares fit of log relMSE against log seconds from spp %d on; "
+                  "unbiased Monte Carlo gives -1, a slope above %.1f flags a biased method.\n\n",
+                  command.c_str(), platform::cpuName().c_str(), platform::threadCount(),
+                  platform::threadBackendName(), platform::simdLevel().c_str(), kRelMseEpsilon, kFitFromSpp,
+                  kBiasedSlope);
+    return text;
+}
+
+int run(int argc, char** argv) {
+    const Config config = parseArguments(argc, argv);
+    platform::setThreadCount(config.threads);
+    std::filesystem::create_directories(config.outDir);
+    const bool gnuplot = std::system("command -v gnuplot > /dev/null 2>&1") == 0;
+    std::string csv = csvHeader(), markdown = header(argc, argv);
+    for (const std::string& name : config.scenes) {
+        const SceneResult result = measureScene(name, config);
+        csv += csvRows(result);
+        std::string plot;
+        if (gnuplot) {
+            const std::string script = config.outDir + "/" + result.scene + ".gp";
+            write(script, gnuplotScript(result, config.outDir + "/" + result.scene + ".png"));
+            if (std::system(("gnuplot '" + script + "'").c_str()) == 0) plot = result.scene + ".png";
+            else std::fprintf(stderr, "converge: warning: gnuplot failed on %s\n", script.c_str());
+        }
+        markdown += markdownSection(result, config.targetRelMse, plot);
+    }
+    if (!gnuplot) markdown += "(No plot: gnuplot is not installed.)\n";
+    write(config.outDir + "/convergence.csv", csv);
+    write(config.outDir + "/convergence.md", markdown);
+    std::fputs(markdown.c_str(), stdout);
+    std::fprintf(stderr, "converge: wrote %s/convergence.csv and convergence.md\n", config.outDir.c_str());
+    return 0;
+}
+
+}  // namespace
+}  // namespace rt::bench
+
+int main(int argc, char** argv) {
+    try {
+        return rt::bench::run(argc, argv);
+    } catch (const rt::InputError& e) {
+        std::fprintf(stderr, "converge: %s\n", e.what());
+        return 2;
+    }
+}

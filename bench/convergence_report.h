@@ -1,0 +1,211 @@
+// The convergence report's outputs from measured error curves: a CSV of every
+// checkpoint, a Markdown table per scene (time to a stated relMSE, efficiency, fitted
+// slope, a bias flag) and a gnuplot script for a log-log plot of each scene.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "bench/error_metrics.h"
+#include "core/sampler.h"
+
+namespace rt::bench {
+
+struct Checkpoint {
+    int spp = 0;
+    double seconds = 0.0;  // the method's setup plus its rendering so far
+    ImageErrors errors;
+};
+
+struct Curve {
+    std::string method;
+    SamplerKind sampler = SamplerKind::Independent;
+    std::vector<Checkpoint> points;  // spp 1, 2, 4, ...
+};
+
+struct SceneResult {
+    std::string scene;
+    int width = 0, height = 0;
+    std::string reference;  // how the reference was made
+    int referenceSpp = 0;   // 0: exact
+    std::vector<Curve> curves;
+};
+
+// The slope is fitted over checkpoints from this spp on: the first few are dominated
+// by fixed costs (thread start, the first pass), not by sampling.
+constexpr int kFitFromSpp = 4;
+// A relMSE slope above this means the error stops falling: a biased method.
+constexpr double kBiasedSlope = -0.5;
+// A rendered reference should have this many times the samples of any checkpoint: its
+// variance is subtracted, but relMSE's weights 1 / (r^2 + eps) stay as noisy as r.
+constexpr int kReferenceSppFactor = 8;
+
+struct CurveSummary {
+    double slope = 0.0, efficiency = 0.0;
+    double timeToTarget = 0.0;  // NaN: not reached, and biased (no extrapolation)
+    bool extrapolated = false;  // the target lies beyond the budget: timeToTarget from the slope
+    bool biased = false;
+};
+
+inline CurveSummary summarize(const Curve& c, double targetRelMse) {
+    std::vector<double> seconds, relMse, fitSeconds, fitRelMse;
+    for (const Checkpoint& p : c.points) {
+        seconds.push_back(p.seconds);
+        relMse.push_back(p.errors.relMse);
+        if (p.spp >= kFitFromSpp) {
+            fitSeconds.push_back(p.seconds);
+            fitRelMse.push_back(p.errors.relMse);
+        }
+    }
+    const Checkpoint& last = c.points.back();
+    CurveSummary s;
+    s.slope = logLogSlope(fitSeconds, fitRelMse);
+    s.biased = s.slope > kBiasedSlope;
+    s.efficiency = efficiency(last.errors.relMse, last.seconds);
+    s.timeToTarget = timeToReach(seconds, relMse, targetRelMse);
+    if (std::isnan(s.timeToTarget) && s.slope <= kBiasedSlope && last.errors.relMse > 0.0) {
+        // relMSE = relMSE_last (t / t_last)^slope, solved for relMSE = target.
+        s.timeToTarget = last.seconds * std::pow(targetRelMse / last.errors.relMse, 1.0 / s.slope);
+        s.extrapolated = true;
+    }
+    return s;
+}
+
+// The stated target when none is given: the 1-2-5 step nearest (in log) to the median
+// final relMSE of the runs not flagged biased, so about half of them reach it within
+// the budget and the others are extrapolated a little.
+inline double automaticTarget(const std::vector<Curve>& curves) {
+    std::vector<double> finals;
+    for (const Curve& c : curves)
+        if (!summarize(c, 1.0).biased && c.points.back().errors.relMse > 0.0) finals.push_back(c.points.back().errors.relMse);
+    if (finals.empty()) return 0.01;
+    std::sort(finals.begin(), finals.end());
+    const double median = finals[finals.size() / 2];
+    const double decade = std::pow(10.0, std::floor(std::log10(median)));
+    double best = decade;
+    for (double step : {1.0, 2.0, 5.0, 10.0})
+        if (std::fabs(std::log(step * decade / median)) < std::fabs(std::log(best / median))) best = step * decade;
+    return best;
+}
+
+// relMSE at spp, or NaN if the curve has no such checkpoint.
+inline double relMseAt(const Curve& c, int spp) {
+    for (const Checkpoint& p : c.points)
+        if (p.spp == spp) return p.errors.relMse;
+    return std::numeric_limits<double>::quiet_NaN();
+}
+
+inline std::string csvHeader() { return "scene,method,sampler,spp,seconds,rmse,relmse,mae,bias\n"; }
+
+inline std::string csvRows(const SceneResult& r) {
+    std::string out;
+    char line[256];
+    for (const Curve& c : r.curves)
+        for (const Checkpoint& p : c.points) {
+            std::snprintf(line, sizeof line, "%s,%s,%s,%d,%.6f,%.6g,%.6g,%.6g,%.6g\n", r.scene.c_str(),
+                          c.method.c_str(), samplerName(c.sampler), p.spp, p.seconds, p.errors.rmse, p.errors.relMse,
+                          p.errors.mae, p.errors.bias);
+            out += line;
+        }
+    return out;
+}
+
+inline std::string fixedOr(double v, const char* format, const char* otherwise) {
+    if (!std::isfinite(v)) return otherwise;
+    char text[64];
+    std::snprintf(text, sizeof text, format, v);
+    return text;
+}
+
+// targetRelMse <= 0: automaticTarget. plotFile: "" when there is no plot.
+inline std::string markdownSection(const SceneResult& r, double targetRelMse, const std::string& plotFile) {
+    const bool automatic = !(targetRelMse > 0.0);
+    if (automatic) targetRelMse = automaticTarget(r.curves);
+    char text[1024];
+    std::snprintf(text, sizeof text, "## %s (%dx%d)\n\nReference: %s.\n\n", r.scene.c_str(), r.width, r.height,
+                  r.reference.c_str());
+    std::string out = text;
+    int mostSpp = 0;
+    for (const Curve& c : r.curves) mostSpp = std::max(mostSpp, c.points.back().spp);
+    if (r.referenceSpp > 0 && mostSpp * kReferenceSppFactor > r.referenceSpp) {
+        std::snprintf(text, sizeof text,
+                      "**Warning:** the reference has fewer than %d times the samples of the last checkpoints "
+                      "(%d spp): their errors measure the reference too; give --reference-spp %d or more.\n\n",
+                      kReferenceSppFactor, mostSpp, mostSpp * kReferenceSppFactor);
+        out += text;
+    }
+    std::snprintf(text, sizeof text,
+                  "Target relMSE %.3g%s.\n\n"
+                  "| method | sampler | spp | seconds | relMSE | bias of the mean | time to relMSE %.3g | "
+                  "efficiency 1/(relMSE x s) | slope |\n|---|---|---:|---:|---:|---:|---:|---:|---|\n",
+                  targetRelMse,
+                  automatic ? " (the 1-2-5 step nearest the median final relMSE of the unbiased runs)" : "",
+                  targetRelMse);
+    out += text;
+    for (const Curve& c : r.curves) {
+        const CurveSummary s = summarize(c, targetRelMse);
+        const Checkpoint& last = c.points.back();
+        const std::string slope =
+            fixedOr(s.slope, "%.2f", "n/a") + (s.biased ? " **biased? the error stops falling**" : "");
+        const std::string time =
+            fixedOr(s.timeToTarget, s.extrapolated ? "~%.3g s (extrapolated)" : "%.2f s", "not reached");
+        std::snprintf(text, sizeof text, "| %s | %s | %d | %.2f | %.4g | %.3g | %s | %.4g | %s |\n", c.method.c_str(),
+                      samplerName(c.sampler), last.spp, last.seconds, last.errors.relMse, last.errors.bias,
+                      time.c_str(), s.efficiency, slope.c_str());
+        out += text;
+    }
+    // The samplers side by side for every method run with both: the efficiency ratio
+    // (timing noise included) and the relMSE ratio at equal spp (the samplers alone).
+    std::string ratios;
+    for (const Curve& sobol : r.curves) {
+        if (sobol.sampler != SamplerKind::Sobol) continue;
+        for (const Curve& independent : r.curves) {
+            if (independent.sampler != SamplerKind::Independent || independent.method != sobol.method) continue;
+            const int spp = std::min(sobol.points.back().spp, independent.points.back().spp);
+            std::snprintf(text, sizeof text, "\n| %s | %.2fx | %d | %.2fx |", sobol.method.c_str(),
+                          summarize(sobol, targetRelMse).efficiency / summarize(independent, targetRelMse).efficiency,
+                          spp, relMseAt(independent, spp) / relMseAt(sobol, spp));
+            ratios += text;
+        }
+    }
+    if (!ratios.empty())
+        out += "\n| sobol over independent | efficiency ratio | at spp | relMSE ratio independent / sobol |\n"
+               "|---|---:|---:|---:|" + ratios + "\n";
+    if (!plotFile.empty()) out += "\n![" + r.scene + ": relative RMSE against seconds](" + plotFile + ")\n";
+    return out + "\n";
+}
+
+// A gnuplot script drawing sqrt(relMSE) against seconds, log-log, one curve per
+// method and sampler, with a c / sqrt(t) guide through the first curve's end.
+inline std::string gnuplotScript(const SceneResult& r, const std::string& pngPath) {
+    std::string out = "set terminal pngcairo size 900,600\nset output '" + pngPath +
+                      "'\nset logscale xy\nset grid\nset key outside right\n"
+                      "set xlabel 'seconds'\nset ylabel 'relative RMSE = sqrt(relMSE)'\nset title '" +
+                      r.scene + "'\n";
+    char line[256];
+    const Checkpoint& anchor = r.curves.front().points.back();
+    std::snprintf(line, sizeof line, "guide(t) = %.6g / sqrt(t)\n",
+                  std::sqrt(std::fmax(anchor.errors.relMse, 1e-30)) * std::sqrt(anchor.seconds));
+    out += line;
+    for (size_t i = 0; i < r.curves.size(); ++i) {
+        out += "$curve" + std::to_string(i) + " << EOD\n";
+        for (const Checkpoint& p : r.curves[i].points) {
+            if (!(p.errors.relMse > 0.0)) continue;
+            std::snprintf(line, sizeof line, "%.6g %.6g\n", p.seconds, std::sqrt(p.errors.relMse));
+            out += line;
+        }
+        out += "EOD\n";
+    }
+    out += "plot ";
+    for (size_t i = 0; i < r.curves.size(); ++i) {
+        const Curve& c = r.curves[i];
+        out += "$curve" + std::to_string(i) + " using 1:2 with linespoints title '" + c.method + " " +
+               samplerName(c.sampler) + "', ";
+    }
+    return out + "guide(x) with lines dashtype 2 lc 'black' title '1/sqrt(t)'\n";
+}
+
+}  // namespace rt::bench

@@ -1,0 +1,73 @@
+#include "accel/accel.h"
+
+#include <cstdlib>
+#include <stdexcept>
+
+#include "accel/binary_bvh.h"
+#include "accel/wide_bvh.h"
+
+namespace rt {
+
+// Measured in bench/rays (bench/README.md): wide nodes beat the binary tree on
+// every ray kind; see there for float against quantized.
+constexpr AccelLayout kDefaultLayout = AccelLayout::wideFloat;
+
+PacketMask Accel::intersectPacket(const RayPacket& rays, PacketMask active, HitPacket& hits) const {
+    PacketMask found = 0;
+    for (int lane = 0; lane < kPacketSize; ++lane) {
+        Hit hit;
+        if ((active >> lane & 1u) && intersect(rays.ray(lane), hit)) {
+            hits.set(lane, hit);
+            found |= 1u << lane;
+        }
+    }
+    return found;
+}
+
+PacketMask Accel::occludedPacket(const RayPacket& rays, PacketMask active) const {
+    PacketMask blocked = 0;
+    for (int lane = 0; lane < kPacketSize; ++lane) {
+        if ((active >> lane & 1u) && occluded(rays.ray(lane))) blocked |= 1u << lane;
+    }
+    return blocked;
+}
+
+const char* accelLayoutName(AccelLayout layout) {
+    switch (layout) {
+    case AccelLayout::binary: return "binary";
+    case AccelLayout::wideFloat: return "float";
+    case AccelLayout::wideQuantized: return "quantized";
+    }
+    return "?";
+}
+
+std::optional<AccelLayout> parseAccelLayout(const std::string& name) {
+    for (AccelLayout layout : kAccelLayouts) {
+        if (name == accelLayoutName(layout)) return layout;
+    }
+    return std::nullopt;
+}
+
+AccelLayout defaultAccelLayout() {
+    const char* env = std::getenv("RT_BVH_LAYOUT");
+    if (env == nullptr) return kDefaultLayout;
+    const std::optional<AccelLayout> layout = parseAccelLayout(env);
+    if (!layout) {
+        throw std::invalid_argument(std::string("RT_BVH_LAYOUT=") + env +
+                                    ": not one of binary, float, quantized");
+    }
+    return *layout;
+}
+
+std::unique_ptr<Accel> buildAccel(const Scene& scene) { return buildAccel(scene, defaultAccelLayout()); }
+
+std::unique_ptr<Accel> buildAccel(const Scene& scene, AccelLayout layout) {
+    switch (layout) {
+    case AccelLayout::binary: return buildBinaryBvh(scene);
+    case AccelLayout::wideFloat: return buildWideBvh(scene, WideNodeKind::floatBoxes);
+    case AccelLayout::wideQuantized: return buildWideBvh(scene, WideNodeKind::quantizedBoxes);
+    }
+    return nullptr;
+}
+
+}  // namespace rt

@@ -1,0 +1,313 @@
+// Packet traversal of a wide BVH, for coherent rays (a pixel block's camera rays,
+// shadow rays toward one point). The packet is split into groups of rays with the
+// same direction octant and the same triangle-test axis order, so the near planes
+// and vertex permutation are chosen once per group. Per node, the children are
+// first culled against the whole group with interval arithmetic over its origins
+// and inverse directions (Wald, Boulos & Shirley, "Ray Tracing Deformable Scenes
+// Using Dynamic Bounding Volume Hierarchies", ACM TOG 26(1), 2007, sec. 4.2), then
+// each surviving child is tested against every active ray (kSimdWidth rays at a
+// time) and pushed with the mask of rays that hit it, nearest entry on top. Leaves
+// test one triangle against kSimdWidth rays at a time. Results are the single-ray
+// results bit for bit: the same slab and triangle tests per ray, and the interval
+// test only ever culls children that no ray of the group hits.
+#pragma once
+#include <cassert>
+
+#include "accel/ray_packet.h"
+#include "accel/wide_traverse.h"
+
+namespace rt {
+
+constexpr int kPacketChunks = kPacketSize / platform::kSimdWidth;
+static_assert(kPacketSize % platform::kSimdWidth == 0);
+
+// The rays of one group, lanes outside it filled with a copy of one inside (so every
+// lane holds a valid ray; their results are masked off).
+struct PacketGroup {
+    PacketMask lanes = 0;
+    alignas(64) float org[3][kPacketSize];
+    alignas(64) float invDir[3][kPacketSize];
+    alignas(64) float dir[3][kPacketSize];
+    alignas(64) float sx[kPacketSize], sy[kPacketSize], sz[kPacketSize];
+    alignas(64) float tMax[kPacketSize];
+    int nearPlane[3], farPlane[3];
+    int axisOrder[3];  // kx, ky, kz of WatertightRay, the same for every ray of the group
+    // Bounds over the group's rays, for the interval test.
+    float orgLo[3], orgHi[3], invLo[3], invHi[3];
+    // The interval test needs finite, non-zero inverse directions (no 0 * inf).
+    bool intervalUsable = true;
+
+    PacketGroup(const RayPacket& rays, PacketMask groupLanes) : lanes(groupLanes) {
+        const int first = platform::lowestBit(groupLanes);
+        const Ray firstRay = rays.ray(first);
+        const WatertightRay w(firstRay.org, firstRay.dir);
+        axisOrder[0] = w.kx;
+        axisOrder[1] = w.ky;
+        axisOrder[2] = w.kz;
+        for (int axis = 0; axis < 3; ++axis) {
+            const bool negative = std::signbit(1.0f / firstRay.dir[axis]);
+            nearPlane[axis] = 2 * axis + (negative ? 1 : 0);
+            farPlane[axis] = 2 * axis + (negative ? 0 : 1);
+            orgLo[axis] = invLo[axis] = kInfinity;
+            orgHi[axis] = invHi[axis] = -kInfinity;
+        }
+        for (int lane = 0; lane < kPacketSize; ++lane) {
+            const Ray ray = rays.ray(groupLanes >> lane & 1u ? lane : first);
+            const WatertightRay laneRay(ray.org, ray.dir);
+            assert(laneRay.kx == w.kx && laneRay.ky == w.ky && laneRay.kz == w.kz);
+            sx[lane] = laneRay.sx;
+            sy[lane] = laneRay.sy;
+            sz[lane] = laneRay.sz;
+            tMax[lane] = ray.tMax;
+            for (int axis = 0; axis < 3; ++axis) {
+                const float inv = 1.0f / ray.dir[axis];
+                org[axis][lane] = ray.org[axis];
+                dir[axis][lane] = ray.dir[axis];
+                invDir[axis][lane] = inv;
+                orgLo[axis] = std::fmin(orgLo[axis], ray.org[axis]);
+                orgHi[axis] = std::fmax(orgHi[axis], ray.org[axis]);
+                invLo[axis] = std::fmin(invLo[axis], inv);
+                invHi[axis] = std::fmax(invHi[axis], inv);
+                intervalUsable = intervalUsable && std::isfinite(inv) && inv != 0.0f;
+            }
+        }
+    }
+
+    // Which group a ray belongs to: its octant and its triangle-test axis order.
+    static int key(const Ray& ray) {
+        const WatertightRay w(ray.org, ray.dir);
+        int octant = 0;
+        for (int axis = 0; axis < 3; ++axis) octant |= std::signbit(1.0f / ray.dir[axis]) << axis;
+        return octant | (3 * w.kz + w.kx) << 3;
+    }
+};
+
+// The lanes of chunk `chunk` of a packet mask.
+inline uint32_t chunkLanes(PacketMask mask, int chunk) {
+    constexpr uint32_t kChunkMask = platform::kSimdWidth == 32 ? ~0u : (1u << platform::kSimdWidth) - 1u;
+    return (mask >> (chunk * platform::kSimdWidth)) & kChunkMask;
+}
+
+// Writes every child plane to planes[p][slot]; returns the children that may be hit
+// by some ray of the group with t in [0, tMaxHi]. With kInterval, the slab test on
+// intervals: every (plane - org) * invDir of the group lies between the extremes of
+// the four corner products (rounding is monotone), so the test is conservative.
+// Without, every valid child.
+template <class Node, bool kInterval>
+inline uint32_t groupChildren(const Node& node, const PacketGroup& g, float tMaxHi, float planes[6][kWideWidth]) {
+    using platform::vfloat;
+    uint32_t hits = 0;
+    for (int chunk = 0; chunk < kWideChunks; ++chunk) {
+        const int offset = chunk * platform::kSimdWidth;
+        vfloat tNear(0.0f), tFar(tMaxHi);
+        for (int axis = 0; axis < 3; ++axis) {
+            const vfloat nearPlane = node.plane(g.nearPlane[axis], chunk);
+            const vfloat farPlane = node.plane(g.farPlane[axis], chunk);
+            nearPlane.store(planes[g.nearPlane[axis]] + offset);
+            farPlane.store(planes[g.farPlane[axis]] + offset);
+            if constexpr (!kInterval) continue;
+            const vfloat invLo(g.invLo[axis]), invHi(g.invHi[axis]);
+            const vfloat nearLo = nearPlane - vfloat(g.orgHi[axis]), nearHi = nearPlane - vfloat(g.orgLo[axis]);
+            tNear = max(min(min(nearLo * invLo, nearLo * invHi), min(nearHi * invLo, nearHi * invHi)), tNear);
+            const vfloat farLo = farPlane - vfloat(g.orgHi[axis]), farHi = farPlane - vfloat(g.orgLo[axis]);
+            tFar = min(max(max(farLo * invLo, farLo * invHi), max(farHi * invLo, farHi * invHi)) * vfloat(kFarWidening),
+                       tFar);
+        }
+        hits |= (tNear <= tFar).bits() << offset;
+    }
+    return (kInterval ? hits : ~0u) & node.validChildren();
+}
+
+// Traversal state of one group: per-lane tMax and closest hit, lanes finished.
+struct PacketState {
+    alignas(64) float tMax[kPacketSize];
+    HitPacket closest{};
+    PacketMask found = 0;  // closest-hit: lanes with a hit; any-hit: lanes occluded
+};
+
+template <bool kAnyHit>
+inline void intersectBlockPacket(const TriangleBlock& block, int count, const PacketGroup& g, PacketMask rays,
+                                 PacketState& state) {
+    using platform::vfloat;
+    for (int chunk = 0; chunk < kPacketChunks; ++chunk) {
+        const uint32_t lanesInChunk = chunkLanes(rays, chunk);
+        if (lanesInChunk == 0) continue;
+        const int offset = chunk * platform::kSimdWidth;
+        vfloat org[3];
+        for (int i = 0; i < 3; ++i) org[i] = vfloat::load(g.org[g.axisOrder[i]] + offset);
+        const vfloat sx = vfloat::load(g.sx + offset), sy = vfloat::load(g.sy + offset), sz = vfloat::load(g.sz + offset);
+        platform::vmask live = platform::vmask::fromBits(lanesInChunk);
+        for (int j = 0; j < count; ++j) {
+            vfloat v[3][3];
+            for (int vertex = 0; vertex < 3; ++vertex) {
+                for (int i = 0; i < 3; ++i) v[vertex][i] = vfloat(block.v[vertex][g.axisOrder[i]][j]) - org[i];
+            }
+            const vfloat tMax = vfloat::load(state.tMax + offset);
+            const TriangleLanes lanes = intersectTriangleLanes(v[0], v[1], v[2], sx, sy, sz, tMax);
+            const platform::vmask hit = lanes.hit & live;
+            if (platform::none(hit)) continue;
+            state.found |= hit.bits() << offset;
+            if (kAnyHit) {
+                live = live & !hit;
+                if (platform::none(live)) break;
+                continue;
+            }
+            const vfloat invDet = vfloat(1.0f) / lanes.det;
+            select(hit, lanes.t, tMax).store(state.tMax + offset);
+            select(hit, lanes.t, vfloat::load(state.closest.t + offset)).store(state.closest.t + offset);
+            select(hit, lanes.e1 * invDet, vfloat::load(state.closest.u + offset)).store(state.closest.u + offset);
+            select(hit, lanes.e2 * invDet, vfloat::load(state.closest.v + offset)).store(state.closest.v + offset);
+            for (uint32_t bits = hit.bits(); bits != 0; bits &= bits - 1) {
+                state.closest.prim[offset + platform::lowestBit(bits)] = block.prim[j];
+            }
+        }
+    }
+}
+
+template <bool kAnyHit>
+inline void intersectSpheresPacket(const WideSphere* spheres, int count, const PacketGroup& g, PacketMask rays,
+                                   PacketState& state) {
+    for (; rays != 0; rays &= rays - 1) {
+        const int lane = platform::lowestBit(rays);
+        const Vec3 org(g.org[0][lane], g.org[1][lane], g.org[2][lane]);
+        const Vec3 dir(g.dir[0][lane], g.dir[1][lane], g.dir[2][lane]);
+        for (int i = 0; i < count; ++i) {
+            float t;
+            if (!intersectSphere(org, dir, spheres[i].center, spheres[i].radius, state.tMax[lane], t)) continue;
+            state.found |= 1u << lane;
+            if (kAnyHit) break;
+            state.tMax[lane] = t;
+            state.closest.set(lane, Hit{t, spheres[i].prim, 0.0f, 0.0f});
+        }
+    }
+}
+
+// The largest tMax among `rays`.
+inline float maxTMax(const PacketState& state, PacketMask rays) {
+    using platform::vfloat;
+    float result = -kInfinity;
+    for (int chunk = 0; chunk < kPacketChunks; ++chunk) {
+        const uint32_t lanes = chunkLanes(rays, chunk);
+        if (lanes == 0) continue;
+        const vfloat tMax = vfloat::load(state.tMax + chunk * platform::kSimdWidth);
+        result = std::fmax(result, platform::reduceMax(select(platform::vmask::fromBits(lanes), tMax, vfloat(-kInfinity))));
+    }
+    return result;
+}
+
+template <class Node, bool kAnyHit, bool kInterval>
+void traverseGroup(const WideBvhView<Node>& bvh, const PacketGroup& g, PacketState& state) {
+    using platform::vfloat;
+    struct Entry {
+        ChildRef ref;
+        PacketMask rays;
+        float tEntry;  // the nearest entry among the rays
+    };
+    Entry stack[kWideStackCapacity];
+    int size = 0;
+    stack[size++] = Entry{ChildRef::inner(0), g.lanes, 0.0f};
+    while (size > 0) {
+        Entry entry = stack[--size];
+        if (kAnyHit) {
+            entry.rays &= ~state.found;
+            if (entry.rays == 0) continue;
+        }
+        const float tMaxHi = cullDistance(maxTMax(state, entry.rays));
+        if (entry.tEntry > tMaxHi) continue;
+        if (!entry.ref.isInner()) {
+            if (entry.ref.isSpheres()) {
+                intersectSpheresPacket<kAnyHit>(bvh.spheres + entry.ref.index(), entry.ref.count(), g, entry.rays, state);
+            } else {
+                intersectBlockPacket<kAnyHit>(bvh.blocks[entry.ref.index()], entry.ref.count(), g, entry.rays, state);
+            }
+            if (kAnyHit && (g.lanes & ~state.found) == 0) return;
+            continue;
+        }
+        const Node& node = bvh.nodes[entry.ref.index()];
+        alignas(64) float planes[6][kWideWidth];
+        const uint32_t candidates = groupChildren<Node, kInterval>(node, g, tMaxHi, planes);
+        if (candidates == 0) continue;
+        // Every candidate child against every ray, kSimdWidth rays at a time.
+        PacketMask childRays[kWideWidth] = {};
+        float childEntry[kWideWidth];
+        for (int slot = 0; slot < kWideWidth; ++slot) childEntry[slot] = kInfinity;
+        for (int chunk = 0; chunk < kPacketChunks; ++chunk) {
+            const uint32_t lanesInChunk = chunkLanes(entry.rays, chunk);
+            if (lanesInChunk == 0) continue;
+            const int offset = chunk * platform::kSimdWidth;
+            const platform::vmask live = platform::vmask::fromBits(lanesInChunk);
+            vfloat org[3], invDir[3];
+            for (int axis = 0; axis < 3; ++axis) {
+                org[axis] = vfloat::load(g.org[axis] + offset);
+                invDir[axis] = vfloat::load(g.invDir[axis] + offset);
+            }
+            const vfloat tCull = vfloat::load(state.tMax + offset) * vfloat(kCullSlack);
+            for (uint32_t bits = candidates; bits != 0; bits &= bits - 1) {
+                const int slot = platform::lowestBit(bits);
+                vfloat tNear(0.0f), tFar = tCull;
+                for (int axis = 0; axis < 3; ++axis) {
+                    tNear = max((vfloat(planes[g.nearPlane[axis]][slot]) - org[axis]) * invDir[axis], tNear);
+                    tFar = min((vfloat(planes[g.farPlane[axis]][slot]) - org[axis]) * invDir[axis] * vfloat(kFarWidening),
+                               tFar);
+                }
+                const platform::vmask hit = (tNear <= tFar) & live;
+                if (platform::none(hit)) continue;
+                childRays[slot] |= hit.bits() << offset;
+                childEntry[slot] = std::fmin(childEntry[slot], platform::reduceMin(select(hit, tNear, vfloat(kInfinity))));
+            }
+        }
+        const int base = size;
+        for (uint32_t bits = candidates; bits != 0; bits &= bits - 1) {
+            const int slot = platform::lowestBit(bits);
+            if (childRays[slot] == 0) continue;
+            assert(size < kWideStackCapacity);
+            const Entry pushed{node.child[slot], childRays[slot], childEntry[slot]};
+            int i = size++;
+            for (; i > base && stack[i - 1].tEntry < pushed.tEntry; --i) stack[i] = stack[i - 1];
+            stack[i] = pushed;
+        }
+    }
+}
+
+// The packet query for `active` lanes: closest hits into `hits` (kAnyHit: none).
+// Returns the lanes that hit (kAnyHit: that are occluded).
+template <class Node, bool kAnyHit>
+PacketMask tracePacket(const WideBvhView<Node>& bvh, const RayPacket& rays, PacketMask active, HitPacket* hits) {
+    if (bvh.nodes == nullptr) return 0;
+    active &= kAllLanes;
+    int keys[kPacketSize];
+    for (uint32_t bits = active; bits != 0; bits &= bits - 1) {
+        const int lane = platform::lowestBit(bits);
+        keys[lane] = PacketGroup::key(rays.ray(lane));
+    }
+    PacketMask result = 0;
+    while (active != 0) {
+        const int key = keys[platform::lowestBit(active)];
+        PacketMask lanes = 0;
+        for (uint32_t bits = active; bits != 0; bits &= bits - 1) {
+            const int lane = platform::lowestBit(bits);
+            if (keys[lane] == key) lanes |= 1u << lane;
+        }
+        active &= ~lanes;
+        const PacketGroup group(rays, lanes);
+        PacketState state;
+        for (int lane = 0; lane < kPacketSize; ++lane) {
+            // Any-hit is open at tMax, as occluded() is.
+            state.tMax[lane] = kAnyHit ? std::nextafter(group.tMax[lane], 0.0f) : group.tMax[lane];
+        }
+        if (group.intervalUsable) {
+            traverseGroup<Node, kAnyHit, true>(bvh, group, state);
+        } else {
+            traverseGroup<Node, kAnyHit, false>(bvh, group, state);
+        }
+        result |= state.found;
+        if (kAnyHit) continue;
+        for (uint32_t bits = state.found; bits != 0; bits &= bits - 1) {
+            const int lane = platform::lowestBit(bits);
+            hits->set(lane, state.closest.hit(lane));
+        }
+    }
+    return result;
+}
+
+}  // namespace rt

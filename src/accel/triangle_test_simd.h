@@ -1,0 +1,79 @@
+// The watertight test of triangle_test.h on kSimdWidth (triangle, ray) pairs at
+// once: kSimdWidth triangles against one ray (single-ray leaves) or one triangle
+// against kSimdWidth rays (packet leaves). The same operations in the same order,
+// so every lane gives the scalar test's result bit for bit (tests check it); the
+// scalar test stays separate as the reference.
+#pragma once
+#include "platform/simd.h"
+
+namespace rt {
+
+// The lanes of one test: t, the edge functions e1, e2 (barycentrics e / det) and det.
+struct TriangleLanes {
+    platform::vmask hit;  // t in (0, tMax]
+    platform::vfloat t, e1, e2, det;
+
+    // The barycentrics of p1 and p2 on `lane`, as intersectTriangle computes them.
+    void barycentrics(int lane, float& u, float& v) const {
+        alignas(64) float e1s[platform::kSimdWidth], e2s[platform::kSimdWidth], dets[platform::kSimdWidth];
+        e1.store(e1s);
+        e2.store(e2s);
+        det.store(dets);
+        const float invDet = 1.0f / dets[lane];
+        u = e1s[lane] * invDet;
+        v = e2s[lane] * invDet;
+    }
+};
+
+namespace detail {
+
+// Edge functions that rounded to 0 are recomputed in double (Woop et al. 2013,
+// sec. 3), lane by lane: rare enough that a scalar loop costs nothing on average.
+inline void recomputeEdgesInDouble(uint32_t lanes, const platform::vfloat shear[6], platform::vfloat& e0,
+                                   platform::vfloat& e1, platform::vfloat& e2) {
+    constexpr int W = platform::kSimdWidth;
+    alignas(64) float s[6][W], e[3][W];
+    for (int i = 0; i < 6; ++i) shear[i].store(s[i]);
+    e0.store(e[0]);
+    e1.store(e[1]);
+    e2.store(e[2]);
+    for (; lanes != 0; lanes &= lanes - 1) {
+        const int i = platform::lowestBit(lanes);
+        const double ax = s[0][i], ay = s[1][i], bx = s[2][i], by = s[3][i], cx = s[4][i], cy = s[5][i];
+        e[0][i] = static_cast<float>(cx * by - cy * bx);
+        e[1][i] = static_cast<float>(ax * cy - ay * cx);
+        e[2][i] = static_cast<float>(bx * ay - by * ax);
+    }
+    e0 = platform::vfloat::load(e[0]);
+    e1 = platform::vfloat::load(e[1]);
+    e2 = platform::vfloat::load(e[2]);
+}
+
+}  // namespace detail
+
+// a, b, c: the vertices minus the ray origin, in the ray's axis order (kx, ky, kz of
+// WatertightRay); sx, sy, sz: the ray's shear.
+inline TriangleLanes intersectTriangleLanes(const platform::vfloat a[3], const platform::vfloat b[3],
+                                            const platform::vfloat c[3], platform::vfloat sx, platform::vfloat sy,
+                                            platform::vfloat sz, platform::vfloat tMax) {
+    using platform::vfloat;
+    using platform::vmask;
+    const vfloat shear[6] = {a[0] - sx * a[2], a[1] - sy * a[2], b[0] - sx * b[2],
+                             b[1] - sy * b[2], c[0] - sx * c[2], c[1] - sy * c[2]};
+    const vfloat &ax = shear[0], &ay = shear[1], &bx = shear[2], &by = shear[3], &cx = shear[4], &cy = shear[5];
+    vfloat e0 = cx * by - cy * bx;
+    vfloat e1 = ax * cy - ay * cx;
+    vfloat e2 = bx * ay - by * ax;
+    const vfloat zero(0.0f);
+    const vmask anyZero = (e0 == zero) | (e1 == zero) | (e2 == zero);
+    if (platform::any(anyZero)) detail::recomputeEdgesInDouble(anyZero.bits(), shear, e0, e1, e2);
+    const vmask negative = (e0 < zero) | (e1 < zero) | (e2 < zero);
+    const vmask positive = (e0 > zero) | (e1 > zero) | (e2 > zero);
+    const vfloat det = e0 + e1 + e2;
+    const vfloat tScaled = e0 * (sz * a[2]) + e1 * (sz * b[2]) + e2 * (sz * c[2]);
+    const vfloat t = tScaled / det;
+    const vmask hit = (!(negative & positive)) & (!(det == zero)) & (t > zero) & (t <= tMax);
+    return TriangleLanes{hit, t, e1, e2, det};
+}
+
+}  // namespace rt

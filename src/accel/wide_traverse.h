@@ -1,0 +1,166 @@
+// Single-ray traversal of a wide BVH, for incoherent rays: all children of a node
+// tested at once, the hit ones pushed and sorted so the nearest is visited first
+// (Wald, Benthin & Boulos, "Getting Rid of Packets", IRT 2008), leaves tested
+// kSimdWidth triangles at a time. Written once over the lane type and the node
+// layout; closest-hit and any-hit (early exit) are instantiations.
+#pragma once
+#include <cassert>
+
+#include "accel/bvh_build.h"
+#include "accel/slab_test.h"
+#include "accel/sphere_test.h"
+#include "accel/triangle_test.h"
+#include "accel/triangle_test_simd.h"
+#include "accel/wide_node.h"
+#include "core/ray.h"
+
+namespace rt {
+
+// A read-only view of one wide BVH's arrays.
+template <class Node>
+struct WideBvhView {
+    const Node* nodes = nullptr;  // nodes[0] is the root; null when the tree is empty
+    const TriangleBlock* blocks = nullptr;
+    const WideSphere* spheres = nullptr;
+};
+
+// Entries a traversal stack needs for a tree of `depth` levels (leaves counted): a
+// node visited at level L has at most (kWideWidth - 1) (L - 1) deferred entries
+// below it and pushes at most kWideWidth; inner nodes are at levels below depth.
+constexpr int wideStackEntries(int depth) { return (kWideWidth - 1) * (depth - 1) + 1; }
+// Wide trees are never deeper than the binary tree plus the leaf level.
+constexpr int kWideStackCapacity = wideStackEntries(kBvhMaxDepth + 1);
+
+// The per-ray set-up, made once per ray: broadcast origin and inverse direction,
+// the near and far plane of each axis, and the triangle test's axis order and shear.
+struct WideRay {
+    platform::vfloat org[3], invDir[3];
+    int nearPlane[3], farPlane[3];
+    int axisOrder[3];  // kx, ky, kz of WatertightRay
+    platform::vfloat orgPermuted[3], sx, sy, sz;
+    Vec3 orgScalar, dirScalar;
+
+    explicit WideRay(const Ray& ray) : orgScalar(ray.org), dirScalar(ray.dir) {
+        const WatertightRay w(ray.org, ray.dir);
+        const int order[3] = {w.kx, w.ky, w.kz};
+        for (int axis = 0; axis < 3; ++axis) {
+            const float inv = 1.0f / ray.dir[axis];
+            org[axis] = ray.org[axis];
+            invDir[axis] = inv;
+            nearPlane[axis] = 2 * axis + (std::signbit(inv) ? 1 : 0);
+            farPlane[axis] = 2 * axis + (std::signbit(inv) ? 0 : 1);
+            axisOrder[axis] = order[axis];
+            orgPermuted[axis] = ray.org[order[axis]];
+        }
+        sx = w.sx;
+        sy = w.sy;
+        sz = w.sz;
+    }
+};
+
+// The slab test (slab_test.h) of every child against one ray: the hit children as
+// bits, their entry distances in tEntry.
+template <class Node>
+inline uint32_t hitChildren(const Node& node, const WideRay& ray, float tMax, float* tEntry) {
+    using platform::vfloat;
+    uint32_t hits = 0;
+    for (int chunk = 0; chunk < kWideChunks; ++chunk) {
+        vfloat tNear(0.0f), tFar(tMax);
+        for (int axis = 0; axis < 3; ++axis) {
+            tNear = max((node.plane(ray.nearPlane[axis], chunk) - ray.org[axis]) * ray.invDir[axis], tNear);
+            tFar = min((node.plane(ray.farPlane[axis], chunk) - ray.org[axis]) * ray.invDir[axis] * vfloat(kFarWidening),
+                       tFar);
+        }
+        hits |= (tNear <= tFar).bits() << (chunk * platform::kSimdWidth);
+        tNear.store(tEntry + chunk * platform::kSimdWidth);
+    }
+    return hits & node.validChildren();
+}
+
+// The block's triangles against one ray; tMax shrinks to each closer hit. Any-hit
+// returns at the first hit and leaves `closest` alone.
+template <bool kAnyHit>
+inline bool intersectBlock(const TriangleBlock& block, const WideRay& ray, float& tMax, Hit& closest) {
+    using platform::vfloat;
+    bool found = false;
+    for (int chunk = 0; chunk < kWideChunks; ++chunk) {
+        const int offset = chunk * platform::kSimdWidth;
+        vfloat v[3][3];
+        for (int vertex = 0; vertex < 3; ++vertex) {
+            for (int i = 0; i < 3; ++i) {
+                v[vertex][i] = vfloat::load(block.v[vertex][ray.axisOrder[i]] + offset) - ray.orgPermuted[i];
+            }
+        }
+        const TriangleLanes lanes = intersectTriangleLanes(v[0], v[1], v[2], ray.sx, ray.sy, ray.sz, tMax);
+        if (platform::none(lanes.hit)) continue;
+        if (kAnyHit) return true;
+        const float t = platform::reduceMin(select(lanes.hit, lanes.t, vfloat(kInfinity)));
+        const int lane = platform::lowestBit((lanes.hit & (lanes.t == vfloat(t))).bits());
+        float u, bv;
+        lanes.barycentrics(lane, u, bv);
+        closest = Hit{t, block.prim[offset + lane], u, bv};
+        tMax = t;
+        found = true;
+    }
+    return found;
+}
+
+template <bool kAnyHit>
+inline bool intersectSpheres(const WideSphere* spheres, int count, const WideRay& ray, float& tMax, Hit& closest) {
+    bool found = false;
+    for (int i = 0; i < count; ++i) {
+        float t;
+        if (!intersectSphere(ray.orgScalar, ray.dirScalar, spheres[i].center, spheres[i].radius, tMax, t)) continue;
+        if (kAnyHit) return true;
+        found = true;
+        tMax = t;
+        closest = Hit{t, spheres[i].prim, 0.0f, 0.0f};
+    }
+    return found;
+}
+
+// Closest hit with t in (0, tMax] into `closest`, or (kAnyHit) whether there is any.
+template <class Node, bool kAnyHit>
+bool traverseWide(const WideBvhView<Node>& bvh, const Ray& ray, float tMax, Hit& closest) {
+    if (bvh.nodes == nullptr) return false;
+    const WideRay wideRay(ray);
+    struct Entry {
+        ChildRef ref;
+        float tEntry;
+    };
+    Entry stack[kWideStackCapacity];
+    int size = 0;
+    stack[size++] = Entry{ChildRef::inner(0), 0.0f};
+    bool found = false;
+    while (size > 0) {
+        const Entry entry = stack[--size];
+        if (entry.tEntry > cullDistance(tMax)) continue;
+        if (entry.ref.isInner()) {
+            const Node& node = bvh.nodes[entry.ref.index()];
+            alignas(64) float tEntry[kWideWidth];
+            uint32_t hits = hitChildren(node, wideRay, cullDistance(tMax), tEntry);
+            // Push in slot order, then insertion-sort the new entries far to near,
+            // so the nearest ends on top.
+            const int base = size;
+            for (; hits != 0; hits &= hits - 1) {
+                const int slot = platform::lowestBit(hits);
+                assert(size < kWideStackCapacity);
+                Entry pushed{node.child[slot], tEntry[slot]};
+                int i = size++;
+                for (; i > base && stack[i - 1].tEntry < pushed.tEntry; --i) stack[i] = stack[i - 1];
+                stack[i] = pushed;
+            }
+        } else if (entry.ref.isSpheres()) {
+            if (intersectSpheres<kAnyHit>(bvh.spheres + entry.ref.index(), entry.ref.count(), wideRay, tMax, closest)) {
+                if (kAnyHit) return true;
+                found = true;
+            }
+        } else if (intersectBlock<kAnyHit>(bvh.blocks[entry.ref.index()], wideRay, tMax, closest)) {
+            if (kAnyHit) return true;
+            found = true;
+        }
+    }
+    return found;
+}
+
+}  // namespace rt
