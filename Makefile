@@ -121,7 +121,7 @@ report-test: $(BUILD)/bench/converge
 	@grep -q '^| pt-mis | independent |' $(BUILD)/report-test/convergence.md
 	@echo "report-test: passed"
 
-$(BUILD)/bench/converge: $(wildcard bench/*.h)
+$(BUILD)/bench/converge: $(wildcard bench/converge_*.h)
 
 deps:
 ifeq ($(MISSING_HEADERS),)

@@ -1,6 +1,6 @@
 // Error against run time: every method and sampler renders each scene progressively
 // for a time budget; at spp 1, 2, 4, ... the image is compared with the scene's
-// reference (exact, or a cached long render: bench/reference_image.h). Writes
+// reference (exact, or a cached long render: bench/converge_reference.h). Writes
 // OUT/convergence.csv, OUT/convergence.md and, when gnuplot is installed, OUT/SCENE.png.
 //
 //   build/bench/converge [--scenes A,B,...] [--methods M,...] [--samplers S,...]
@@ -18,8 +18,8 @@
 #include <vector>
 
 #include "accel/accel.h"
-#include "bench/convergence_report.h"
-#include "bench/reference_image.h"
+#include "bench/converge_report.h"
+#include "bench/converge_reference.h"
 #include "integrator/integrator.h"
 #include "light/light_set.h"
 #include "platform/cpu.h"
@@ -40,7 +40,7 @@ struct Config {
     double budget = 4.0;  // seconds per method and sampler, about (see measure)
     int size = 128;       // image width and height
     ReferenceRequest reference;
-    double targetRelMse = 0.0;  // 0: automaticTarget (bench/convergence_report.h)
+    double targetRelMse = 0.0;  // 0: automaticTarget (bench/converge_report.h)
     uint64_t seed = 1;          // of the measured renders (the references use their own)
     int threads = 0;            // 0: all
     std::string outDir = "out/report";

@@ -50,35 +50,43 @@ int main(int argc, char** argv) {
         if (!r.pass()) notes.push_back(r.name + ": FAIL at " + r.cmp.worstWhere);
     };
 
+    // Stiff cases: reflectance up to 0.999, the length cap, Phong exponents up to 1e5.
     for (float rho : {0.5f, 0.9f, 0.99f, 0.999f}) {
-        const int base = rho < 0.95f ? 256 : rho < 0.995f ? 64 : 48;
-        add(furnaceCase(true, rho, 16, spp(base)));
-        add(furnaceCase(false, rho, 16, spp(base)));
+        const int size = rho < 0.995f ? 16 : 8, base = rho < 0.95f ? 256 : 48;
+        add(furnaceCase(true, rho, size, spp(base)));
+        add(furnaceCase(false, rho, size, spp(base)));
     }
     add(furnaceCapCase(0.999f, 4, 1));
     add(furnaceMinDepthCase(0.999f, 5000, 8, spp(16)));
     add(glossyFurnaceCase(0.45f, 0.45f, 1e3f, 16, spp(128), 200000));
     for (float n : {1e3f, 1e4f, 1e5f}) add(glossyFurnaceCase(0.0f, 0.9f, n, 16, spp(128), 200000));
-    add(glossyFurnaceCase(0.0f, 0.99f, 1e5f, 16, spp(64), 50000));
-    for (float n : {1e3f, 1e4f, 1e5f}) add(phongAlbedoCase(n, 16, spp(64)));
+    add(glossyFurnaceCase(0.0f, 0.99f, 1e5f, 16, spp(32), 50000));
+    for (float n : {1e3f, 1e4f, 1e5f}) add(phongAlbedoCase(n, 16, spp(1024)));
     add(mirrorBoxCase(true, 32, spp(64)));
-    add(mirrorBoxCase(false, 32, spp(8)));
+    add(mirrorBoxCase(false, 16, spp(4)));
+    add(glassCase(8, 1));
 
+    // Extreme scales and places, a tiny light.
     const int size = 48, cornellSpp = spp(32);
-    RenderSpec twinSpec;
-    twinSpec.spp = cornellSpp;
-    const Image twin = renderImage(builtinScene("cornell-area-spheres", size), twinSpec);
-    for (double scale : {1e-4, 1e-2, 1e2, 1e4}) add(scaledCornellCase("cornell-area-spheres", scale, twin, size, cornellSpp));
-    add(translatedCornellCase("cornell-area-spheres", 1e5, size, cornellSpp));
-    add(tinyLightCase(size, cornellSpp));
+    for (const char* name : {"cornell-area-spheres", "cornell"}) {
+        RenderSpec twinSpec;
+        twinSpec.spp = cornellSpp;
+        const Image twin = renderImage(builtinScene(name, size), twinSpec);
+        for (double scale : {1e-4, 1e-2, 1e2, 1e4}) add(scaledCornellCase(name, scale, twin, size, cornellSpp));
+    }
+    for (const char* name : {"cornell-area-spheres", "cornell-area-diffuse", "cornell"})
+        add(translatedCornellCase(name, 1e5, size, spp(64)));
+    add(tinyLightCase(size, spp(64)));
 
-    add(glassCase(16, spp(4)));
+    // Degenerate geometry and grazing rays.
     for (FaceMesh mesh : {FaceMesh::Strips, FaceMesh::Fan, FaceMesh::Coplanar, FaceMesh::Degenerate})
         add(degenerateCase(mesh, 16, spp(64)));
     for (float z : {0.0f, 0.37f}) {
         add(grazingPlaneCase(z, 20.0f, 32, spp(32)));
         add(grazingPlaneCase(z, 0.01f, 32, spp(32)));
     }
+    add(nanRayCase(200000, 20000));
+    add(builtinScenesCase(24, spp(4)));
 
     int failed = 0;
     double seconds = 0.0;

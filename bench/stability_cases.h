@@ -488,10 +488,10 @@ inline Scene transformed(const Scene& in, double scale, const DVec3& offset) {
     return s;
 }
 
-// The emitter triangles of cornell-area-spheres (the light box's bottom) made white, and a
+// The emitter triangles of a small-Cornell scene (the light box's bottom) made white, and a
 // square emitter of area `area` with the same total power centred 1e-3 below it.
-inline Scene relitCornell(int size, float area) {
-    Scene s = builtinScene("cornell-area-spheres", size);
+inline Scene relitCornell(const char* sceneName, int size, float area) {
+    Scene s = builtinScene(sceneName, size);
     uint32_t white = 0, light = 0;
     for (uint32_t m = 0; m < s.materials.size(); ++m) {
         if (s.materials[m].name == "white") white = m;
@@ -645,8 +645,13 @@ inline Row phongAlbedoCase(float n, int size, int spp) {
     spec.settings.maxDepth = 2;
     spec.spp = spp;
     const Image image = renderImage(scene, spec);
+    // One region: light sampling finds a lobe this narrow with probability ~1e-4 per sample,
+    // and contributes ~1 when it does (MIS takes that share from the BSDF samples), so a
+    // small region's spread would miss the rare events its mean depends on.
+    CompareSpec compare;
+    compare.grid = 1;
     Row row = makeRow("Phong n " + fmt("%g", n) + ", ks 1: one bounce at normal incidence", "analytic Le(1+ks)",
-                      image, constantImage(size, size, Spectrum(2.0f)), CompareSpec{});
+                      image, constantImage(size, size, Spectrum(2.0f)), compare);
     row.extraPass = row.cmp.measured <= 2.0 + 5.0 * row.cmp.standardError;  // albedo <= ks
     return row;
 }
@@ -670,7 +675,11 @@ inline Row mirrorBoxCase(bool roulette, int size, int spp) {
     CompareSpec compare;
     compare.slack = roulette ? 0.0 : 1e-3;  // trajectories of hundreds of bounces, float vs double
     Row row = makeRow(roulette ? "mirror box km 0.99, small light" : "mirror box km 0.99, small light, no roulette",
-                      "reference tracer (double)", image, expected, compare, roulette ? 0 : unlit);
+                      "reference tracer (double)", image, expected, compare, roulette ? 0 : -1);
+    // Without roulette a ray that has not found the light in 65536 segments is capped; its
+    // radiance there is below 0.99^65535 ~ 1e-286, so which rays those are (float and double
+    // trajectories part after thousands of bounces) does not matter to the image.
+    if (!roulette) row.note = "capped: " + fmt("%g by the renderer, %g by the reference", double(row.capped), double(unlit));
     return row;
 }
 
@@ -709,23 +718,26 @@ inline bool lightRegion(int gx, int gy) { return gy == 0 && (gx == 1 || gx == 2)
 
 // A light of area 2.5e-9 (1e-8 of the set's emitter) and the same power, against the same
 // light at area 2.5e-5 (a side of 5e-3: its image differs from a point's by ~(5e-3/1)^2 at
-// the nearest lit surface, far below the noise), away from the light itself.
+// the nearest lit surface, far below the noise), away from the light itself. On the
+// all-diffuse box: with the mirror and glass spheres, caustics reach a light only by BSDF
+// sampling, with a probability proportional to its area, so a tiny light's image is
+// fireflies at any affordable spp (unbiased, but no test has power there).
 inline Row tinyLightCase(int size, int spp) {
+    const char* base = "cornell-area-diffuse";
     RenderSpec spec;
     spec.spp = spp;
-    const Image twin = renderImage(relitCornell(size, 0.25e-4f), spec);
+    const Image twin = renderImage(relitCornell(base, size, 0.25e-4f), spec);
     CompareSpec compare;
     compare.grid = 4;
     compare.skipRegion = lightRegion;
-    Row row = twinCase("tiny light, area 1e-8 of the emitter, same power", "twin light of area 1e-4", relitCornell(size, 0.25e-8f),
-                       twin, spp, 1e-5, compare);
-    // For information: the set's own 0.5 x 0.5 light gives a (physically) different image.
-    const Image normal = renderImage(builtinScene("cornell-area-spheres", size), spec);
-    Image tinyImage;
-    tinyImage.width = tinyImage.height = size;
-    tinyImage.rgb = twin.rgb;
-    const Comparison vsNormal = compareImages(tinyImage, normal.rgb, compare);
-    row.note = "vs the 0.5 x 0.5 light (soft shadows: a real difference): " + fmt("%+.2g%%", 100.0 * vsNormal.relativeError());
+    Row row = twinCase("tiny light (area 1e-8 of the emitter, same power)", "twin light of area 1e-4",
+                       relitCornell(base, size, 0.25e-8f), twin, spp, 1e-5, compare);
+    // For information: the set's own 0.5 x 0.5 light gives a (physically) different image,
+    // its near field differs from a point's by up to ~(0.25 / distance)^2.
+    const Image normal = renderImage(builtinScene(base, size), spec);
+    const Comparison vsNormal = compareImages(twin, normal.rgb, compare);
+    row.note = "the 1e-4 twin vs the 0.5 x 0.5 light (a real difference, near field): " +
+               fmt("%+.2g%% overall", 100.0 * vsNormal.relativeError()) + fmt(", worst region %.3g tolerances", vsNormal.worst);
     return row;
 }
 
@@ -779,6 +791,71 @@ inline Row grazingPlaneCase(float zPlane, float vfov, int size, int spp) {
     compare.skipPixel = [size](int, int y) { return y == size / 2 - 1 || y == size / 2; };  // the horizon's rows
     return makeRow("plane z=" + fmt("%g", zPlane) + ", half-size 1e4, seen at " + fmt("%g", vfov) + " deg from 0.01 above",
                    "analytic (rho Lb below the horizon)", image, expected, compare);
+}
+
+// A ray with a NaN or infinite component must be rejected at once, not traverse the whole
+// tree (every box test with a NaN passes). Measured: the time of such a ray over that of a
+// finite random ray, on a soup of 2e5 triangles; allowed: 1.
+inline Row nanRayCase(int triangles, int rays) {
+    Scene s;
+    s.addMaterial(Material{});
+    Rng rng(5, 0, 0);
+    for (int i = 0; i < triangles; ++i) {
+        const Vec3 c(rng.next1D(), rng.next1D(), rng.next1D());
+        const uint32_t v = uint32_t(s.positions.size());
+        for (int k = 0; k < 3; ++k) s.positions.push_back(c + 0.01f * Vec3(rng.next1D(), rng.next1D(), rng.next1D()));
+        s.addTriangle(Triangle{{v, v + 1, v + 2}});
+    }
+    const std::unique_ptr<Accel> accel = buildAccel(s);
+    auto timeRays = [&](bool nan, long& hits) {
+        Rng r(6, 0, 0);
+        const platform::Timer timer;
+        for (int i = 0; i < rays; ++i) {
+            Ray ray{Vec3(r.next1D(), r.next1D(), -1.0f), glm::normalize(Vec3(r.next1D() - 0.5f, r.next1D() - 0.5f, 1.0f))};
+            if (nan) ray.dir[i % 3] = i % 2 ? std::nanf("") : kInfinity;
+            Hit hit;
+            hits += accel->intersect(ray, hit);
+            hits += accel->occluded(ray);
+        }
+        return timer.seconds();
+    };
+    long finiteHits = 0, nanHits = 0;
+    const double finite = timeRays(false, finiteHits);
+    const platform::Timer timer;
+    const double nan = timeRays(true, nanHits);
+    Row row;
+    row.name = "rays with NaN/Inf direction, 2e5 triangles";
+    row.reference = "no hit, cost <= a finite ray's";
+    row.cmp.expected = 1.0;
+    row.cmp.measured = nan / finite;
+    row.cmp.worst = row.cmp.measured;
+    row.cmp.worstWhere = "NaN/Inf rays take " + fmt("%.3g times as long as finite rays", row.cmp.measured);
+    row.extraPass = nanHits == 0;
+    row.seconds = timer.seconds() + finite;
+    row.note = fmt("%.3g us per NaN/Inf ray, %.3g us per finite ray", 1e6 * nan / rays, 1e6 * finite / rays) +
+               fmt(", NaN/Inf hits %g", double(nanHits));
+    return row;
+}
+
+// Every built-in scene at a small size: no NaN/Inf and no saturated sample.
+inline Row builtinScenesCase(int size, int spp) {
+    Row row;
+    row.name = "every built-in scene, " + fmt("%g px, %g spp", size, spp);
+    row.reference = "0 dropped, 0 saturated";
+    const platform::Timer timer;
+    for (const BuiltinSceneInfo& info : builtinScenes()) {
+        RenderSpec spec;
+        spec.spp = spp;
+        const Image image = renderImage(builtinScene(info.name, size), spec);
+        row.dropped += image.stats.dropped;
+        row.saturated += image.stats.saturated;
+        row.capped += image.stats.lengthCapped;
+        if (image.stats.dropped || image.stats.saturated) row.note += std::string(info.name) + " ";
+    }
+    row.cappedExpected = -1;
+    row.cmp.worstWhere = "-";
+    row.seconds = timer.seconds();
+    return row;
 }
 
 }  // namespace rt::stability

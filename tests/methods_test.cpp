@@ -36,13 +36,6 @@ IntegratorSettings withLightSamples(int n) {
     return s;
 }
 
-// Sum over pixels and channels of a film's radiance.
-double total(const Film& film) {
-    double sum = 0.0;
-    for (float v : film.resolve()) sum += v;
-    return sum;
-}
-
 // Mean over pixels and channels of the squared difference of two renders with
 // different seeds: twice the per-pixel variance of the estimator.
 double noise(const Scene& scene, const char* integrator, int spp, const IntegratorSettings& settings) {
@@ -180,8 +173,10 @@ Scene smallLights() {
     return s;
 }
 
-TEST_CASE("methods: pt-uniform agrees with pt-mis (area lights, glossy, mirror, glass, point light)") {
-    // Unbiased for the same equation: only the noise differs. 
+TEST_CASE("methods: pt-uniform agrees with pt-mis") {
+    // Both unbiased for the same equation: only the noise differs. The scenes cover area
+    // lights (cornell), Phong, mirror and glass (cornell-area-spheres), a point light
+    // (cornell-point), and diffuse, Phong and mirror lobes in one material (lobes-under-light).
     for (const char* name : {"cornell", "cornell-area-spheres", "cornell-point"}) {
         const Scene scene = test::builtinScene(name, 32);
         const test::Rendered mis = renderWith(scene, "pt-mis", 64);
@@ -189,6 +184,10 @@ TEST_CASE("methods: pt-uniform agrees with pt-mis (area lights, glossy, mirror, 
         test::checkQuadrantsAgree(mis.film, uniform.film, std::string(name) + ": pt-uniform vs pt-mis");
         CHECK(uniform.stats.dropped == 0);
     }
+    const Scene scene = lobesUnderLight();
+    const test::Rendered mis = renderWith(scene, "pt-mis", 256);
+    const test::Rendered uniform = renderWith(scene, "pt-uniform", 256);
+    test::checkRegionsAgree(mis.film, uniform.film, "lobes-under-light: pt-uniform vs pt-mis", 4);
 }
 
 TEST_CASE("methods: pt-uniform in the white furnace gives Le / (1 - rho)") {
@@ -207,7 +206,7 @@ TEST_CASE("methods: local with shadows equals pt-mis --max-depth 2 for point and
         const Scene scene = test::builtinScene(name, 32);
         const test::Rendered mis = renderWith(scene, "pt-mis", 16, maxDepth(2));
         const test::Rendered shadowed = renderWith(scene, "local", 16, withShadows(true));
-        test::checkQuadrantsAgree(mis.film, shadowed.film, std::string(name) + ": local --shadows vs pt-mis depth 2");
+        test::checkRegionsAgree(mis.film, shadowed.film, std::string(name) + ": local --shadows vs pt-mis depth 2", 4);
 
         // Without shadow rays every term is counted whatever blocks it: never darker, and
         // brighter where the spheres cast shadows (same pixel positions: same seed).
@@ -224,14 +223,16 @@ TEST_CASE("methods: local with shadows equals pt-mis --max-depth 2 for point and
     }
 }
 
-TEST_CASE("methods: whitted equals local with shadows on a diffuse scene") {
-    // No mirror or glass: Whitted's recursion never starts, and both take the area light
-    // as points at its triangles' centres. The same numbers, up to the film's rounding.
-    const Scene scene = test::builtinScene("cornell-area-diffuse", 32);
-    const test::Rendered whitted = renderWith(scene, "whitted", 4);
-    const test::Rendered local = renderWith(scene, "local", 4, withShadows(true));
-    test::checkQuadrantsAgree(local.film, whitted.film, "cornell-area-diffuse: whitted vs local --shadows");
-    CHECK(total(whitted.film) > 0.0);
+TEST_CASE("methods: local and whitted take small area lights as points at their centres") {
+    // See smallLights: pt-mis --max-depth 2 integrates the lights' areas, local and
+    // whitted sum one point each; they agree to the centre rule's error (slack 0.2%).
+    const Scene scene = smallLights();
+    const test::Rendered mis = renderWith(scene, "pt-mis", 256, maxDepth(2));
+    const test::Rendered local = renderWith(scene, "local", 1, withShadows(true));
+    test::checkRegionsAgree(mis.film, local.film, "small-lights: local --shadows vs pt-mis depth 2", 4, 2e-3);
+    // No mirror or glass: Whitted's recursion never starts; the same numbers as local.
+    const test::Rendered whitted = renderWith(scene, "whitted", 1);
+    test::checkRegionsAgree(local.film, whitted.film, "small-lights: whitted vs local --shadows", 4);
 }
 
 TEST_CASE("methods: whitted equals pt-mis where every diffuse hit sees only direct light") {
@@ -239,9 +240,9 @@ TEST_CASE("methods: whitted equals pt-mis where every diffuse hit sees only dire
     // refraction both, weighted by Fresnel; pt-mis picks one at random with those
     // probabilities. Same segment limit for both (Whitted's default is 10).
     const Scene scene = wallMirrorGlass();
-    const test::Rendered mis = renderWith(scene, "pt-mis", 64, maxDepth(10));
+    const test::Rendered mis = renderWith(scene, "pt-mis", 256, maxDepth(10));
     const test::Rendered whitted = renderWith(scene, "whitted", 4);
-    test::checkQuadrantsAgree(mis.film, whitted.film, "wall-mirror-glass: whitted vs pt-mis");
+    test::checkRegionsAgree(mis.film, whitted.film, "wall-mirror-glass: whitted vs pt-mis", 4);
     // It exercises the recursion: beyond one camera and one shadow ray per path.
     CHECK(whitted.stats.rays > 3 * whitted.stats.paths);
 }
@@ -260,18 +261,28 @@ TEST_CASE("methods: distributed equals pt-mis --max-depth 2 on a diffuse scene l
     test::checkFurnaceMean(test::furnaceSphere(0.5f, 1.0f), "distributed", 1.5, 32);
 }
 
-TEST_CASE("methods: distributed's image does not depend on the light sample count or the heuristic") {
-    // On a glossy floor the Phong lobe sees the light through both the light samples and
-    // its reflected ray, combined by MIS with N light samples against one BSDF sample:
-    // wrong weights would show as a change of the mean with N or with the heuristic.
-    const Scene scene = test::builtinScene("cornell-area-spheres", 32);
-    const test::Rendered one = renderWith(scene, "distributed", 64, withLightSamples(1));
+TEST_CASE("methods: distributed equals pt-mis where glossy and mirror lobes see the light directly") {
+    // See lobesUnderLight. The Phong lobe sees the light through both the N light samples
+    // and its reflected ray, combined by MIS (N samples against one): weights that do not
+    // sum to one would show here, for any N and either heuristic.
+    const Scene scene = lobesUnderLight();
+    const test::Rendered mis = renderWith(scene, "pt-mis", 256);
     IntegratorSettings power = withLightSamples(8);
     power.mis = MisHeuristic::Power;
+    for (const IntegratorSettings& settings : {withLightSamples(1), withLightSamples(8), power}) {
+        const test::Rendered distributed = renderWith(scene, "distributed", settings.lightSamples == 1 ? 256 : 64, settings);
+        test::checkRegionsAgree(mis.film, distributed.film,
+                                "lobes-under-light: distributed, " + std::to_string(settings.lightSamples) +
+                                    " light samples, " + (settings.mis == MisHeuristic::Power ? "power" : "balance"),
+                                4);
+    }
+}
+
+TEST_CASE("methods: distributed's image does not depend on the light sample count (mirror, glass)") {
+    const Scene scene = test::builtinScene("cornell-area-spheres", 32);
+    const test::Rendered one = renderWith(scene, "distributed", 64, withLightSamples(1));
     const test::Rendered eight = renderWith(scene, "distributed", 16, withLightSamples(8));
-    const test::Rendered eightPower = renderWith(scene, "distributed", 16, power);
     test::checkQuadrantsAgree(one.film, eight.film, "cornell-area-spheres: distributed, 8 vs 1 light samples");
-    test::checkQuadrantsAgree(one.film, eightPower.film, "cornell-area-spheres: distributed, power heuristic");
 }
 
 TEST_CASE("methods: more light samples reduce distributed's variance") {

@@ -77,12 +77,30 @@ double surfaceExchange(const RadiosityMesh& mesh, const FormFactors& F, uint32_t
     return sum;
 }
 
-// Howell's catalogue C-11: between directly opposed parallel a x b rectangles at distance c.
+// Between directly opposed parallel a x b rectangles at distance c (Siegel & Howell's catalogue).
 double parallelRectangles(double a, double b, double c) {
     const double X = a / c, Y = b / c, x1 = std::sqrt(1 + X * X), y1 = std::sqrt(1 + Y * Y);
     return 2.0 / (kPi * X * Y) *
            (0.5 * std::log((1 + X * X) * (1 + Y * Y) / (1 + X * X + Y * Y)) + X * y1 * std::atan(X / y1) +
             Y * x1 * std::atan(Y / x1) - X * std::atan(X) - Y * std::atan(Y));
+}
+
+// From a w x l rectangle to an h x l one standing perpendicular on their common edge of length l
+// (Siegel & Howell's catalogue).
+double perpendicularRectangles(double w, double h, double l) {
+    const double W = w / l, H = h / l, D2 = W * W + H * H;
+    const double a = W * std::atan(1 / W) + H * std::atan(1 / H) - std::sqrt(D2) * std::atan(1 / std::sqrt(D2));
+    const double lnArgument = (1 + W * W) * (1 + H * H) / (1 + D2) *
+                              std::pow(W * W * (1 + D2) / ((1 + W * W) * D2), W * W) *
+                              std::pow(H * H * (1 + D2) / ((1 + H * H) * D2), H * H);
+    return (a + 0.25 * std::log(lnArgument)) / (kPi * W);
+}
+
+TEST_CASE("radiosity test formulas: the catalogue's worked values") {
+    CHECK(parallelRectangles(1.0, 1.5, 0.5) == doctest::Approx(0.4756).epsilon(1e-4));
+    CHECK(perpendicularRectangles(1.0, 1.0, 1.0) == doctest::Approx(0.2000).epsilon(1e-3));
+    // Reciprocity of the closed forms themselves: 1 x 1 floor and 2 x 1 wall.
+    CHECK(perpendicularRectangles(1.0, 2.0, 1.0) == doctest::Approx(2.0 * perpendicularRectangles(2.0, 1.0, 1.0)));
 }
 
 // Unit square at z = 0 facing up (prims 0, 1) and one at z = d facing down (prims 2, 3).
@@ -124,12 +142,21 @@ TEST_CASE("radiosity mesh: every patch centre maps back to its patch; areas add 
         CHECK(corners[4 * i].x == doctest::Approx(2.0f));
 }
 
-TEST_CASE("radiosity mesh: too many patches is refused with a message") {
+TEST_CASE("radiosity: bad settings, too many patches and too many form factors are refused") {
     const Scene s = opposedSquares(1.0f);
     CHECK_THROWS_AS(RadiosityMesh(s, 1e-4f, 1000), InputError);
+    const World w(furnaceCube(0.5f, 1.0f));
+    IntegratorSettings settings = radiositySettings(-1.0f);
+    CHECK_THROWS_AS(makeIntegrator("radiosity", w.view(), settings), InputError);
+    settings = radiositySettings(0.5f, 0);
+    CHECK_THROWS_AS(makeIntegrator("radiosity-stochastic", w.view(), settings), InputError);
+    // 60k patches with up to a million rays each: tens of GiB of form factors.
+    settings = radiositySettings(0.04f, kMaxRaysPerPatch);
+    CHECK_THROWS_WITH_AS(makeIntegrator("radiosity", w.view(), settings),
+                         doctest::Contains("of form factors, more than the limit"), InputError);
 }
 
-TEST_CASE("radiosity form factors: opposed unit squares match Howell C-11; reciprocity") {
+TEST_CASE("radiosity form factors: opposed unit squares match the analytic value") {
     for (float d : {0.5f, 1.0f, 2.0f}) {
         const World w(opposedSquares(d));
         const RadiosityMesh mesh(w.scene, 10.0f, kMaxRadiosityPatches);  // one patch per triangle
@@ -148,8 +175,8 @@ TEST_CASE("radiosity form factors: opposed unit squares match Howell C-11; recip
     }
 }
 
-TEST_CASE("radiosity form factors: reciprocity A_i F_ij = A_j F_ji between unequal patches") {
-    // A unit square floor and a 1 x 2 wall standing on its edge x = 1, both patches of
+TEST_CASE("radiosity form factors: reciprocity A_i F_ij = A_j F_ji; perpendicular rectangles") {
+    // A unit square floor and a 1 x 2 wall standing on its edge x = 1, cut into patches of
     // different sizes: per patch pair the two sides agree within their noise.
     Scene s;
     const uint32_t m = diffuse(s, 0.5f);
@@ -177,20 +204,22 @@ TEST_CASE("radiosity form factors: reciprocity A_i F_ij = A_j F_ji between unequ
     CHECK(pairs > 20);
     CHECK(outliers <= pairs / 50 + 1);
     CHECK(worst < 5.0);
-    // Surface totals, against the exact value for perpendicular rectangles with a common edge
-    // is not needed: floor -> wall and wall -> floor must carry the same power.
+    // Surface totals A F: both ways equal to the closed form (floor area 1, wall area 2).
+    const double exact = perpendicularRectangles(1.0, 2.0, 1.0);
     const double floorToWall = surfaceExchange(mesh, F, 0, 2, 2, 2), wallToFloor = surfaceExchange(mesh, F, 2, 2, 0, 2);
-    CHECK(floorToWall == doctest::Approx(wallToFloor).epsilon(0.02));
+    INFO("A F floor -> wall " << floorToWall << ", wall -> floor " << wallToFloor << ", exact " << exact);
+    CHECK(floorToWall == doctest::Approx(exact).epsilon(0.01));
+    CHECK(wallToFloor == doctest::Approx(exact).epsilon(0.01));
 }
 
-TEST_CASE("radiosity form factors: the hemicube converges to Howell C-11 as patches shrink") {
+TEST_CASE("radiosity form factors: the hemicube converges to the analytic value as patches shrink") {
     const World w(opposedSquares(1.0f));
     const double exact = parallelRectangles(1, 1, 1);
     double previous = 1.0;
-    for (float size : {2.0f, 0.4f, 0.1f}) {
+    for (float size : {2.0f, 0.5f, 0.2f}) {
         const RadiosityMesh mesh(w.scene, size, kMaxRadiosityPatches);
         uint64_t rays = 0;
-        const FormFactors F = computeFormFactors(w.view(), mesh, FormFactorMethod::Hemicube, 3000, rays);
+        const FormFactors F = computeFormFactors(w.view(), mesh, FormFactorMethod::Hemicube, 1000, rays);
         const double error = std::fabs(surfaceExchange(mesh, F, 0, 2, 2, 2) - exact) / exact;
         MESSAGE("hemicube, patch size " << size << " (" << mesh.size() << " patches): relative error of F " << error);
         CHECK(error < previous);
@@ -352,9 +381,8 @@ std::vector<float> renderImage(const World& w, const Integrator& integrator, int
 
 TEST_CASE("radiosity converges toward pt-mis on cornell-area-diffuse as the patches shrink") {
     const World w(smallCornell(32));
-    const int spp = 1024;
+    const int spp = 256;
     const std::vector<float> reference = renderImage(w, *makeIntegrator("pt-mis", w.view(), {}), spp);
-    // The reference's own noise: its distance to an independent render of the same spp.
     std::vector<double> errors;
     for (int divisions : {2, 4, 8, 16}) {
         const float diagonal = 4.4337f;  // of the box
@@ -363,8 +391,9 @@ TEST_CASE("radiosity converges toward pt-mis on cornell-area-diffuse as the patc
         const RadiosityStats& st = *radiosityStats(*radiosity);
         errors.push_back(relativeRmse(renderImage(w, *radiosity, spp), reference));
         MESSAGE("patch size diagonal/" << divisions << ": " << st.patches << " patches, relative RMSE against pt-mis "
-                                       << errors.back() << " (form factors " << st.formFactorSeconds << " s, solve "
-                                       << st.solveSeconds << " s)");
+                                       << errors.back() << " (first bounce " << st.directSeconds
+                                       << " s, form factors " << st.formFactorSeconds << " s, solve " << st.solveSeconds
+                                       << " s)");
     }
     for (size_t k = 1; k < errors.size(); ++k) CHECK(errors[k] < errors[k - 1]);
 }

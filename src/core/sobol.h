@@ -4,8 +4,8 @@
 //
 // The first two Sobol dimensions form a (0,2)-sequence in base 2 (Sobol 1967): every
 // aligned block of 2^k points has exactly one point in each elementary interval of
-// area 2^-k. Their generator matrices need no direction-number table: dimension 0 is
-// the identity (the van der Corput radical inverse), dimension 1 the upper-triangular
+// area 2^-k. Their generator matrices need no published direction numbers: dimension 0
+// is the identity (the van der Corput radical inverse), dimension 1 the upper-triangular
 // Pascal matrix mod 2. Owen scrambling (Owen 1995) keeps the net property and makes
 // every point uniform, so estimates stay unbiased. Higher dimensions are not taken
 // from the Sobol sequence: each draw of a sample is its own pair, its index shuffled
@@ -96,6 +96,7 @@ inline float toUnitFloat(uint32_t x) { return float(x >> 8) * 0x1p-24f; }
 // the pair's first coordinate, itself a scrambled (0,1)-sequence.
 class SobolStream {
 public:
+    // The key's third word ("sobol" in ASCII) keeps it apart from Rng's keys.
     SobolStream(uint64_t seed, uint64_t pixel, uint64_t sample)
         : key_(hashKey(seed, pixel, 0x736f626f6c000000ull)), reversedIndex_(sobol::reverseBits(uint32_t(sample))) {}
 

@@ -1,5 +1,5 @@
 // The display both radiosity methods share, and classic radiosity: form factors, then
-// a linear solver (Goral et al. 1984; Cohen & Wallace 1993, ch. 4-5).
+// a linear solver (Goral et al. 1984; Cohen & Wallace 1993).
 #include "integrator/radiosity.h"
 
 #include <algorithm>
@@ -33,8 +33,14 @@ float defaultPatchSize(const Scene& scene) {
 
 float patchSizeFor(const Scene& scene, const IntegratorSettings& settings) {
     if (!(settings.patchSize >= 0.0f) || !std::isfinite(settings.patchSize))
-        throw InputError("radiosity: patch size must be a positive number");
+        throw InputError("radiosity: the patch size must be positive (or 0 for the default)");
     return settings.patchSize > 0.0f ? settings.patchSize : defaultPatchSize(scene);
+}
+
+int checkedRays(int rays) {
+    if (rays < 1 || rays > kMaxRaysPerPatch)
+        throw InputError("radiosity: form-factor rays must be between 1 and " + std::to_string(kMaxRaysPerPatch));
+    return rays;
 }
 
 RadiosityMesh timedMesh(const Scene& scene, const IntegratorSettings& settings, double& seconds) {
@@ -57,8 +63,7 @@ class ClassicRadiosity final : public RadiosityIntegrator {
 public:
     ClassicRadiosity(const SceneView& view, const IntegratorSettings& settings)
         : RadiosityIntegrator(view, settings, "radiosity") {
-        const int rays = std::max(1, settings.formFactorRays);
-        const double bound = formFactorBytesBound(mesh_, settings.formFactors, rays,
+        const double bound = formFactorBytesBound(mesh_, settings.formFactors, raysPerPatch_,
                                                   settings.solver == RadiositySolver::Shooting);
         if (bound > kMaxFormFactorBytes) {
             char mib[64];
@@ -70,11 +75,13 @@ public:
         }
         stats_.formFactors = settings.formFactors == FormFactorMethod::Hemicube ? "hemicube" : "monte-carlo";
         stats_.solver = solverName(settings.solver);
-        stats_.samplesPerPatch = formFactorSamples(settings.formFactors, rays);
+        stats_.samplesPerPatch = formFactorSamples(settings.formFactors, raysPerPatch_);
 
         platform::Timer timer;
-        const std::vector<Spectrum> D = directRadiosity(view, mesh_, rays, stats_.rays);
-        const FormFactors F = computeFormFactors(view, mesh_, settings.formFactors, rays, stats_.rays);
+        const std::vector<Spectrum> D = directRadiosity(view, mesh_, raysPerPatch_, stats_.rays);
+        stats_.directSeconds = timer.seconds();
+        timer.reset();
+        const FormFactors F = computeFormFactors(view, mesh_, settings.formFactors, raysPerPatch_, stats_.rays);
         stats_.formFactorSeconds = timer.seconds();
         stats_.formFactorEntries = F.entries();
         stats_.formFactorBytes = F.bytes();
@@ -92,7 +99,8 @@ public:
 }  // namespace
 
 RadiosityIntegrator::RadiosityIntegrator(const SceneView& view, const IntegratorSettings& settings, const char* method)
-    : view_(view), settings_(settings), mesh_(timedMesh(view.scene, settings, stats_.meshSeconds)) {
+    : view_(view), settings_(settings), raysPerPatch_(checkedRays(settings.formFactorRays)),
+      mesh_(timedMesh(view.scene, settings, stats_.meshSeconds)) {
     stats_.method = method;
     stats_.patches = mesh_.size();
     stats_.patchSize = mesh_.patchSize();
@@ -133,9 +141,9 @@ const RadiosityStats* radiosityStats(const Integrator& integrator) {
 std::string radiositySummary(const RadiosityStats& s) {
     char line[512];
     std::snprintf(line, sizeof line,
-                  "%s: %zu patches (size %g), %.2f s meshing; form factors %s, %d samples/patch, %zu entries "
-                  "(%.1f MiB), %.2f s; solver %s, %d %s, residual %.2e%s, %.2f s; %llu rays",
-                  s.method.c_str(), s.patches, double(s.patchSize), s.meshSeconds, s.formFactors.c_str(),
+                  "%s: %zu patches (size %g), %.2f s meshing, %.2f s first bounce; form factors %s, %d "
+                  "samples/patch, %zu entries (%.1f MiB), %.2f s; solver %s, %d %s, residual %.2e%s, %.2f s; %llu rays",
+                  s.method.c_str(), s.patches, double(s.patchSize), s.meshSeconds, s.directSeconds, s.formFactors.c_str(),
                   s.samplesPerPatch, s.formFactorEntries, double(s.formFactorBytes) / (1 << 20),
                   s.formFactorSeconds, s.solver.c_str(), s.iterations, s.solver == "shooting" ? "shots" : "sweeps",
                   s.residual, s.converged ? "" : " (not converged)", s.solveSeconds,

@@ -20,6 +20,7 @@ namespace rt {
 
 // Limits checked before anything large is allocated (InputError above them).
 constexpr size_t kMaxRadiosityPatches = size_t(1) << 20;
+constexpr int kMaxRaysPerPatch = 1 << 20;  // formFactorRays
 constexpr double kMaxFormFactorBytes = 2.0 * (1ull << 30);
 
 // What the constructor did, for the command line's summary.
@@ -34,8 +35,9 @@ struct RadiosityStats {
     size_t formFactorBytes = 0;
     uint64_t rays = 0;             // rays cast before rendering
     double meshSeconds = 0.0;
-    double formFactorSeconds = 0.0;  // form factors and first-bounce light of point/directional/background lights
-    double solveSeconds = 0.0;
+    double directSeconds = 0.0;      // the first bounce D from every light (both methods)
+    double formFactorSeconds = 0.0;  // classic only
+    double solveSeconds = 0.0;       // the linear solver, or the stochastic sweeps
     int iterations = 0;     // sweeps (jacobi, gauss-seidel, stochastic) or shots (shooting)
     double residual = 0.0;  // classic: relative residual of the system; stochastic: unshot power left / power in
     bool converged = false; // residual reached the tolerance within the iteration limit
@@ -59,12 +61,14 @@ public:
 
 protected:
     // Meshes the scene (settings.patchSize, or 1/16 of the bounding-box diagonal).
+    // Throws InputError for a negative patch size or formFactorRays outside 1..kMaxRaysPerPatch.
     RadiosityIntegrator(const SceneView& view, const IntegratorSettings& settings, const char* method);
     // Keeps the solution, given as reflected radiosity R = B - Be per patch, for display.
     void setReflected(std::vector<Spectrum> R);
 
     const SceneView view_;
     const IntegratorSettings settings_;
+    const int raysPerPatch_;  // settings.formFactorRays, checked
     RadiosityStats stats_;
     const RadiosityMesh mesh_;
 

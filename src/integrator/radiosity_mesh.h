@@ -1,5 +1,5 @@
 // The scene cut into radiosity patches (elements of constant radiosity, Goral et al.
-// 1984; Cohen & Wallace 1993, ch. 6). A triangle of longest edge e is split into n^2
+// 1984; Cohen & Wallace 1993). A triangle of longest edge e is split into n^2
 // similar triangles, n = ceil(e / patchSize), by cutting every edge into n parts; a
 // sphere into a latitude-longitude grid of cells whose edges are at most patchSize.
 // Both grids are regular, so the patch under a ray hit follows from the hit's
@@ -61,7 +61,7 @@ public:
     // Point at patch i's centre (the hemicube's eye).
     PatchSample centrePoint(uint32_t i) const;
 
-    // Nodal averaging (Cohen & Wallace sec. 9.2): per shared vertex, the area-weighted
+    // Nodal averaging (Cohen & Wallace 1993): per shared vertex, the area-weighted
     // mean of perPatch over the patches around it that lie on the same smooth surface
     // (same material, and same sphere or coplanar triangles). Returns one value per
     // patch corner, 4 per patch, for interpolation with PatchPoint::weight.

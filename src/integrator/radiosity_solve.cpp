@@ -102,7 +102,8 @@ Row monteCarloRow(const SceneView& view, const RadiosityMesh& mesh, uint32_t i, 
 
 // Pixel directions of a hemicube of resolution r around +z and their delta form
 // factors (Cohen & Greenberg 1985): dA / (pi (x^2 + y^2 + 1)^2) on the top face,
-// z dA / (pi (y^2 + z^2 + 1)^2) on a side; normalised to sum to one.
+// z dA / (pi (y^2 + z^2 + 1)^2) on a side; normalised to sum to one (which also
+// drops the common 1/pi).
 struct HemicubePixel {
     Vec3 dirLocal;
     double weight;
@@ -115,7 +116,8 @@ std::vector<HemicubePixel> hemicube(uint32_t r) {
     for (uint32_t a = 0; a < r; ++a)
         for (uint32_t b = 0; b < r; ++b) {
             const double x = at(a), y = at(b);
-            pixels.push_back({glm::normalize(Vec3(float(x), float(y), 1.0f)), dA / (kPi * sqr(float(x * x + y * y + 1.0)))});
+            const double q = x * x + y * y + 1.0;
+            pixels.push_back({glm::normalize(Vec3(float(x), float(y), 1.0f)), dA / (q * q)});
         }
     for (int side = 0; side < 4; ++side)
         for (uint32_t a = 0; a < r; ++a)
@@ -123,7 +125,8 @@ std::vector<HemicubePixel> hemicube(uint32_t r) {
                 const double u = at(a), z = at(b);  // z in (0, 1): the upper half of the side
                 const Vec3 onSide = side < 2 ? Vec3(side == 0 ? 1.0f : -1.0f, float(u), float(z))
                                              : Vec3(float(u), side == 2 ? 1.0f : -1.0f, float(z));
-                pixels.push_back({glm::normalize(onSide), z * dA / (kPi * sqr(float(u * u + z * z + 1.0)))});
+                const double q = u * u + z * z + 1.0;
+                pixels.push_back({glm::normalize(onSide), z * dA / (q * q)});
             }
     double total = 0.0;
     for (const HemicubePixel& p : pixels) total += p.weight;
@@ -134,7 +137,7 @@ std::vector<HemicubePixel> hemicube(uint32_t r) {
 Row hemicubeRow(const SceneView& view, const RadiosityMesh& mesh, uint32_t i, const std::vector<HemicubePixel>& cube) {
     const PatchSample eye = mesh.centrePoint(i);
     // Turned by a random angle about the normal, so that the pixel grids of neighbouring
-    // patches do not alias alike (Cohen & Wallace sec. 4.9).
+    // patches do not alias alike (the hemicube's aliasing, Cohen & Wallace 1993).
     Frame frame(eye.n);
     const float angle = 2.0f * kPi * Rng(kRadiositySeed, i, FormFactorStream).next1D();
     const Vec3 s = std::cos(angle) * frame.s + std::sin(angle) * frame.t;

@@ -23,7 +23,7 @@ namespace rt {
 constexpr uint64_t kRadiositySeed = 0x7261646f73697479ull;
 
 constexpr uint32_t kRayEscaped = 0xffffffffu;   // left the scene
-constexpr uint32_t kRayAbsorbed = 0xfffffffeu;  // hit a back side, or a primitive without patches
+constexpr uint32_t kRayAbsorbed = 0xfffffffeu;  // hit a back side
 
 // Power of radiosity b leaving patch p, averaged over the colour channels.
 inline double patchPower(const Patch& p, const DVec3& b) { return double(p.area) * (b.x + b.y + b.z) / 3.0; }
@@ -64,7 +64,7 @@ int formFactorSamples(FormFactorMethod method, int raysPerPatch);
 double formFactorBytesBound(const RadiosityMesh& mesh, FormFactorMethod method, int raysPerPatch, bool transposed);
 
 // Monte Carlo: stratified points on patch i and stratified cosine-distributed directions;
-// F_ij = (rays hitting j) / N (Cohen & Wallace sec. 4.9). Hemicube (Cohen & Greenberg
+// F_ij = (rays hitting j) / N (ray-cast form factors). Hemicube (Cohen & Greenberg
 // 1985): from the patch centre, one ray through each pixel centre of a hemicube of
 // resolution r (3 r^2 pixels), each pixel weighted by its delta form factor; the
 // z-buffer of the original finds the same nearest patch per pixel centre.
@@ -78,6 +78,8 @@ struct SolveResult {
     bool converged = false;
 };
 
+// The solvers take the system in its generic form B = E + rho F B (the integrators pass
+// E = D and get R back).
 // Relative residual: sum_i A_i avg|E_i + rho_i sum_j F_ij B_j - B_i| / sum_i A_i avg(E_i),
 // the unbalanced power as a fraction of the power put in.
 double relativeResidual(const FormFactors& F, const RadiosityMesh& mesh, const std::vector<Spectrum>& E,
@@ -88,7 +90,8 @@ double relativeResidual(const FormFactors& F, const RadiosityMesh& mesh, const s
 // changes B by less than tolerance (same norm). Shooting (progressive refinement, Cohen
 // et al. 1988) as Southwell iteration: the patch with the most unshot power shoots it
 // through column j of F (the stored transpose, so it solves exactly the same system as
-// the gatherers) until the unshot power is below tolerance.
+// the gatherers) until the unshot power is below tolerance; at most maxSweeps times the
+// patch count in shots. The residual returned is relativeResidual for all three.
 SolveResult solveRadiosity(const FormFactors& F, const RadiosityMesh& mesh, const std::vector<Spectrum>& E,
                            RadiositySolver solver, double tolerance, int maxSweeps);
 

@@ -1,6 +1,6 @@
 // Stochastic radiosity without form factors: incremental stochastic Jacobi iteration
 // (Neumann et al. 1994; Bekaert, "Hierarchical and stochastic algorithms for radiosity",
-// 1999, ch. 4). Each sweep shoots the unshot power of every patch at once with rays:
+// 1999). Each sweep shoots the unshot power of every patch at once with rays:
 // a ray leaves patch j with probability proportional to j's unshot power (systematic
 // sampling over all patches), from a uniform point in a cosine-distributed direction,
 // so it reaches patch i with probability F_ji; it carries an equal share of the power,
@@ -33,16 +33,15 @@ class StochasticRadiosity final : public RadiosityIntegrator {
 public:
     StochasticRadiosity(const SceneView& view, const IntegratorSettings& settings)
         : RadiosityIntegrator(view, settings, "radiosity-stochastic") {
-        const int raysPerPatch = std::max(1, settings.formFactorRays);
         stats_.formFactors = "none";
         stats_.solver = "stochastic-jacobi";
-        stats_.samplesPerPatch = raysPerPatch;
+        stats_.samplesPerPatch = raysPerPatch_;
 
         platform::Timer timer;
-        const std::vector<Spectrum> D = directRadiosity(view, mesh_, raysPerPatch, stats_.rays);
-        stats_.formFactorSeconds = timer.seconds();
+        const std::vector<Spectrum> D = directRadiosity(view, mesh_, raysPerPatch_, stats_.rays);
+        stats_.directSeconds = timer.seconds();
         timer.reset();
-        setReflected(shoot(D, double(raysPerPatch) * double(mesh_.size())));
+        setReflected(shoot(D, double(raysPerPatch_) * double(mesh_.size())));
         stats_.solveSeconds = timer.seconds();
     }
 

@@ -1,6 +1,9 @@
 #include "light/light_set.h"
 
 #include <algorithm>
+#include <array>
+#include <cstring>
+#include <set>
 
 #include "core/spawn.h"
 #include "core/warp.h"
@@ -25,6 +28,35 @@ float sceneRadius(const Scene& scene) {
     return 0.5f * glm::length(hi - lo);
 }
 
+// The bits of an emitting primitive's geometry: a triangle's corners from its smallest
+// one on, in winding order (the same triangle listed from another corner gives the same
+// key; the reversed winding, which emits to the other side, does not), or a sphere's
+// centre and radius.
+using GeometryKey = std::array<uint32_t, 10>;
+
+uint32_t bitsOf(float x) {
+    uint32_t b;
+    std::memcpy(&b, &x, sizeof b);
+    return b;
+}
+
+GeometryKey geometryKey(const Scene& scene, uint32_t prim) {
+    GeometryKey key{};
+    if (prim < scene.triangles.size()) {
+        std::array<std::array<uint32_t, 3>, 3> corners;
+        for (int i = 0; i < 3; ++i) {
+            const Vec3& p = scene.positions[scene.triangles[prim].v[i]];
+            corners[i] = {bitsOf(p.x), bitsOf(p.y), bitsOf(p.z)};
+        }
+        const int first = int(std::min_element(corners.begin(), corners.end()) - corners.begin());
+        for (int i = 0; i < 9; ++i) key[i] = corners[(first + i / 3) % 3][i % 3];
+    } else {
+        const Sphere& s = scene.spheres[prim - scene.triangles.size()];
+        key = {bitsOf(s.center.x), bitsOf(s.center.y), bitsOf(s.center.z), bitsOf(s.radius), 0, 0, 0, 0, 0, 1};
+    }
+    return key;
+}
+
 }  // namespace
 
 double areaLightPower(const Material& m, float area) {
@@ -33,13 +65,22 @@ double areaLightPower(const Material& m, float area) {
 
 LightSet::LightSet(const Scene& scene, LightSelection selection) : scene_(scene), selection_(selection) {
     std::vector<double> power;
+    // An exact duplicate of an emitter already listed (the same corners in the same
+    // winding, or the same sphere) is not a second light: rays see one surface there,
+    // emitting once, but two lights would count that emission twice under light
+    // sampling, since a shadow ray stops short of its target and never meets the
+    // coincident copy (bench/stability: a furnace with duplicated faces was 23% too
+    // bright under pt-mis, right under pt-bsdf). A hit on either copy gets the same
+    // density: selectionProbability recomputes it from the primitive's own power, which
+    // the copies share.
+    std::set<GeometryKey> emitters;
     const uint32_t primCount = static_cast<uint32_t>(scene.primitiveCount());
     for (uint32_t prim = 0; prim < primCount; ++prim) {
         const uint32_t mat = prim < scene.triangles.size()
                                  ? scene.triangles[prim].material
                                  : scene.spheres[prim - scene.triangles.size()].material;
         const double phi = areaLightPower(scene.materials[mat], primitiveArea(scene, prim));
-        if (phi > 0.0) {
+        if (phi > 0.0 && emitters.insert(geometryKey(scene, prim)).second) {
             lights_.push_back({Kind::Area, prim});
             power.push_back(phi);
         }

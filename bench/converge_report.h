@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/error_metrics.h"
+#include "bench/converge_metrics.h"
 #include "core/sampler.h"
 
 namespace rt::bench {

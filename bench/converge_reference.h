@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "app/outputs.h"
-#include "bench/error_metrics.h"
+#include "bench/converge_metrics.h"
 #include "core/fingerprint.h"
 #include "integrator/integrator.h"
 #include "platform/image.h"

@@ -1,4 +1,4 @@
-// The convergence report's arithmetic (bench/error_metrics.h, bench/convergence_report.h):
+// The convergence report's arithmetic (bench/converge_metrics.h, bench/converge_report.h):
 // error metrics against hand-computed values on tiny images, the slope fit on synthetic
 // 1/sqrt(n) data, time to a target, the bias flag.
 #include <doctest/doctest.h>
@@ -6,8 +6,8 @@
 #include <cmath>
 #include <vector>
 
-#include "bench/convergence_report.h"
-#include "bench/error_metrics.h"
+#include "bench/converge_report.h"
+#include "bench/converge_metrics.h"
 #include "core/rng.h"
 
 using namespace rt;
