@@ -10,6 +10,7 @@ MPI ?= 0
 
 BUILD := build
 SCENE ?= cornell
+SPP ?= 256
 
 # --- dependencies from the OS packages ---------------------------------------
 DEP_PACKAGES := libglm-dev libtinyobjloader-dev libstb-dev doctest-dev
@@ -92,7 +93,7 @@ all: $(BUILD)/render $(if $(filter 1,$(MPI)),$(BUILD)/render-mpi)
 
 render: $(BUILD)/render
 	@mkdir -p out
-	$(BUILD)/render $(SCENE) -o out/$(SCENE).png
+	$(BUILD)/render $(SCENE) --spp $(SPP) -o out/$(SCENE).png
 
 test: unit-test cli-test fuzz-smoke
 
