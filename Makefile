@@ -124,6 +124,15 @@ report-test: $(BUILD)/bench/converge
 
 $(BUILD)/bench/converge: $(wildcard bench/converge_*.h)
 
+# Numerical stability table (bench/stability, issue 6): stiff and extreme cases against
+# analytic answers, references in double and exact twins; a few minutes. Exit 1 if any
+# case is outside its tolerance. The cheap versions run in make test (stability_test.cpp).
+.PHONY: stability
+stability: $(BUILD)/bench/stability
+	$(BUILD)/bench/stability
+
+$(BUILD)/bench/stability: bench/stability_cases.h
+
 deps:
 ifeq ($(MISSING_HEADERS),)
 	@echo "deps: all present ($(DEP_PACKAGES))"

@@ -4,11 +4,13 @@
 // OUT/convergence.csv, OUT/convergence.md and, when gnuplot is installed, OUT/SCENE.png.
 //
 //   build/bench/converge [--scenes A,B,...] [--methods M,...] [--samplers S,...]
-//                        [--budget SECONDS] [--size N] [--reference-spp N] [--regenerate]
+//                        [--budget SECONDS | --spp N] [--size N] [--reference-spp N] [--regenerate]
 //                        [--target-relmse X] [--seed S] [--threads N] [--out DIR] [--cache DIR]
 //
 // Scenes: built-in names, .scene/.obj files, or `furnace` (analytic: exact reference).
 // Methods: any name of `render --help`'s list. Without arguments: the default report.
+// The errors are a function of the seed alone (whatever the thread count); with
+// --spp so are the checkpoints, and only the seconds vary from run to run.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -38,6 +40,7 @@ struct Config {
     std::vector<std::string> methods = {"pt-mis", "pt-nee", "pt-bsdf"};
     std::vector<SamplerKind> samplers = {SamplerKind::Independent, SamplerKind::Sobol};
     double budget = 4.0;  // seconds per method and sampler, about (see measure)
+    int spp = 0;          // > 0: checkpoints up to this spp instead of a budget
     int size = 128;       // image width and height
     ReferenceRequest reference;
     double targetRelMse = 0.0;  // 0: automaticTarget (bench/converge_report.h)
@@ -107,6 +110,7 @@ Config parseArguments(int argc, char** argv) {
             }
         }
         else if (arg == "--budget") c.budget = parseNumber(arg, value(), 1e-3, 1e6);
+        else if (arg == "--spp") c.spp = int(parseNumber(arg, value(), 1, kMaxSpp));
         else if (arg == "--size") c.size = int(parseNumber(arg, value(), 1, 4096));
         else if (arg == "--reference-spp") c.reference.spp = 2 * int(parseNumber(arg, value(), 2, 1 << 24) / 2);
         else if (arg == "--regenerate") c.reference.regenerate = true;
@@ -122,8 +126,8 @@ Config parseArguments(int argc, char** argv) {
     return c;
 }
 
-// One method with one sampler, progressively to the budget: a checkpoint at every
-// power of two, stopped when the next one (twice the work) would overrun the budget.
+// One method with one sampler, progressively: a checkpoint at every power of two,
+// stopped when the next one (twice the work) would overrun the budget, or at --spp.
 Curve measure(const SceneView& view, const std::string& method, SamplerKind sampler, const Config& config,
               const Reference& reference) {
     platform::Timer setup;
@@ -140,7 +144,7 @@ Curve measure(const SceneView& view, const std::string& method, SamplerKind samp
         seconds += render(view, *integrator, settings, film, nullptr).seconds;
         settings.firstSample = spp;
         curve.points.push_back({spp, seconds, imageErrors(film.resolve(), reference.rgb, reference.variance)});
-        if (2.0 * seconds > config.budget) break;
+        if (config.spp > 0 ? 2 * spp > config.spp : 2.0 * seconds > config.budget) break;
     }
     const Checkpoint& last = curve.points.back();
     std::fprintf(stderr, "converge: %s %s %s: %d spp in %.2f s, relMSE %.4g\n", view.scene.name.c_str(),

@@ -74,21 +74,20 @@ inline CurveSummary summarize(const Curve& c, double targetRelMse) {
     return s;
 }
 
-// The stated target when none is given: the 1-2-5 step nearest (in log) to the median
-// final relMSE of the runs not flagged biased, so about half of them reach it within
-// the budget and the others are extrapolated a little.
+// The stated target when none is given: the 1-2-5 step at or above the median final
+// relMSE of the runs not flagged biased, so at least half of them reach it within the
+// budget (the others are extrapolated).
 inline double automaticTarget(const std::vector<Curve>& curves) {
     std::vector<double> finals;
     for (const Curve& c : curves)
         if (!summarize(c, 1.0).biased && c.points.back().errors.relMse > 0.0) finals.push_back(c.points.back().errors.relMse);
     if (finals.empty()) return 0.01;
     std::sort(finals.begin(), finals.end());
-    const double median = finals[finals.size() / 2];
+    const double median = finals[(finals.size() - 1) / 2];
     const double decade = std::pow(10.0, std::floor(std::log10(median)));
-    double best = decade;
-    for (double step : {1.0, 2.0, 5.0, 10.0})
-        if (std::fabs(std::log(step * decade / median)) < std::fabs(std::log(best / median))) best = step * decade;
-    return best;
+    for (double step : {1.0, 2.0, 5.0})
+        if (step * decade >= median) return step * decade;
+    return 10.0 * decade;
 }
 
 // relMSE at spp, or NaN if the curve has no such checkpoint.
@@ -142,7 +141,7 @@ inline std::string markdownSection(const SceneResult& r, double targetRelMse, co
                   "| method | sampler | spp | seconds | relMSE | bias of the mean | time to relMSE %.3g | "
                   "efficiency 1/(relMSE x s) | slope |\n|---|---|---:|---:|---:|---:|---:|---:|---|\n",
                   targetRelMse,
-                  automatic ? " (the 1-2-5 step nearest the median final relMSE of the unbiased runs)" : "",
+                  automatic ? " (the 1-2-5 step at or above the median final relMSE of the unbiased runs)" : "",
                   targetRelMse);
     out += text;
     for (const Curve& c : r.curves) {

@@ -8,8 +8,15 @@
 // soup of 1M small triangles without the bunny). Every layout's answers are checked
 // against the binary BVH's, t bit for bit: a mismatch exits with status 1.
 // Rays are made once per scene and every pass traces the same ones after a warm-up
-// pass; each figure is the best of kRepeats passes, layouts taking turns.
-//   build/bench/rays [SIZE]    camera rays: SIZE x SIZE pixels (default 512)
+// pass, kRepeats passes per layout, layouts taking turns. A pass is cut into tasks
+// of 512 rays (about 0.1 ms) handed to the threads; each task keeps its fastest time
+// over the passes, and a figure is the sum of those over the thread count. On a
+// machine shared with other jobs a task that was descheduled, or slowed by another
+// job in the cache, is thus measured again: the figures and ratios are those of
+// threads that have their cores. The last column, load, is the binary layout's
+// best wall-clock pass over that figure: 1 on an idle machine, more under load.
+//   build/bench/rays [SIZE [SCENE]]   camera rays: SIZE x SIZE pixels (default 512);
+//                                     SCENE: cornell, bunny, bunny-x16 or soup only
 #include <algorithm>
 #include <array>
 #include <cstdio>
@@ -21,6 +28,7 @@
 #include <utility>
 #include <vector>
 
+#include "accel/aabb.h"
 #include "accel/accel.h"
 #include "core/frame.h"
 #include "core/rng.h"
@@ -39,7 +47,7 @@ namespace {
 
 using namespace rt;
 
-constexpr int kRepeats = 3;
+constexpr int kRepeats = 5;
 constexpr int kPacketsPerTask = 32;  // work unit of parallelFor: 512 rays
 
 // Rays stored both ways: single-ray kernels read `rays`, packet kernels `packets`
@@ -183,13 +191,28 @@ struct Answers {
     std::vector<uint32_t> prim;
 };
 
-double tracePass(const Accel& accel, const Workload& w, Kind kind, Answers& out) {
+// Seconds: each task's fastest run, and the fastest whole pass.
+struct PassTimes {
+    std::vector<double> task;
+    double wall = 1e30;
+
+    // The time the pass takes when no task is slowed by anything outside it.
+    double seconds() const {
+        double sum = 0.0;
+        for (double t : task) sum += t;
+        return sum / platform::threadCount();
+    }
+};
+
+void tracePass(const Accel& accel, const Workload& w, Kind kind, Answers& out, PassTimes& times) {
     const RaySet& set = kind <= kCameraPacket ? w.camera : kind == kDiffuse ? w.diffuse : w.shadow;
     out.t.assign(set.rays.size(), -kInfinity);
     out.prim.assign(set.rays.size(), kNoPrimitive);
     const int tasks = static_cast<int>((set.packets.size() + kPacketsPerTask - 1) / kPacketsPerTask);
+    times.task.resize(tasks, 1e30);
     const platform::Timer timer;
     platform::parallelFor(tasks, [&](int task, int) {
+        const platform::Timer taskTimer;
         const size_t begin = size_t(task) * kPacketsPerTask;
         const size_t end = std::min(set.packets.size(), begin + kPacketsPerTask);
         for (size_t p = begin; p < end; ++p) {
@@ -223,8 +246,9 @@ double tracePass(const Accel& accel, const Workload& w, Kind kind, Answers& out)
                 }
             }
         }
+        times.task[task] = std::min(times.task[task], taskTimer.seconds());
     });
-    return timer.seconds();
+    times.wall = std::min(times.wall, timer.seconds());
 }
 
 // Rays whose answer differs from the reference: t (or occlusion) bit for bit. A
@@ -253,8 +277,8 @@ bool benchScene(const std::string& name, const Scene& scene, int size) {
     const Workload w = makeWorkload(scene, *accels[0], size);
     std::printf("\n%zu camera rays, %zu diffuse and %zu shadow rays (the camera hits)\n\n", w.camera.count,
                 w.diffuse.count, w.shadow.count);
-    std::printf("| threads | rays | Mrays/s binary | float | quantized | float / binary | quantized / binary |\n");
-    std::printf("|---|---|---|---|---|---|---|\n");
+    std::printf("| threads | rays | Mrays/s binary | float | quantized | float / binary | quantized / binary | load |\n");
+    std::printf("|---|---|---|---|---|---|---|---|\n");
     bool ok = true;
     std::vector<int> threadCounts{1};
     if (platform::hardwareThreads() > 1) threadCounts.push_back(platform::hardwareThreads());
@@ -263,15 +287,20 @@ bool benchScene(const std::string& name, const Scene& scene, int size) {
         for (int kind = 0; kind < kKindCount; ++kind) {
             const Kind k = static_cast<Kind>(kind);
             const RaySet& set = k <= kCameraPacket ? w.camera : k == kDiffuse ? w.diffuse : w.shadow;
-            std::vector<double> best(accels.size(), 1e30);
+            std::vector<PassTimes> best(accels.size());
             std::vector<Answers> answers(accels.size());
-            for (size_t a = 0; a < accels.size(); ++a) tracePass(*accels[a], w, k, answers[a]);  // warm-up
+            for (size_t a = 0; a < accels.size(); ++a) {
+                PassTimes warmUp;
+                tracePass(*accels[a], w, k, answers[a], warmUp);
+            }
             for (int repeat = 0; repeat < kRepeats; ++repeat) {
-                for (size_t a = 0; a < accels.size(); ++a) best[a] = std::min(best[a], tracePass(*accels[a], w, k, answers[a]));
+                for (size_t a = 0; a < accels.size(); ++a) tracePass(*accels[a], w, k, answers[a], best[a]);
             }
             // Every layout and kernel against the binary layout's single rays.
             Answers reference;
-            tracePass(*accels[0], w, k == kCameraPacket ? kCameraSingle : k == kShadowPacket ? kShadowSingle : k, reference);
+            PassTimes unused;
+            tracePass(*accels[0], w, k == kCameraPacket ? kCameraSingle : k == kShadowPacket ? kShadowSingle : k,
+                      reference, unused);
             for (size_t a = 0; a < accels.size(); ++a) {
                 const size_t wrong = mismatches(set, answers[a], reference);
                 if (wrong > 0) {
@@ -280,9 +309,10 @@ bool benchScene(const std::string& name, const Scene& scene, int size) {
                     ok = false;
                 }
             }
-            const auto mrays = [&](size_t a) { return double(set.count) / best[a] * 1e-6; };
-            std::printf("| %d | %s | %.2f | %.2f | %.2f | %.2f | %.2f |\n", threads, kKindNames[k], mrays(0), mrays(1),
-                        mrays(2), best[0] / best[1], best[0] / best[2]);
+            const auto mrays = [&](size_t a) { return double(set.count) / best[a].seconds() * 1e-6; };
+            std::printf("| %d | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f |\n", threads, kKindNames[k], mrays(0),
+                        mrays(1), mrays(2), best[0].seconds() / best[1].seconds(), best[0].seconds() / best[2].seconds(),
+                        best[0].wall / best[0].seconds());
             std::fflush(stdout);
         }
     }
@@ -293,32 +323,42 @@ bool benchScene(const std::string& name, const Scene& scene, int size) {
 
 int main(int argc, char** argv) {
     const int size = argc > 1 ? std::atoi(argv[1]) : 512;
-    if (size < 4) {
-        std::fprintf(stderr, "usage: rays [SIZE >= 4]\n");
+    const std::string only = argc > 2 ? argv[2] : "";
+    if (size < 4 || argc > 3) {
+        std::fprintf(stderr, "usage: rays [SIZE >= 4 [cornell|bunny|bunny-x16|soup]]\n");
         return 2;
     }
+    const auto wanted = [&](const char* name) { return only.empty() || only == name; };
     std::printf("## bench/rays: %s, SIMD %s (%d lanes), %d hardware threads (%s), %dx%d camera rays\n",
                 platform::cpuName().c_str(), platform::simdLevel().c_str(), platform::simdWidthFloats(),
                 platform::hardwareThreads(), platform::threadBackendName(), size, size);
     bool ok = true;
-    Scene cornell;
-    makeBuiltinScene("cornell", cornell);
-    ok = benchScene("cornell", cornell, size) && ok;
+    if (wanted("cornell")) {
+        Scene cornell;
+        makeBuiltinScene("cornell", cornell);
+        ok = benchScene("cornell", cornell, size) && ok;
+    }
 
     const std::string bunnyPath = "../shared/meshes/bunny.obj";
     Scene bunny;
-    if (std::filesystem::exists(bunnyPath)) {
+    const bool haveBunny = std::filesystem::exists(bunnyPath);
+    if (haveBunny && (wanted("bunny") || wanted("bunny-x16"))) {
         std::vector<std::string> warnings;
         loadObj(bunnyPath, bunny, warnings);
         frameCamera(bunny);
-        ok = benchScene("bunny", bunny, size) && ok;
-        Scene fine = bunny;
-        subdivide(fine);
-        subdivide(fine);
-        ok = benchScene("bunny, 2x subdivided", fine, size) && ok;
-    } else {
+        if (wanted("bunny")) ok = benchScene("bunny", bunny, size) && ok;
+        if (wanted("bunny-x16")) {
+            // Two levels of 4:1 subdivision: the same surface in 16 times the triangles.
+            subdivide(bunny);
+            subdivide(bunny);
+            ok = benchScene("bunny-x16", bunny, size) && ok;
+        }
+    }
+    if (!haveBunny) {
         std::printf("\n%s not found (run from the repository root): bunny skipped, the 1M mesh is a soup\n",
                     bunnyPath.c_str());
+    }
+    if ((!haveBunny && only.empty()) || only == "soup") {
         Scene soup = triangleSoup(1000000, 1);
         frameCamera(soup);
         ok = benchScene("soup", soup, size) && ok;

@@ -25,10 +25,12 @@ void printHeader() {
 
 void printRow(const Row& r) {
     const double tol = r.cmp.expected != 0.0 ? 5.0 * r.cmp.standardError / std::fabs(r.cmp.expected) : 0.0;
-    std::printf("| %s | %s | %.6g | %.6g | %+.2e | %.1e | %.2f | %llu | %llu | %llu | %.1f | %s |\n", r.name.c_str(),
-                r.reference.c_str(), r.cmp.expected, r.cmp.measured, r.cmp.relativeError(), tol, r.cmp.worst,
+    char worst[32] = "-";
+    if (!r.saturationExpected && r.cmp.worstWhere != "-") std::snprintf(worst, sizeof worst, "%.2f", r.cmp.worst);
+    std::printf("| %s | %s | %.6g | %.6g | %+.2e | %.1e | %s | %llu | %llu | %llu | %.1f | %s |\n", r.name.c_str(),
+                r.reference.c_str(), r.cmp.expected, r.cmp.measured, r.cmp.relativeError(), tol, worst,
                 (unsigned long long)r.dropped, (unsigned long long)r.saturated, (unsigned long long)r.capped, r.seconds,
-                r.pass() ? "ok" : "FAIL");
+                r.pass() ? (r.saturationExpected ? "ok (reported)" : "ok") : "FAIL");
     std::fflush(stdout);
 }
 
@@ -60,7 +62,7 @@ int main(int argc, char** argv) {
     add(furnaceMinDepthCase(0.999f, 5000, 8, spp(16)));
     add(glossyFurnaceCase(0.45f, 0.45f, 1e3f, 16, spp(128), 200000));
     for (float n : {1e3f, 1e4f, 1e5f}) add(glossyFurnaceCase(0.0f, 0.9f, n, 16, spp(128), 200000));
-    add(glossyFurnaceCase(0.0f, 0.99f, 1e5f, 16, spp(32), 50000));
+    add(glossyFurnaceCase(0.0f, 0.99f, 1e5f, 16, spp(32), 20000));
     for (float n : {1e3f, 1e4f, 1e5f}) add(phongAlbedoCase(n, 16, spp(1024)));
     add(mirrorBoxCase(true, 32, spp(64)));
     add(mirrorBoxCase(false, 16, spp(4)));
@@ -74,8 +76,9 @@ int main(int argc, char** argv) {
         const Image twin = renderImage(builtinScene(name, size), twinSpec);
         for (double scale : {1e-4, 1e-2, 1e2, 1e4}) add(scaledCornellCase(name, scale, twin, size, cornellSpp));
     }
-    for (const char* name : {"cornell-area-spheres", "cornell-area-diffuse", "cornell"})
-        add(translatedCornellCase(name, 1e5, size, spp(64)));
+    add(translatedCornellCase("cornell-area-spheres", 1e4, size, spp(16)));
+    add(translatedCornellCase("cornell-area-spheres", 1e5, size, spp(64)));
+    for (const char* name : {"cornell-area-diffuse", "cornell"}) add(translatedCornellCase(name, 1e5, size, spp(64)));
     add(tinyLightCase(size, spp(64)));
 
     // Degenerate geometry and grazing rays.
@@ -85,6 +88,9 @@ int main(int argc, char** argv) {
         add(grazingPlaneCase(z, 20.0f, 32, spp(32)));
         add(grazingPlaneCase(z, 0.01f, 32, spp(32)));
     }
+    add(grazingPlaneCase(0.0f, 0.01f, 32, spp(32), true));
+    add(radianceScaleCase(1e-9f, 8, spp(64)));
+    add(radianceScaleCase(1e9f, 8, 64));
     add(nanRayCase(200000, 20000));
     add(builtinScenesCase(24, spp(4)));
 

@@ -122,8 +122,11 @@ struct Comparison {
 inline Comparison compareImages(const Image& measured, const std::vector<double>& expected, const CompareSpec& spec) {
     const int w = measured.width, h = measured.height;
     Comparison out;
-    double allSum = 0.0, allSum2 = 0.0, allExpected = 0.0, allMeasured = 0.0;
-    long allCount = 0;
+    auto compared = [&](int x, int y) {
+        return !(spec.skipPixel && spec.skipPixel(x, y)) &&
+               !(spec.skipRegion && spec.skipRegion(x * spec.grid / w, y * spec.grid / h));
+    };
+    // Per region and channel.
     for (int gy = 0; gy < spec.grid; ++gy)
         for (int gx = 0; gx < spec.grid; ++gx) {
             if (spec.skipRegion && spec.skipRegion(gx, gy)) continue;
@@ -134,40 +137,50 @@ inline Comparison compareImages(const Image& measured, const std::vector<double>
                 long n = 0;
                 for (int y = y0; y < y1; ++y)
                     for (int x = x0; x < x1; ++x) {
-                        if (spec.skipPixel && spec.skipPixel(x, y)) continue;
+                        if (!compared(x, y)) continue;
                         const size_t i = 3 * (size_t(y) * w + x) + c;
                         const double d = measured.rgb[i] - expected[i];
                         sum += d;
                         sum2 += d * d;
                         sumExpected += expected[i];
-                        allMeasured += measured.rgb[i];
                         ++n;
                     }
                 if (n < 2) continue;
                 const double mean = sum / n, meanExpected = sumExpected / n;
-                const double se = std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1)) / n);
+                const double se = std::sqrt(std::max(0.0, (sum2 - sum * mean) / (n - 1)) / n);
                 const double sigma = std::sqrt(se * se + spec.expectedError * spec.expectedError);
                 const double allowed = 5.0 * sigma + spec.slack * std::fabs(meanExpected) + 1e-12;
                 const double ratio = std::fabs(mean) / allowed;
-                if (ratio > out.worst || out.worstWhere.empty()) {
-                    out.worst = std::max(out.worst, ratio);
+                if (ratio >= out.worst || out.worstWhere.empty()) {
+                    out.worst = ratio;
                     char where[160];
                     std::snprintf(where, sizeof where, "region (%d,%d) ch %d: %.6g vs %.6g, diff %.3g +- %.2g", gx, gy,
                                   c, meanExpected + mean, meanExpected, mean, sigma);
-                    if (ratio >= out.worst) out.worstWhere = where;
+                    out.worstWhere = where;
                 }
-                allSum += sum;
-                allSum2 += sum2;
-                allExpected += sumExpected;
-                allCount += n;
             }
         }
-    if (allCount > 1) {
-        out.expected = allExpected / allCount;
-        out.measured = allMeasured / allCount;
-        const double mean = allSum / allCount;
-        out.standardError = std::sqrt(std::max(0.0, (allSum2 - allSum * mean) / (allCount - 1)) / allCount);
-        out.standardError = std::sqrt(sqr(float(out.standardError)) + sqr(float(spec.expectedError)));
+    // Over every compared pixel: the channels' mean per pixel (the channels of one pixel
+    // are not independent samples).
+    double sum = 0.0, sum2 = 0.0, sumExpected = 0.0, sumMeasured = 0.0;
+    long n = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            if (!compared(x, y)) continue;
+            const size_t i = 3 * (size_t(y) * w + x);
+            const double m = (measured.rgb[i] + measured.rgb[i + 1] + measured.rgb[i + 2]) / 3.0;
+            const double e = (expected[i] + expected[i + 1] + expected[i + 2]) / 3.0;
+            sum += m - e;
+            sum2 += (m - e) * (m - e);
+            sumExpected += e;
+            sumMeasured += m;
+            ++n;
+        }
+    if (n > 1) {
+        out.expected = sumExpected / n;
+        out.measured = sumMeasured / n;
+        const double se = std::sqrt(std::max(0.0, (sum2 - sum * sum / n) / (n - 1)) / n);
+        out.standardError = std::sqrt(se * se + spec.expectedError * spec.expectedError);
     }
     return out;
 }
@@ -179,11 +192,14 @@ struct Row {
     Comparison cmp;
     uint64_t dropped = 0, saturated = 0, capped = 0;
     long cappedExpected = 0;  // -1: not predicted (only reported)
+    bool saturationExpected = false;  // the case lies outside the film's range on purpose
     double seconds = 0.0;
     std::string note;
     bool extraPass = true;    // a case's own further condition (e.g. an energy bound)
 
     bool pass() const {
+        // Beyond the film's range the renderer cannot give the answer; it must say so.
+        if (saturationExpected) return saturated > 0 && dropped == 0;
         return cmp.pass() && extraPass && dropped == 0 && saturated == 0 &&
                (cappedExpected < 0 || long(capped) == cappedExpected);
     }
@@ -545,7 +561,9 @@ inline bool trappedInGlass(const Ray& ray) {
 // A diffuse square (albedo 0.5) of half-size 1e4 at height zPlane under a constant sky
 // Lb = 1, camera 0.01 above it looking at the horizon. Every point of the plane sees the
 // sky over its whole upper hemisphere: L = 0.5 below the horizon, 1 above.
-inline Scene grazingPlane(float zPlane, float vfov, int size) {
+// With coplanarCopy the plane is there twice, cut along the other diagonal too: coplanar
+// overlapping faces of one (non-emitting) material.
+inline Scene grazingPlane(float zPlane, float vfov, int size, bool coplanarCopy = false) {
     Scene s;
     s.name = "grazing plane";
     Material m;
@@ -555,6 +573,9 @@ inline Scene grazingPlane(float zPlane, float vfov, int size) {
     const float H = 1e4f;
     addQuadFacing(s, Vec3(-H, -H, zPlane), Vec3(H, -H, zPlane), Vec3(H, H, zPlane), Vec3(-H, H, zPlane), 0,
                   Vec3(0.0f, 0.0f, zPlane + 1.0f));
+    if (coplanarCopy)
+        addQuadFacing(s, Vec3(H, -H, zPlane), Vec3(H, H, zPlane), Vec3(-H, H, zPlane), Vec3(-H, -H, zPlane), 0,
+                      Vec3(0.0f, 0.0f, zPlane + 1.0f));
     s.background = Spectrum(1.0f);
     s.camera.eye = Vec3(0.3f, -0.7f, zPlane + 0.01f);
     s.camera.forward = Vec3(0.0f, 1.0f, 0.0f);
@@ -778,8 +799,8 @@ inline Row degenerateCase(FaceMesh mesh, int size, int spp) {
     return row;
 }
 
-inline Row grazingPlaneCase(float zPlane, float vfov, int size, int spp) {
-    const Scene scene = grazingPlane(zPlane, vfov, size);
+inline Row grazingPlaneCase(float zPlane, float vfov, int size, int spp, bool coplanarCopy = false) {
+    const Scene scene = grazingPlane(zPlane, vfov, size, coplanarCopy);
     RenderSpec spec;
     spec.spp = spp;
     const Image image = renderImage(scene, spec);
@@ -789,7 +810,8 @@ inline Row grazingPlaneCase(float zPlane, float vfov, int size, int spp) {
             for (int c = 0; c < 3; ++c) expected[3 * (size_t(y) * size + x) + c] = y < size / 2 ? 1.0 : 0.5;
     CompareSpec compare;
     compare.skipPixel = [size](int, int y) { return y == size / 2 - 1 || y == size / 2; };  // the horizon's rows
-    return makeRow("plane z=" + fmt("%g", zPlane) + ", half-size 1e4, seen at " + fmt("%g", vfov) + " deg from 0.01 above",
+    return makeRow(std::string(coplanarCopy ? "two coplanar planes" : "plane") + " z=" + fmt("%g", zPlane) +
+                       ", half-size 1e4, seen at " + fmt("%g", vfov) + " deg from 0.01 above",
                    "analytic (rho Lb below the horizon)", image, expected, compare);
 }
 
@@ -840,7 +862,7 @@ inline Row nanRayCase(int triangles, int rays) {
 // Every built-in scene at a small size: no NaN/Inf and no saturated sample.
 inline Row builtinScenesCase(int size, int spp) {
     Row row;
-    row.name = "every built-in scene, " + fmt("%g px, %g spp", size, spp);
+    row.name = fmt("every built-in scene (%g), ", double(builtinScenes().size())) + fmt("%g px, %g spp", size, spp);
     row.reference = "0 dropped, 0 saturated";
     const platform::Timer timer;
     for (const BuiltinSceneInfo& info : builtinScenes()) {
@@ -855,6 +877,23 @@ inline Row builtinScenesCase(int size, int spp) {
     row.cappedExpected = -1;
     row.cmp.worstWhere = "-";
     row.seconds = timer.seconds();
+    return row;
+}
+
+// The film's range (render/film.h): per pixel, a sum of samples in fixed point with 24
+// fractional bits, saturating at 2^39. A radiance scale that leaves the range must be
+// reported (saturated samples at the top); at the bottom samples below 2^-25 round to 0.
+inline Row radianceScaleCase(float Le, int size, int spp) {
+    const float rho = 0.9f;
+    const Scene scene = furnaceSphere(rho, 0.0f, 1.0f, Le, size);
+    RenderSpec spec;
+    spec.spp = spp;
+    const Image image = renderImage(scene, spec);
+    Row row = makeRow(fmt("furnace sphere, rho 0.9, Le %g (film range)", Le), "analytic Le/(1-rho)", image,
+                      constantImage(size, size, Spectrum(Le / (1.0f - rho))), CompareSpec{});
+    const double pixelSum = double(Le) / (1.0 - rho) * spp;
+    row.saturationExpected = pixelSum > Film::kMaxSample;
+    row.note = fmt("pixel sum %.3g, film resolution 2^-24 = 6e-8 per sample, top 2^39 = 5.5e11", pixelSum);
     return row;
 }
 

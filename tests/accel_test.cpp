@@ -568,8 +568,8 @@ TEST_CASE("wide nodes: the planes a traversal reads contain every child box; unu
             if (i % 3 == 0) dir[i % 9 / 3] = 0.0f;
             const WideRay ray(Ray{20.0f * random3(rng) - 10.0f, dir});
             alignas(64) float tEntry[kWideWidth];
-            unusedHit += hitChildren(floatNode, ray, kInfinity, tEntry) >> count != 0;
-            unusedHit += hitChildren(quantizedNode, ray, kInfinity, tEntry) >> count != 0;
+            unusedHit += hitChildren(floatNode, ray.box, kInfinity, tEntry) >> count != 0;
+            unusedHit += hitChildren(quantizedNode, ray.box, kInfinity, tEntry) >> count != 0;
         }
         CHECK(unusedHit == 0);
     }

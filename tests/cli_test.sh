@@ -113,7 +113,9 @@ if [ -z "${2:-}" ] || ! command -v mpirun >/dev/null; then
     echo "cli: render-mpi tests skipped (render-mpi not built or no mpirun)"
 else
     render_mpi=$(realpath "$2")
-    mpi=(mpirun --allow-run-as-root --oversubscribe -np 2 "$render_mpi")
+    # OpenMPI still holds memory of its unloaded plugins at exit, which LeakSanitizer
+    # (SANITIZE=address) would report; the same code without MPI is leak-checked above.
+    mpi=(env ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -np 2 "$render_mpi")
     "$render" $args --spp 37 -o single37.pfm 2>/dev/null
     "${mpi[@]}" $args --spp 37 -o mpi37.pfm 2>stderr.txt
     if [ $? -eq 0 ] && cmp -s single37.pfm mpi37.pfm; then ok; else bad "mpirun -np 2 differs: $(cat stderr.txt)"; fi

@@ -81,3 +81,14 @@ TEST_CASE("convergence: time to reach a target, log-log between checkpoints") {
     CHECK(std::isnan(timeToReach(seconds, error, 0.1)));
     CHECK(efficiency(0.5, 4.0) == 0.5);
 }
+
+TEST_CASE("convergence: the automatic target is the 1-2-5 step at or above the median") {
+    auto curve = [](double final) {
+        Curve c;
+        for (int spp = 1; spp <= 64; spp *= 2) c.points.push_back({spp, 0.01 * spp, {0, final * 64 / spp, 0, 0}});
+        return c;
+    };
+    CHECK(automaticTarget({curve(0.03), curve(0.031), curve(0.02), curve(1.2)}) == doctest::Approx(0.05));
+    CHECK(automaticTarget({curve(0.2)}) == doctest::Approx(0.2));  // exactly a step
+    CHECK(automaticTarget({curve(0.21)}) == doctest::Approx(0.5));
+}

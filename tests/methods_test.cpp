@@ -77,7 +77,7 @@ Scene wallMirrorGlass() {
     addQuad(s, {-20, -20, 0}, {20, -20, 0}, {20, 20, 0}, {-20, 20, 0}, mirrorId);       // normal +z
     addQuad(s, {-2, -20, 0.9f}, {0, -20, 0.9f}, {0, -0.2f, 0.9f}, {-2, -0.2f, 0.9f}, glassId);  // +z
     addQuad(s, {-2, -20, 0.6f}, {-2, -0.2f, 0.6f}, {0, -0.2f, 0.6f}, {0, -20, 0.6f}, glassId);  // -z
-    s.pointLights.push_back({Vec3(0.2f, -1.5f, 1.6f), Spectrum(3.0f)});
+    s.pointLights.push_back({Vec3(-0.3f, -0.8f, 0.35f), Spectrum(1.0f)});
     s.camera.eye = Vec3(0.3f, -4.0f, 1.3f);
     s.camera.forward = Vec3(0.0f, 0.0f, 0.6f) - s.camera.eye;
     // Moved off the coordinate planes: a face on one has a zero rounding-error bound
@@ -241,7 +241,7 @@ TEST_CASE("methods: whitted equals pt-mis where every diffuse hit sees only dire
     // probabilities. Same segment limit for both (Whitted's default is 10).
     const Scene scene = wallMirrorGlass();
     const test::Rendered mis = renderWith(scene, "pt-mis", 256, maxDepth(10));
-    const test::Rendered whitted = renderWith(scene, "whitted", 4);
+    const test::Rendered whitted = renderWith(scene, "whitted", 64);  // its noise: the pixel jitter
     test::checkRegionsAgree(mis.film, whitted.film, "wall-mirror-glass: whitted vs pt-mis", 4);
     // It exercises the recursion: beyond one camera and one shadow ray per path.
     CHECK(whitted.stats.rays > 3 * whitted.stats.paths);

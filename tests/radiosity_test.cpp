@@ -19,7 +19,8 @@ struct World {
     Scene scene;
     std::unique_ptr<Accel> accel;
     std::unique_ptr<LightSet> lights;
-    explicit World(Scene s) : scene(std::move(s)), accel(buildAccel(scene)), lights(std::make_unique<LightSet>(scene)) {}
+    explicit World(Scene s)
+        : scene(std::move(s)), accel(buildAccel(scene)), lights(std::make_unique<LightSet>(scene)) {}
     SceneView view() const { return {scene, *accel, *lights}; }
 };
 
@@ -251,7 +252,8 @@ TEST_CASE("radiosity furnace: closed-box rows sum to one, and B / pi = Le / (1 -
         double worstRow = 0.0;
         for (size_t i = 0; i < mesh.size(); ++i) worstRow = std::max(worstRow, std::fabs(F.rowSum(i) - 1.0));
         CHECK(worstRow < 1e-5);
-        for (RadiositySolver solver : {RadiositySolver::Jacobi, RadiositySolver::GaussSeidel, RadiositySolver::Shooting}) {
+        for (RadiositySolver solver :
+             {RadiositySolver::Jacobi, RadiositySolver::GaussSeidel, RadiositySolver::Shooting}) {
             const SolveResult r = solveRadiosity(F, mesh, exactD, solver, 1e-7, 10000);
             CHECK(r.converged);
             double worst = 0.0;
@@ -352,7 +354,8 @@ TEST_CASE("radiosity: the same solution for any thread count") {
         std::vector<std::vector<Spectrum>> solutions;
         for (int threads : {1, 2}) {
             platform::setThreadCount(threads);
-            const std::unique_ptr<Integrator> integrator = makeIntegrator(method, w.view(), radiositySettings(0.5f, 64));
+            const std::unique_ptr<Integrator> integrator =
+                makeIntegrator(method, w.view(), radiositySettings(0.5f, 64));
             solutions.push_back(asRadiosity(*integrator)->radiosity());
         }
         CHECK(solutions[0] == solutions[1]);

@@ -27,15 +27,20 @@ struct WatertightRay {
     float sx, sy, sz;
 
     WatertightRay(const Vec3& origin, const Vec3& dir) : org(origin) {
+        axisOrder(dir, kx, ky, kz);
+        sx = dir[kx] / dir[kz];
+        sy = dir[ky] / dir[kz];
+        sz = 1.0f / dir[kz];
+    }
+
+    // The permutation alone (rays that share it can be tested together).
+    static void axisOrder(const Vec3& dir, int& kx, int& ky, int& kz) {
         const Vec3 a = glm::abs(dir);
         kz = a.x > a.y ? (a.x > a.z ? 0 : 2) : (a.y > a.z ? 1 : 2);
         kx = kz == 2 ? 0 : kz + 1;
         ky = kx == 2 ? 0 : kx + 1;
         // Swapping keeps the winding, so the edge functions keep their sign convention.
         if (dir[kz] < 0.0f) std::swap(kx, ky);
-        sx = dir[kx] / dir[kz];
-        sy = dir[ky] / dir[kz];
-        sz = 1.0f / dir[kz];
     }
 };
 

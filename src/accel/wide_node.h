@@ -12,6 +12,7 @@
 // p = 2 * axis + (0: lower, 1: upper plane); validChildren() the slots in use.
 #pragma once
 #include <cstdint>
+#include <type_traits>
 
 #include "accel/aabb.h"
 #include "accel/quantize.h"
@@ -33,7 +34,7 @@ public:
     static constexpr int kMaxLeafCount = 32;
     static constexpr uint32_t kMaxLeafIndex = (1u << 25) - 1;
 
-    ChildRef() = default;
+    ChildRef() = default;  // trivial, so traversal stacks cost nothing to declare
     static ChildRef inner(uint32_t node) { return ChildRef(node); }
     static ChildRef triangles(uint32_t block, int count) { return leaf(0, block, count); }
     static ChildRef spheres(uint32_t first, int count) { return leaf(kSpheres, first, count); }
@@ -53,15 +54,16 @@ private:
         return ChildRef(kLeaf | kind | static_cast<uint32_t>(count - 1) << kCountShift | index);
     }
 
-    uint32_t bits_ = 0;
+    uint32_t bits_;
 };
 static_assert(kWideWidth <= ChildRef::kMaxLeafCount);
+static_assert(std::is_trivially_default_constructible_v<ChildRef>);
 
 // A node as the collapse makes it, before conversion to a layout. Slots
 // [0, count) are in use; the others keep the empty box.
 struct WideBuildNode {
     Aabb bounds[kWideWidth];
-    ChildRef child[kWideWidth];
+    ChildRef child[kWideWidth] = {};
     int count = 0;
 };
 

@@ -5,6 +5,7 @@
 // layout; closest-hit and any-hit (early exit) are instantiations.
 #pragma once
 #include <cassert>
+#include <cmath>
 
 #include "accel/bvh_build.h"
 #include "accel/slab_test.h"
@@ -31,37 +32,51 @@ constexpr int wideStackEntries(int depth) { return (kWideWidth - 1) * (depth - 1
 // Wide trees are never deeper than the binary tree plus the leaf level.
 constexpr int kWideStackCapacity = wideStackEntries(kBvhMaxDepth + 1);
 
-// The per-ray set-up, made once per ray: broadcast origin and inverse direction,
-// the near and far plane of each axis, and the triangle test's axis order and shear.
-struct WideRay {
+// The per-ray set-up of the slab test: broadcast origin and inverse direction, and
+// the near and far plane of each axis (by the sign of the inverse direction).
+struct WideBoxRay {
     platform::vfloat org[3], invDir[3];
     int nearPlane[3], farPlane[3];
-    int axisOrder[3];  // kx, ky, kz of WatertightRay
-    platform::vfloat orgPermuted[3], sx, sy, sz;
-    Vec3 orgScalar, dirScalar;
 
-    explicit WideRay(const Ray& ray) : orgScalar(ray.org), dirScalar(ray.dir) {
-        const WatertightRay w(ray.org, ray.dir);
-        const int order[3] = {w.kx, w.ky, w.kz};
+    WideBoxRay(const Vec3& origin, const Vec3& invDirection) {
         for (int axis = 0; axis < 3; ++axis) {
-            const float inv = 1.0f / ray.dir[axis];
-            org[axis] = ray.org[axis];
-            invDir[axis] = inv;
-            nearPlane[axis] = 2 * axis + (std::signbit(inv) ? 1 : 0);
-            farPlane[axis] = 2 * axis + (std::signbit(inv) ? 0 : 1);
-            axisOrder[axis] = order[axis];
-            orgPermuted[axis] = ray.org[order[axis]];
+            org[axis] = origin[axis];
+            invDir[axis] = invDirection[axis];
+            nearPlane[axis] = 2 * axis + (std::signbit(invDirection[axis]) ? 1 : 0);
+            farPlane[axis] = 2 * axis + (std::signbit(invDirection[axis]) ? 0 : 1);
         }
-        sx = w.sx;
-        sy = w.sy;
-        sz = w.sz;
     }
+};
+
+// The per-ray set-up of the triangle test, broadcast: WatertightRay's axis order,
+// the origin in that order, and the shear.
+struct WideTriangleRay {
+    int axisOrder[3];  // kx, ky, kz
+    platform::vfloat orgPermuted[3], sx, sy, sz;
+
+    WideTriangleRay(const Vec3& origin, int kx, int ky, int kz, float shearX, float shearY, float shearZ)
+        : axisOrder{kx, ky, kz}, sx(shearX), sy(shearY), sz(shearZ) {
+        for (int i = 0; i < 3; ++i) orgPermuted[i] = origin[axisOrder[i]];
+    }
+};
+
+// Everything a single-ray traversal needs, made once per ray.
+struct WideRay {
+    Vec3 org, dir;
+    WideBoxRay box;
+    WideTriangleRay triangle;
+
+    explicit WideRay(const Ray& ray) : WideRay(ray, WatertightRay(ray.org, ray.dir)) {}
+
+private:
+    WideRay(const Ray& ray, const WatertightRay& w)
+        : org(ray.org), dir(ray.dir), box(ray.org, 1.0f / ray.dir), triangle(ray.org, w.kx, w.ky, w.kz, w.sx, w.sy, w.sz) {}
 };
 
 // The slab test (slab_test.h) of every child against one ray: the hit children as
 // bits, their entry distances in tEntry.
 template <class Node>
-inline uint32_t hitChildren(const Node& node, const WideRay& ray, float tMax, float* tEntry) {
+inline uint32_t hitChildren(const Node& node, const WideBoxRay& ray, float tMax, float* tEntry) {
     using platform::vfloat;
     uint32_t hits = 0;
     for (int chunk = 0; chunk < kWideChunks; ++chunk) {
@@ -80,7 +95,7 @@ inline uint32_t hitChildren(const Node& node, const WideRay& ray, float tMax, fl
 // The block's triangles against one ray; tMax shrinks to each closer hit. Any-hit
 // returns at the first hit and leaves `closest` alone.
 template <bool kAnyHit>
-inline bool intersectBlock(const TriangleBlock& block, const WideRay& ray, float& tMax, Hit& closest) {
+inline bool intersectBlock(const TriangleBlock& block, const WideTriangleRay& ray, float& tMax, Hit& closest) {
     using platform::vfloat;
     bool found = false;
     for (int chunk = 0; chunk < kWideChunks; ++chunk) {
@@ -106,11 +121,12 @@ inline bool intersectBlock(const TriangleBlock& block, const WideRay& ray, float
 }
 
 template <bool kAnyHit>
-inline bool intersectSpheres(const WideSphere* spheres, int count, const WideRay& ray, float& tMax, Hit& closest) {
+inline bool intersectSpheres(const WideSphere* spheres, int count, const Vec3& org, const Vec3& dir, float& tMax,
+                             Hit& closest) {
     bool found = false;
     for (int i = 0; i < count; ++i) {
         float t;
-        if (!intersectSphere(ray.orgScalar, ray.dirScalar, spheres[i].center, spheres[i].radius, tMax, t)) continue;
+        if (!intersectSphere(org, dir, spheres[i].center, spheres[i].radius, tMax, t)) continue;
         if (kAnyHit) return true;
         found = true;
         tMax = t;
@@ -138,7 +154,7 @@ bool traverseWide(const WideBvhView<Node>& bvh, const Ray& ray, float tMax, Hit&
         if (entry.ref.isInner()) {
             const Node& node = bvh.nodes[entry.ref.index()];
             alignas(64) float tEntry[kWideWidth];
-            uint32_t hits = hitChildren(node, wideRay, cullDistance(tMax), tEntry);
+            uint32_t hits = hitChildren(node, wideRay.box, cullDistance(tMax), tEntry);
             // Push in slot order, then insertion-sort the new entries far to near,
             // so the nearest ends on top.
             const int base = size;
@@ -151,11 +167,12 @@ bool traverseWide(const WideBvhView<Node>& bvh, const Ray& ray, float tMax, Hit&
                 stack[i] = pushed;
             }
         } else if (entry.ref.isSpheres()) {
-            if (intersectSpheres<kAnyHit>(bvh.spheres + entry.ref.index(), entry.ref.count(), wideRay, tMax, closest)) {
+            if (intersectSpheres<kAnyHit>(bvh.spheres + entry.ref.index(), entry.ref.count(), wideRay.org, wideRay.dir,
+                                          tMax, closest)) {
                 if (kAnyHit) return true;
                 found = true;
             }
-        } else if (intersectBlock<kAnyHit>(bvh.blocks[entry.ref.index()], wideRay, tMax, closest)) {
+        } else if (intersectBlock<kAnyHit>(bvh.blocks[entry.ref.index()], wideRay.triangle, tMax, closest)) {
             if (kAnyHit) return true;
             found = true;
         }

@@ -143,7 +143,8 @@ std::string radiositySummary(const RadiosityStats& s) {
     std::snprintf(line, sizeof line,
                   "%s: %zu patches (size %g), %.2f s meshing, %.2f s first bounce; form factors %s, %d "
                   "samples/patch, %zu entries (%.1f MiB), %.2f s; solver %s, %d %s, residual %.2e%s, %.2f s; %llu rays",
-                  s.method.c_str(), s.patches, double(s.patchSize), s.meshSeconds, s.directSeconds, s.formFactors.c_str(),
+                  s.method.c_str(), s.patches, double(s.patchSize), s.meshSeconds, s.directSeconds,
+                  s.formFactors.c_str(),
                   s.samplesPerPatch, s.formFactorEntries, double(s.formFactorBytes) / (1 << 20),
                   s.formFactorSeconds, s.solver.c_str(), s.iterations, s.solver == "shooting" ? "shots" : "sweeps",
                   s.residual, s.converged ? "" : " (not converged)", s.solveSeconds,

@@ -130,9 +130,10 @@ void RadiosityMesh::meshTriangle(uint32_t prim) {
     const Triangle& tri = scene_.triangles[prim];
     const uint32_t n = static_cast<uint32_t>(gridSize(scene_, prim, patchSize_).n);
     const Vec3& p0 = scene_.positions[tri.v[0]];
-    // A point in the plane has no rounding error along the normal when the plane is a
-    // coordinate plane (z = 0), yet the intersection test rounds at the scale of the
-    // vertex coordinates: offset by that scale too (pbrt's conservative t test, in the origin).
+    // On a coordinate plane (z = 0) a point's rounding error along the normal is exactly 0,
+    // yet the watertight test has no conservative bound on t and rounds at the scale of the
+    // triangle's coordinates: about a quarter of the rays leaving such a plane found it
+    // again (measured). Every point of the triangle is offset by that scale as well.
     const Vec3 extent = glm::max(glm::abs(p0), glm::max(glm::abs(scene_.positions[tri.v[1]]),
                                                         glm::abs(scene_.positions[tri.v[2]])));
     grids_[prim] = {static_cast<uint32_t>(patches_.size()), n, 0, errorGamma(16) * maxComponent(extent)};
@@ -173,9 +174,9 @@ void RadiosityMesh::meshSphere(uint32_t prim) {
         for (uint32_t sector = 0; sector < g.nPhi; ++sector) {
             const double theta0 = kPi * band / g.n, theta1 = kPi * (band + 1) / g.n;
             const float area = float(double(s.radius) * s.radius * dPhi * (std::cos(theta0) - std::cos(theta1)));
-            const std::array<Vec3, 4> corners = {sphereGridPoint(s, g, band, sector), sphereGridPoint(s, g, band, sector + 1),
-                                                 sphereGridPoint(s, g, band + 1, sector + 1),
-                                                 sphereGridPoint(s, g, band + 1, sector)};
+            const std::array<Vec3, 4> corners = {
+                sphereGridPoint(s, g, band, sector), sphereGridPoint(s, g, band, sector + 1),
+                sphereGridPoint(s, g, band + 1, sector + 1), sphereGridPoint(s, g, band + 1, sector)};
             const double thetaMid = 0.5 * (theta0 + theta1), phiMid = dPhi * (sector + 0.5);
             const Vec3 n(DVec3(std::sin(thetaMid) * std::cos(phiMid), std::sin(thetaMid) * std::sin(phiMid),
                                std::cos(thetaMid)));
@@ -209,7 +210,7 @@ PatchSample RadiosityMesh::sample(uint32_t i, Vec2 u) const {
     const float b0 = 1.0f - b.x - b.y;
     PatchSample ps;
     ps.p = b0 * c[0] + b.x * c[1] + b.y * c[2];
-    ps.pError = errorGamma(7) * (glm::abs(b0 * c[0]) + glm::abs(b.x * c[1]) + glm::abs(b.y * c[2])) + Vec3(g.margin);
+    ps.pError = errorGamma(7) * (glm::abs(b0 * c[0]) + glm::abs(b.x * c[1]) + glm::abs(b.y * c[2])) + g.margin;
     ps.n = patch.normal;
     return ps;
 }
@@ -220,7 +221,7 @@ PatchSample RadiosityMesh::centrePoint(uint32_t i) const {
     const std::array<Vec3, 4>& c = corners_[i];
     PatchSample ps;
     ps.p = patch.centre;
-    ps.pError = errorGamma(7) * (glm::abs(c[0]) + glm::abs(c[1]) + glm::abs(c[2])) + Vec3(grids_[patch.prim].margin);
+    ps.pError = errorGamma(7) * (glm::abs(c[0]) + glm::abs(c[1]) + glm::abs(c[2])) + grids_[patch.prim].margin;
     ps.n = patch.normal;
     return ps;
 }

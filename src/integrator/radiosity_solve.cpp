@@ -272,13 +272,15 @@ double formFactorBytesBound(const RadiosityMesh& mesh, FormFactorMethod method, 
     for (size_t i = 0; i < mesh.size(); ++i) reflecting += isBlack(mesh[i].rho) ? 0 : 1;
     const double perRow = std::min(double(mesh.size()), double(formFactorSamples(method, raysPerPatch)));
     const double entries = double(reflecting) * perRow;
-    return (transposed ? 2.0 : 1.0) * (entries * (sizeof(uint32_t) + sizeof(float)) + double(mesh.size() + 1) * sizeof(size_t));
+    const double bytes = entries * (sizeof(uint32_t) + sizeof(float)) + double(mesh.size() + 1) * sizeof(size_t);
+    return transposed ? 2.0 * bytes : bytes;
 }
 
 FormFactors computeFormFactors(const SceneView& view, const RadiosityMesh& mesh, FormFactorMethod method,
                                int raysPerPatch, uint64_t& rays) {
     const uint32_t r = hemicubeResolution(raysPerPatch);
-    const std::vector<HemicubePixel> cube = method == FormFactorMethod::Hemicube ? hemicube(r) : std::vector<HemicubePixel>();
+    const std::vector<HemicubePixel> cube =
+        method == FormFactorMethod::Hemicube ? hemicube(r) : std::vector<HemicubePixel>();
     const uint32_t m = strataPerAxis(raysPerPatch);
     std::vector<Row> rows(mesh.size());
     std::atomic<uint64_t> cast{0};
@@ -428,7 +430,8 @@ Iterate shooting(const FormFactors& F, const RadiosityMesh& mesh, const std::vec
             unshotPower += patchPower(mesh[i], d);
         }
         // Re-sum now and then so that rounding in the running total cannot stall the stop test.
-        if (++shots % (long long)std::max<size_t>(n, 1) == 0) unshotPower = std::accumulate(key.begin(), key.end(), 0.0);
+        if (++shots % (long long)std::max<size_t>(n, 1) == 0)
+            unshotPower = std::accumulate(key.begin(), key.end(), 0.0);
     }
     it.iterations = int(std::min<long long>(shots, std::numeric_limits<int>::max()));
     return it;
