@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
         add(furnaceCase(false, rho, size, spp(base)));
     }
     add(furnaceCapCase(0.999f, 4, 1));
-    add(furnaceMinDepthCase(0.999f, 5000, 8, spp(16)));
+    add(furnaceMinDepthCase(0.999f, 7000, 8, spp(16)));
     add(glossyFurnaceCase(0.45f, 0.45f, 1e3f, 16, spp(128), 200000));
     for (float n : {1e3f, 1e4f, 1e5f}) add(glossyFurnaceCase(0.0f, 0.9f, n, 16, spp(128), 200000));
     add(glossyFurnaceCase(0.0f, 0.99f, 1e5f, 16, spp(32), 20000));

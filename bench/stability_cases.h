@@ -103,7 +103,7 @@ inline std::vector<double> perSampleReference(const Scene& scene, int spp, uint6
 }
 
 struct CompareSpec {
-    int grid = 2;                 // grid x grid regions
+    int grid = 2;                 // grid x grid regions (fewer if a region would have < 4 x 4 pixels)
     double slack = 0.0;           // relative, for deterministic rounding only
     double expectedError = 0.0;   // standard error of the expected value itself (a Monte Carlo reference)
     std::function<bool(int gx, int gy)> skipRegion;     // regions left out (e.g. around a light)
@@ -119,8 +119,13 @@ struct Comparison {
     double relativeError() const { return expected != 0.0 ? (measured - expected) / std::fabs(expected) : measured; }
 };
 
-inline Comparison compareImages(const Image& measured, const std::vector<double>& expected, const CompareSpec& spec) {
+inline Comparison compareImages(const Image& measured, const std::vector<double>& expected, const CompareSpec& given) {
     const int w = measured.width, h = measured.height;
+    // At least 4 x 4 pixels per region: the spread of fewer is too unsure an estimate of
+    // the standard error (Student's t with 15 degrees of freedom exceeds 5 with
+    // probability 1.6e-4; with 3, 1.5e-2).
+    CompareSpec spec = given;
+    spec.grid = std::max(1, std::min(spec.grid, std::min(w, h) / 4));
     Comparison out;
     auto compared = [&](int x, int y) {
         return !(spec.skipPixel && spec.skipPixel(x, y)) &&

@@ -48,10 +48,6 @@ static_assert(kSimdWidth <= 32);
 inline bool any(vmask m) { return m.bits() != 0; }
 inline bool none(vmask m) { return m.bits() == 0; }
 
-// For the few kernel functions whose inlining the compiler's size heuristics get
-// wrong (measured in bench/rays): vector arguments then stay in registers.
-#define RT_FORCE_INLINE inline __attribute__((always_inline))
-
 // Bit tricks on lane masks (compiler builtins, so they live here too).
 // Index of the lowest set bit; bits must not be 0.
 inline int lowestBit(uint32_t bits) { return __builtin_ctz(bits); }

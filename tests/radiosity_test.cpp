@@ -139,8 +139,10 @@ TEST_CASE("radiosity mesh: every patch centre maps back to its patch; areas add 
     CHECK(sphereArea == doctest::Approx(4.0 * kPi * 0.49).epsilon(1e-5));
     // Nodal averages of a constant are that constant at every corner.
     const std::vector<Spectrum> corners = mesh.cornerAverages(std::vector<Spectrum>(mesh.size(), Spectrum(2.0f)));
+    int wrongCorners = 0;
     for (uint32_t i = 0; i < mesh.size(); ++i)
-        CHECK(corners[4 * i].x == doctest::Approx(2.0f));
+        for (int k = 0; k < (mesh[i].prim < 4 ? 3 : 4); ++k) wrongCorners += corners[4 * i + k].x != 2.0f;
+    CHECK(wrongCorners == 0);
 }
 
 TEST_CASE("radiosity: bad settings, too many patches and too many form factors are refused") {

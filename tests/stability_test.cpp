@@ -109,7 +109,7 @@ TEST_CASE("stability: coplanar overlapping emitters are counted once" * doctest:
     // pt-mis +22%, pt-bsdf right. Exact duplicates are merged by LightSet. Fix: see the
     // report of issue 6 (a shadow ray must reach the sampled emitter itself).
     const Threads threads;
-    checkRow(degenerateCase(FaceMesh::Coplanar, 8, 32));
+    checkRow(degenerateCase(FaceMesh::Coplanar, 16, 32));
 }
 
 TEST_CASE("stability: a huge plane at z = 0 and z = 0.37 seen at grazing angles") {

@@ -53,7 +53,7 @@ inline void recomputeEdgesInDouble(uint32_t lanes, const platform::vfloat shear[
 
 // a, b, c: the vertices minus the ray origin, in the ray's axis order (kx, ky, kz of
 // WatertightRay); sx, sy, sz: the ray's shear.
-RT_FORCE_INLINE TriangleLanes intersectTriangleLanes(const platform::vfloat a[3], const platform::vfloat b[3],
+inline TriangleLanes intersectTriangleLanes(const platform::vfloat a[3], const platform::vfloat b[3],
                                             const platform::vfloat c[3], platform::vfloat sx, platform::vfloat sy,
                                             platform::vfloat sz, platform::vfloat tMax) {
     using platform::vfloat;

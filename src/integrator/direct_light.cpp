@@ -34,14 +34,13 @@ PointLights::PointLights(const Scene& scene, AreaLights areaLights) {
         AreaCentre c;
         c.prim = prim;
         c.sphere = prim >= scene.triangles.size();
-        uint32_t material;
         if (c.sphere) {
             const Sphere& s = scene.spheres[prim - scene.triangles.size()];
+            c.material = s.material;
             c.centre = s.center;
             c.centreError = Vec3(0.0f);
             c.normal = Vec3(0.0f);
             c.size = s.radius;
-            material = s.material;
         } else {
             const Triangle& tri = scene.triangles[prim];
             const Vec3& p0 = scene.positions[tri.v[0]];
@@ -50,10 +49,10 @@ PointLights::PointLights(const Scene& scene, AreaLights areaLights) {
             c.centre = (p0 + p1 + p2) / 3.0f;
             c.centreError = errorGamma(4) * (glm::abs(p0) + glm::abs(p1) + glm::abs(p2));
             c.normal = glm::normalize(glm::cross(p1 - p0, p2 - p0));
+            c.material = tri.material;
             c.size = primitiveArea(scene, prim);
-            material = tri.material;
         }
-        if (scene.materials[material].emits()) areaCentres_.push_back(c);
+        if (scene.materials[c.material].emits()) areaCentres_.push_back(c);
     }
 }
 
@@ -65,16 +64,15 @@ bool PointLights::sampleCentre(const Scene& scene, const AreaCentre& light, cons
     const float dist = std::sqrt(dist2);
     out.wi = d / dist;
     out.finite = true;
+    const Material& m = scene.materials[light.material];
     if (light.sphere) {
-        const Sphere& s = scene.spheres[light.prim - scene.triangles.size()];
         if (!(dist > light.size)) return false;  // inside the sphere
         const Vec3 n = -out.wi;                  // the near side faces sp
-        const Vec3 q = s.center + light.size * n;
-        const Vec3 qError = errorGamma(5) * (glm::abs(q - s.center) + glm::abs(s.center));
+        const Vec3 q = light.centre + light.size * n;
+        const Vec3 qError = errorGamma(5) * (glm::abs(q - light.centre) + glm::abs(light.centre));
         out.target = offsetRayOrigin(q, qError, n, n);
-        out.emitted = emittedRadiance(scene.materials[s.material], n, n) * (kPi * sqr(light.size) / dist2);
+        out.emitted = emittedRadiance(m, n, n) * (kPi * sqr(light.size) / dist2);
     } else {
-        const Material& m = scene.materials[scene.triangles[light.prim].material];
         const float cosLight = std::fabs(glm::dot(light.normal, out.wi));
         out.target = offsetRayOrigin(light.centre, light.centreError, light.normal, -out.wi);
         out.emitted = emittedRadiance(m, light.normal, -out.wi) * (light.size * cosLight / dist2);

@@ -34,8 +34,9 @@ public:
 private:
     struct AreaCentre {
         uint32_t prim;
+        uint32_t material;
         Vec3 centre;
-        Vec3 centreError;  // absolute error bound of centre (triangles)
+        Vec3 centreError;  // triangles: absolute error bound of centre
         Vec3 normal;       // triangles: unit geometric normal
         float size;        // triangles: area A; spheres: radius r
         bool sphere;

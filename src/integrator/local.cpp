@@ -1,8 +1,10 @@
 // Local illumination, OpenGL-style (lecture sec. 3): at the camera hit, the emission seen
 // directly plus the reflection integral for point sources, which becomes a sum,
-//   L = Le + sum_lights f cos E   (shadow rays only with IntegratorSettings::shadows).
-// Not a solution of the rendering equation: no indirect light at all, so mirrors and glass
-// (delta lobes, no direct part) are black, and the background lights nothing.
+//   L = Le + sum_lights f cos E   (shadow rays only with IntegratorSettings::shadows),
+// over point and directional lights and each emitting triangle or sphere taken as a point
+// at its centre (PointLights). Not a solution of the rendering equation: no indirect light
+// at all, so mirrors and glass (delta lobes, no direct part) are black, the background
+// lights nothing, and an area light is as sharp as a point (no soft shadows).
 #include "integrator/baselines.h"
 
 #include "integrator/direct_light.h"

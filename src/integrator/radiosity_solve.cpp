@@ -332,9 +332,11 @@ Iterate jacobi(const FormFactors& F, const RadiosityMesh& mesh, const std::vecto
     it.B.assign(E.begin(), E.end());
     std::vector<DVec3> next(E.size());
     while (!it.converged && it.iterations < maxSweeps) {
-        forEachPatch(mesh.size(), [&](size_t i) { next[i] = DVec3(E[i]) + DVec3(mesh[i].rho) * gather(F, i, it.B); });
         double change = 0.0;  // the residual of the previous iterate
-        for (size_t i = 0; i < mesh.size(); ++i) change += patchPower(mesh[i], glm::abs(next[i] - it.B[i]));
+        for (size_t i = 0; i < mesh.size(); ++i) {
+            next[i] = DVec3(E[i]) + DVec3(mesh[i].rho) * gather(F, i, it.B);
+            change += patchPower(mesh[i], glm::abs(next[i] - it.B[i]));
+        }
         it.B.swap(next);
         ++it.iterations;
         it.converged = change <= stop;

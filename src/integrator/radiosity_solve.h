@@ -91,7 +91,8 @@ double relativeResidual(const FormFactors& F, const RadiosityMesh& mesh, const s
 // et al. 1988) as Southwell iteration: the patch with the most unshot power shoots it
 // through column j of F (the stored transpose, so it solves exactly the same system as
 // the gatherers) until the unshot power is below tolerance; at most maxSweeps times the
-// patch count in shots. The residual returned is relativeResidual for all three.
+// patch count in shots. The residual returned is relativeResidual for all three. They
+// run on the calling thread: a sweep costs a small fraction of the form factors.
 SolveResult solveRadiosity(const FormFactors& F, const RadiosityMesh& mesh, const std::vector<Spectrum>& E,
                            RadiositySolver solver, double tolerance, int maxSweeps);
 

@@ -39,6 +39,8 @@ void addToFingerprint(Fingerprint& fp, const IntegratorSettings& s) {
     fp.add(s.minDepth);
     fp.add(int(s.mis));
     fp.add(int(s.roulette));
+    fp.add(s.shadows);
+    fp.add(s.lightSamples);
     fp.add(s.patchSize);
     fp.add(int(s.solver));
     fp.add(int(s.formFactors));
