@@ -3,6 +3,7 @@
 # the file and line, and no file written on failure.
 set -u
 render=$(realpath "$1")
+render_mpi=${2:+$(realpath "$2")}  # resolved before the cd below
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work" || exit 1
@@ -109,10 +110,9 @@ if [ $? -eq 2 ] && grep -q "another scene" stderr.txt; then ok; else bad "mixed-
 # render-mpi (the second argument, if built): 2 ranks on this machine give the bits of
 # one process, for --spp, for the pass count the ranks agreed on under --time, and when
 # resuming; bad input exits 2 with one line.
-if [ -z "${2:-}" ] || ! command -v mpirun >/dev/null; then
+if [ -z "$render_mpi" ] || ! command -v mpirun >/dev/null; then
     echo "cli: render-mpi tests skipped (render-mpi not built or no mpirun)"
 else
-    render_mpi=$(realpath "$2")
     # OpenMPI still holds memory of its unloaded plugins at exit, which LeakSanitizer
     # (SANITIZE=address) would report; the same code without MPI is leak-checked above.
     mpi=(env ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -np 2 "$render_mpi")
