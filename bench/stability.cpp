@@ -18,7 +18,7 @@ using namespace rt::stability;
 namespace {
 
 void printHeader() {
-    std::printf("| case | expected from | expected | measured | rel. error | 5 sigma (rel.) | worst region |d|/tol "
+    std::printf("| case | expected from | expected | measured | rel. error | 5 sigma (rel.) | worst region diff/tol "
                 "| NaN/Inf | saturated | capped | s | |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
 }

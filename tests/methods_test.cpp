@@ -80,8 +80,9 @@ Scene wallMirrorGlass() {
     s.pointLights.push_back({Vec3(-0.3f, -0.8f, 0.35f), Spectrum(1.0f)});
     s.camera.eye = Vec3(0.3f, -4.0f, 1.3f);
     s.camera.forward = Vec3(0.0f, 0.0f, 0.6f) - s.camera.eye;
-    // Moved off the coordinate planes: a face on one has a zero rounding-error bound
-    // across it, so rays leaving it get no offset and may hit it again.
+    // Moved off the coordinate planes, where a face's rounding-error bound across it is
+    // zero and the ray offset must come from elsewhere (core/spawn.h): this test is about
+    // the methods, not about that.
     const Vec3 shift(0.3f, 0.4f, 0.2f);
     for (Vec3& p : s.positions) p += shift;
     s.pointLights[0].position += shift;
