@@ -85,6 +85,8 @@ const char* usageText() {
            "  --width, --height  image size (default: the scene's)\n"
            "  --seed S         random seed (default 0); same seed, same image, any thread count\n"
            "  --sampler S      random numbers: independent (default) or sobol (Owen-scrambled Sobol)\n"
+           "  --shadows        local: trace shadow rays\n"
+           "  --light-samples N  distributed: light samples per hit (default 1)\n"
            "  --tile N         tile edge in pixels (default 16)\n"
            "  --stats FILE     write the summary as JSON\n"
            "  --exposure E     scale before PNG/PPM encoding (PFM stays linear)\n"
@@ -140,6 +142,8 @@ Options parseOptions(int argc, const char* const* argv) {
         else if (arg == "--width") o.width = int(parseInteger(arg, value(), 1, kMaxResolution));
         else if (arg == "--height") o.height = int(parseInteger(arg, value(), 1, kMaxResolution));
         else if (arg == "--seed") o.seed = uint64_t(parseInteger(arg, value(), 0, (1ll << 62)));
+        else if (arg == "--shadows") o.integratorSettings.shadows = true;
+        else if (arg == "--light-samples") o.integratorSettings.lightSamples = int(parseInteger(arg, value(), 1, 1 << 16));
         else if (arg == "--sampler") {
             const std::string s = value();
             if (!parseSamplerKind(s, o.sampler)) usageError("--sampler: '" + s + "' is not independent or sobol");
