@@ -87,6 +87,10 @@ const char* usageText() {
            "  --sampler S      random numbers: independent (default) or sobol (Owen-scrambled Sobol)\n"
            "  --shadows        local: trace shadow rays\n"
            "  --light-samples N  distributed: light samples per hit (default 1)\n"
+           "  --patch-size L   radiosity: longest patch edge (default 1/16 of the scene diagonal)\n"
+           "  --solver S       radiosity: jacobi, gauss-seidel (default) or shooting\n"
+           "  --form-factors F radiosity: montecarlo (default) or hemicube; --form-factor-rays N\n"
+           "  --interpolate    radiosity: show vertex radiosity interpolated over each patch\n"
            "  --tile N         tile edge in pixels (default 16)\n"
            "  --stats FILE     write the summary as JSON\n"
            "  --exposure E     scale before PNG/PPM encoding (PFM stays linear)\n"
@@ -144,6 +148,22 @@ Options parseOptions(int argc, const char* const* argv) {
         else if (arg == "--seed") o.seed = uint64_t(parseInteger(arg, value(), 0, (1ll << 62)));
         else if (arg == "--shadows") o.integratorSettings.shadows = true;
         else if (arg == "--light-samples") o.integratorSettings.lightSamples = int(parseInteger(arg, value(), 1, 1 << 16));
+        else if (arg == "--patch-size") o.integratorSettings.patchSize = float(parseReal(arg, value(), 1e-30, 1e30));
+        else if (arg == "--form-factor-rays") o.integratorSettings.formFactorRays = int(parseInteger(arg, value(), 1, 1 << 20));
+        else if (arg == "--interpolate") o.integratorSettings.interpolate = true;
+        else if (arg == "--solver") {
+            const std::string v = value();
+            if (v == "jacobi") o.integratorSettings.solver = RadiositySolver::Jacobi;
+            else if (v == "gauss-seidel") o.integratorSettings.solver = RadiositySolver::GaussSeidel;
+            else if (v == "shooting") o.integratorSettings.solver = RadiositySolver::Shooting;
+            else usageError("--solver: '" + v + "' is not jacobi, gauss-seidel or shooting");
+        }
+        else if (arg == "--form-factors") {
+            const std::string v = value();
+            if (v == "montecarlo") o.integratorSettings.formFactors = FormFactorMethod::MonteCarlo;
+            else if (v == "hemicube") o.integratorSettings.formFactors = FormFactorMethod::Hemicube;
+            else usageError("--form-factors: '" + v + "' is not montecarlo or hemicube");
+        }
         else if (arg == "--sampler") {
             const std::string s = value();
             if (!parseSamplerKind(s, o.sampler)) usageError("--sampler: '" + s + "' is not independent or sobol");
