@@ -144,10 +144,10 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
         for (const std::string& w : warnings) std::fprintf(stderr, "render: warning: %s\n", w.c_str());
 
     const SceneView view{scene, *accel, lights};
+    platform::setThreadCount(o.threads);  // before the integrator: radiosity solves in its constructor
     const std::unique_ptr<Integrator> integrator = makeIntegrator(o.integrator, view, o.integratorSettings);
     if (!integrator) throw InputError("unknown integrator '" + o.integrator + "' (see render --help)");
 
-    platform::setThreadCount(o.threads);
     RenderSettings settings;
     settings.spp = o.spp;
     settings.timeSeconds = o.timeSeconds;

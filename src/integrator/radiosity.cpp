@@ -73,7 +73,7 @@ public:
                              std::to_string(long(kMaxFormFactorBytes / (1 << 20))) +
                              " MiB; use a larger patch size or fewer form-factor rays");
         }
-        stats_.formFactors = settings.formFactors == FormFactorMethod::Hemicube ? "hemicube" : "monte-carlo";
+        stats_.formFactors = settings.formFactors == FormFactorMethod::Hemicube ? "hemicube" : "montecarlo";
         stats_.solver = solverName(settings.solver);
         stats_.samplesPerPatch = formFactorSamples(settings.formFactors, raysPerPatch_);
 

@@ -26,7 +26,7 @@ constexpr double kMaxFormFactorBytes = 2.0 * (1ull << 30);
 // What the constructor did, for the command line's summary.
 struct RadiosityStats {
     std::string method;       // "radiosity" or "radiosity-stochastic"
-    std::string formFactors;  // "monte-carlo", "hemicube", or "none" (stochastic)
+    std::string formFactors;  // "montecarlo", "hemicube", or "none" (stochastic)
     std::string solver;       // "jacobi", "gauss-seidel", "shooting", or "stochastic-jacobi"
     size_t patches = 0;
     float patchSize = 0.0f;

@@ -1,6 +1,7 @@
 #include "integrator/radiosity_mesh.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
 #include <tuple>
 
@@ -21,6 +22,13 @@ uint32_t triangleCell(uint32_t n, uint32_t i, uint32_t j, bool down) {
     return j * (2 * n - j) + 2 * i + (down ? 1 : 0);
 }
 
+float longestEdge(const Scene& scene, const Triangle& t) {
+    const Vec3& a = scene.positions[t.v[0]];
+    const Vec3& b = scene.positions[t.v[1]];
+    const Vec3& c = scene.positions[t.v[2]];
+    return std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});
+}
+
 // Grid sizes for one primitive, in double so that a tiny patch size cannot overflow.
 struct GridSize {
     double n, nPhi;
@@ -28,14 +36,8 @@ struct GridSize {
 };
 
 GridSize gridSize(const Scene& scene, uint32_t prim, float patchSize) {
-    if (prim < scene.triangles.size()) {
-        const Triangle& t = scene.triangles[prim];
-        const Vec3& a = scene.positions[t.v[0]];
-        const Vec3& b = scene.positions[t.v[1]];
-        const Vec3& c = scene.positions[t.v[2]];
-        const float longest = std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});
-        return {std::max(1.0, std::ceil(double(longest) / patchSize)), 0.0};
-    }
+    if (prim < scene.triangles.size())
+        return {std::max(1.0, std::ceil(double(longestEdge(scene, scene.triangles[prim])) / patchSize)), 0.0};
     const double r = scene.spheres[prim - scene.triangles.size()].radius;
     return {std::max(2.0, std::ceil(kPi * r / patchSize)), std::max(3.0, std::ceil(kTwoPi * r / patchSize))};
 }
@@ -63,10 +65,12 @@ RadiosityMesh::RadiosityMesh(const Scene& scene, float patchSize, size_t maxPatc
     const uint32_t prims = static_cast<uint32_t>(scene.primitiveCount());
     double total = 0.0;
     for (uint32_t prim = 0; prim < prims; ++prim) total += gridSize(scene, prim, patchSize).cells();
-    if (total > double(maxPatches))
-        throw InputError("radiosity: patch size " + std::to_string(patchSize) + " gives " +
-                         std::to_string(static_cast<unsigned long long>(total)) + " patches, more than the limit of " +
-                         std::to_string(maxPatches) + "; use a larger patch size");
+    if (total > double(maxPatches)) {
+        char line[200];
+        std::snprintf(line, sizeof line, "radiosity: patch size %g gives %.0f patches, more than the limit of %zu; "
+                      "use a larger patch size", double(patchSize), total, maxPatches);
+        throw InputError(line);
+    }
 
     patches_.reserve(static_cast<size_t>(total));
     corners_.reserve(static_cast<size_t>(total));
@@ -129,15 +133,12 @@ Vec3 RadiosityMesh::triangleGridPoint(const Triangle& tri, uint32_t n, uint32_t 
 void RadiosityMesh::meshTriangle(uint32_t prim) {
     const Triangle& tri = scene_.triangles[prim];
     const uint32_t n = static_cast<uint32_t>(gridSize(scene_, prim, patchSize_).n);
+    // The error floor surfaceAt gives every point of a triangle (scene/surface.cpp): the
+    // watertight test's t errs at the scale of the triangle, so on a plane such as z = 0,
+    // where a point's own error along the normal is 0, rays leaving at grazing angles
+    // would find the plane again (form factors from a unit square at z = 0 came out 5% low).
+    grids_[prim] = {static_cast<uint32_t>(patches_.size()), n, 0, errorGamma(2) * longestEdge(scene_, tri)};
     const Vec3& p0 = scene_.positions[tri.v[0]];
-    // On a coordinate plane (z = 0) a point's rounding error along the normal is exactly 0,
-    // yet the watertight test has no conservative bound on t and rounds at the scale of the
-    // triangle's coordinates: rays leaving such a plane at grazing angles find it again
-    // (form factors from a unit square at z = 0 came out 5% low). Every point of the
-    // triangle is offset by that scale as well.
-    const Vec3 extent = glm::max(glm::abs(p0), glm::max(glm::abs(scene_.positions[tri.v[1]]),
-                                                        glm::abs(scene_.positions[tri.v[2]])));
-    grids_[prim] = {static_cast<uint32_t>(patches_.size()), n, 0, errorGamma(16) * maxComponent(extent)};
     const Vec3 cross = glm::cross(scene_.positions[tri.v[1]] - p0, scene_.positions[tri.v[2]] - p0);
     const Vec3 normal = glm::normalize(cross);
     const float area = 0.5f * glm::length(cross) / float(n * n);

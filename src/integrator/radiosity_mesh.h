@@ -73,7 +73,7 @@ private:
         uint32_t firstPatch = 0;
         uint32_t n = 1;     // triangle: parts per edge; sphere: latitude bands
         uint32_t nPhi = 0;  // sphere: longitude sectors (0 for triangles)
-        float margin = 0.0f;  // triangle: origin offset against finding its own plane again
+        float margin = 0.0f;  // triangle: floor of a point's error (as surfaceAt's)
     };
 
     bool isSphere(uint32_t prim) const { return prim >= scene_.triangles.size(); }
