@@ -8,8 +8,9 @@
 
 namespace rt {
 
-// Measured in bench/rays (bench/README.md): wide nodes beat the binary tree on
-// every ray kind; see there for float against quantized.
+// Measured in bench/rays (bench/README.md, "Ray kernels"): the wide layouts beat
+// the binary tree about 2-5x, and float boxes beat quantized ones by up to 16%
+// (the dequantization costs more than the node bytes it saves).
 constexpr AccelLayout kDefaultLayout = AccelLayout::wideFloat;
 
 PacketMask Accel::intersectPacket(const RayPacket& rays, PacketMask active, HitPacket& hits) const {
