@@ -55,10 +55,11 @@ Material diffuse(const char* name, const Spectrum& kd) {
     return m;
 }
 
-// Like the small Cornell set's emitters, the light only emits: a path that reaches it ends.
+// The published data gives the light a reflectance of about 0.78 (flat) beside its emission.
 Material light() {
     Material m;
     m.name = "light";
+    m.kd = Spectrum(0.78f);
     m.ke = Spectrum(17.0f, 12.0f, 4.0f);
     return m;
 }
@@ -88,7 +89,7 @@ const std::vector<BuiltinSceneInfo>& scenes() {
         {kName,
          "classic Cornell box from the published Cornell Box Data (mm): white floor, ceiling and back "
          "wall, red left and green right wall, short and tall white blocks, all diffuse; ceiling "
-         "area light of radiance (17, 12, 4); 35 mm pinhole camera, 512x512"},
+         "area light of radiance (17, 12, 4) and reflectance 0.78; 35 mm pinhole camera, 512x512"},
     };
     return list;
 }
