@@ -36,6 +36,17 @@ public:
           reflecting_(materialsWithLobes(view.scene, kPhongLobe | kIdealLobe)) {}
 
     Spectrum Li(const Ray& cameraRay, Sampler& sampler, PathCounters& counters) const override {
+        return trace(cameraRay, nullptr, sampler, counters);
+    }
+    Spectrum LiTraced(const Ray& cameraRay, const TracedHit& first, Sampler& sampler,
+                      PathCounters& counters) const override {
+        return trace(cameraRay, &first, sampler, counters);
+    }
+    bool usesTracedHits() const override { return true; }
+
+private:
+    // The path from cameraRay; its first hit is `first` when given (LiTraced).
+    Spectrum trace(const Ray& cameraRay, const TracedHit* first, Sampler& sampler, PathCounters& counters) const {
         const Scene& scene = view_.scene;
         const LightSet& lights = view_.lights;
         Spectrum L(0.0f);
@@ -46,8 +57,7 @@ public:
 
         for (int segments = 1;; ++segments) {
             Hit hit;
-            ++counters.rays;
-            if (!view_.accel.intersect(ray, hit)) {
+            if (!segmentHit(view_.accel, ray, segments, first, hit, counters)) {
                 L += beta * scene.background * emissionWeight(prevPdfW, lights.pdfBackground());
                 break;
             }
@@ -85,7 +95,6 @@ public:
         return L;
     }
 
-private:
     // Weight of emission found by the reflected ray against N light samples.
     float emissionWeight(float pdfReflectedW, float pdfLightW) const {
         return pdfReflectedW > 0.0f ? misWeight(mis_, pdfReflectedW, lightSamples_ * pdfLightW) : 1.0f;

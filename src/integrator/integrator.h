@@ -59,13 +59,42 @@ struct IntegratorSettings {
     bool interpolate = false;  // display vertex radiosity interpolated over each patch, not its constant
 };
 
+// A camera ray's closest hit, traced ahead by the caller (the renderer traces the
+// camera rays of a pixel block as one packet, and counts them).
+struct TracedHit {
+    bool found = false;  // false: the ray leaves the scene
+    Hit hit;
+};
+
 class Integrator {
 public:
     virtual ~Integrator() = default;
     // Radiance arriving at the camera along ray (unit direction). sampler is this
     // sample's own stream.
     virtual Spectrum Li(const Ray& ray, Sampler& sampler, PathCounters& counters) const = 0;
+    // Li(ray) when ray's closest hit is already known: `first`, what
+    // accel.intersect(ray) returns. Must equal Li(ray, ...) bit for bit. The default
+    // traces ray again; methods that start from `first` say so in usesTracedHits().
+    virtual Spectrum LiTraced(const Ray& ray, const TracedHit& first, Sampler& sampler, PathCounters& counters) const {
+        (void)first;
+        return Li(ray, sampler, counters);
+    }
+    // Whether LiTraced starts from `first`: only then does the renderer trace camera
+    // rays ahead in packets.
+    virtual bool usesTracedHits() const { return false; }
 };
+
+// The closest hit of a path's segment `segments` (1: the camera ray): `first` for the
+// camera ray when given, else traced (and counted).
+inline bool segmentHit(const Accel& accel, const Ray& ray, int segments, const TracedHit* first, Hit& hit,
+                       PathCounters& counters) {
+    if (segments == 1 && first != nullptr) {
+        if (first->found) hit = first->hit;
+        return first->found;
+    }
+    ++counters.rays;
+    return accel.intersect(ray, hit);
+}
 
 // Every setting above enters the fingerprint of checkpoints and shard films.
 void addToFingerprint(Fingerprint& fp, const IntegratorSettings& settings);

@@ -31,6 +31,17 @@ public:
                                              : kMaxPathSegments) {}
 
     Spectrum Li(const Ray& cameraRay, Sampler& sampler, PathCounters& counters) const override {
+        return trace(cameraRay, nullptr, sampler, counters);
+    }
+    Spectrum LiTraced(const Ray& cameraRay, const TracedHit& first, Sampler& sampler,
+                      PathCounters& counters) const override {
+        return trace(cameraRay, &first, sampler, counters);
+    }
+    bool usesTracedHits() const override { return true; }
+
+private:
+    // The path from cameraRay; its first hit is `first` when given (LiTraced).
+    Spectrum trace(const Ray& cameraRay, const TracedHit* first, Sampler& sampler, PathCounters& counters) const {
         const Scene& scene = view_.scene;
         Spectrum L(0.0f);
         Spectrum beta(1.0f);
@@ -42,8 +53,7 @@ public:
 
         for (int segments = 1;; ++segments) {
             Hit hit;
-            ++counters.rays;
-            if (!view_.accel.intersect(ray, hit)) {
+            if (!segmentHit(view_.accel, ray, segments, first, hit, counters)) {
                 if (!isBlack(scene.background))
                     addContribution(L, beta * scene.background *
                                            emissionWeight(prevDelta, prevPdfW, view_.lights.pdfBackground()),
@@ -89,7 +99,6 @@ public:
         return L;
     }
 
-private:
     // Russian roulette's survival probability at one vertex: fixed for the vertex,
     // or (RouletteMode::Sampled) a function of the sampled direction's weight.
     struct Survival {

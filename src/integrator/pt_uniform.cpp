@@ -33,6 +33,17 @@ public:
           ideal_(materialsWithLobes(view.scene, kIdealLobe)) {}
 
     Spectrum Li(const Ray& cameraRay, Sampler& sampler, PathCounters& counters) const override {
+        return trace(cameraRay, nullptr, sampler, counters);
+    }
+    Spectrum LiTraced(const Ray& cameraRay, const TracedHit& first, Sampler& sampler,
+                      PathCounters& counters) const override {
+        return trace(cameraRay, &first, sampler, counters);
+    }
+    bool usesTracedHits() const override { return true; }
+
+private:
+    // The path from cameraRay; its first hit is `first` when given (LiTraced).
+    Spectrum trace(const Ray& cameraRay, const TracedHit* first, Sampler& sampler, PathCounters& counters) const {
         const Scene& scene = view_.scene;
         Spectrum L(0.0f);
         Spectrum beta(1.0f);
@@ -40,8 +51,7 @@ public:
 
         for (int segments = 1;; ++segments) {
             Hit hit;
-            ++counters.rays;
-            if (!view_.accel.intersect(ray, hit)) {
+            if (!segmentHit(view_.accel, ray, segments, first, hit, counters)) {
                 L += beta * scene.background;
                 break;
             }
@@ -85,7 +95,6 @@ public:
         return L;
     }
 
-private:
     const SceneView view_;
     const PointLights deltaLights_;
     const int maxSegments_;
