@@ -25,6 +25,7 @@
 #include "core/warp.h"
 #include "platform/cpu.h"
 #include "platform/simd.h"
+#include "scene/input_error.h"
 
 using namespace rt;
 
@@ -588,10 +589,92 @@ TEST_CASE("accel layouts: names, RT_BVH_LAYOUT, and the default") {
         CHECK(std::string(buildAccel(scene)->stats().layout) == accelLayoutName(layout));
     }
     setenv("RT_BVH_LAYOUT", "octree", 1);
-    CHECK_THROWS_AS(defaultAccelLayout(), std::invalid_argument);
+    CHECK_THROWS_AS(defaultAccelLayout(), InputError);
     unsetenv("RT_BVH_LAYOUT");
     CHECK(std::string(buildAccel(scene)->stats().layout) == accelLayoutName(defaultAccelLayout()));
     if (saved) setenv("RT_BVH_LAYOUT", savedValue.c_str(), 1);
+}
+
+// Counts the kernel calls that reach a layout, and the lanes that reach its packet
+// kernels: what Accel's entry points let through.
+class CountingAccel final : public Accel {
+public:
+    mutable int calls = 0;
+    mutable PacketMask lastLanes = 0;
+    AccelStats stats() const override { return {}; }
+
+private:
+    bool closestHit(const Ray&, Hit& hit) const override {
+        ++calls;
+        hit = Hit{1.0f, 0, 0.0f, 0.0f};
+        return true;
+    }
+    bool anyHit(const Ray&) const override { return ++calls > 0; }
+    PacketMask closestHitPacket(const RayPacket&, PacketMask active, HitPacket&) const override {
+        ++calls;
+        return lastLanes = active;
+    }
+    PacketMask anyHitPacket(const RayPacket&, PacketMask active) const override {
+        ++calls;
+        return lastLanes = active;
+    }
+};
+
+TEST_CASE("rays with NaN or Inf components miss without reaching the tree") {
+    const float nan = std::nanf(""), inf = kInfinity;
+    const Ray good{Vec3(0.0f, 0.0f, -1.0f), Vec3(0.0f, 0.0f, 1.0f)};
+    std::vector<Ray> broken;
+    for (int axis = 0; axis < 3; ++axis) {
+        for (float bad : {nan, inf, -inf}) {
+            Ray r = good;
+            r.org[axis] = bad;
+            broken.push_back(r);
+            r = good;
+            r.dir[axis] = bad;
+            broken.push_back(r);
+        }
+    }
+    for (float tMax : {nan, 0.0f, -1.0f}) broken.push_back(Ray{good.org, good.dir, tMax});
+
+    const CountingAccel counting;
+    Hit hit;
+    for (const Ray& r : broken) {
+        CHECK_FALSE(Accel::queryable(r));
+        CHECK_FALSE(counting.intersect(r, hit));
+        CHECK_FALSE(counting.occluded(r));
+    }
+    CHECK(counting.calls == 0);
+    CHECK(Accel::queryable(good));
+    CHECK(Accel::queryable(Ray{Vec3(1e38f), Vec3(0.0f, -0.0f, 1.0f), inf}));  // huge, zeros, open ray: fine
+    CHECK(counting.intersect(good, hit));
+    CHECK(counting.occluded(good));
+    CHECK(counting.calls == 2);
+
+    // Packets: the broken lanes are taken out of the mask; none left, no call.
+    RayPacket packet;
+    for (int lane = 0; lane < kPacketSize; ++lane) packet.set(lane, lane % 2 ? broken[lane % broken.size()] : good);
+    constexpr PacketMask kEven = 0x5555u & kAllLanes;
+    HitPacket hits;
+    CHECK(counting.intersectPacket(packet, kAllLanes, hits) == kEven);
+    CHECK(counting.lastLanes == kEven);
+    CHECK(counting.occludedPacket(packet, 0x2u) == 0);
+    CHECK(counting.intersectPacket(packet, kAllLanes & ~kEven, hits) == 0);
+    CHECK(counting.calls == 3);
+
+    // The real layouts: a miss, the hit left untouched, nothing occluded.
+    Scene scene;
+    addTriangle(scene, Vec3(-1, -1, 0), Vec3(1, -1, 0), Vec3(0, 1, 0));
+    for (const auto& accel : buildAllLayouts(scene)) {
+        INFO(accel->stats().layout);
+        for (const Ray& r : broken) {
+            Hit untouched{-7.0f, 0xdeadbeefu, -3.0f, -5.0f};
+            CHECK_FALSE(accel->intersect(r, untouched));
+            CHECK(untouched.prim == 0xdeadbeefu);
+            CHECK_FALSE(accel->occluded(r));
+        }
+        CHECK(accel->intersectPacket(packet, kAllLanes, hits) == kEven);
+        CHECK(accel->occludedPacket(packet, kAllLanes) == kEven);
+    }
 }
 
 // ---- Builder -------------------------------------------------------------------

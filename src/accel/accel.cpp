@@ -1,10 +1,10 @@
 #include "accel/accel.h"
 
 #include <cstdlib>
-#include <stdexcept>
 
 #include "accel/binary_bvh.h"
 #include "accel/wide_bvh.h"
+#include "scene/input_error.h"
 
 namespace rt {
 
@@ -13,11 +13,19 @@ namespace rt {
 // (the dequantization costs more than the node bytes it saves).
 constexpr AccelLayout kDefaultLayout = AccelLayout::wideFloat;
 
-PacketMask Accel::intersectPacket(const RayPacket& rays, PacketMask active, HitPacket& hits) const {
+PacketMask Accel::queryableLanes(const RayPacket& rays, PacketMask active) {
+    PacketMask usable = 0;
+    for (int lane = 0; lane < kPacketSize; ++lane) {
+        if ((active >> lane & 1u) && queryable(rays.ray(lane))) usable |= 1u << lane;
+    }
+    return usable;
+}
+
+PacketMask Accel::closestHitPacket(const RayPacket& rays, PacketMask active, HitPacket& hits) const {
     PacketMask found = 0;
     for (int lane = 0; lane < kPacketSize; ++lane) {
         Hit hit;
-        if ((active >> lane & 1u) && intersect(rays.ray(lane), hit)) {
+        if ((active >> lane & 1u) && closestHit(rays.ray(lane), hit)) {
             hits.set(lane, hit);
             found |= 1u << lane;
         }
@@ -25,10 +33,10 @@ PacketMask Accel::intersectPacket(const RayPacket& rays, PacketMask active, HitP
     return found;
 }
 
-PacketMask Accel::occludedPacket(const RayPacket& rays, PacketMask active) const {
+PacketMask Accel::anyHitPacket(const RayPacket& rays, PacketMask active) const {
     PacketMask blocked = 0;
     for (int lane = 0; lane < kPacketSize; ++lane) {
-        if ((active >> lane & 1u) && occluded(rays.ray(lane))) blocked |= 1u << lane;
+        if ((active >> lane & 1u) && anyHit(rays.ray(lane))) blocked |= 1u << lane;
     }
     return blocked;
 }
@@ -54,8 +62,7 @@ AccelLayout defaultAccelLayout() {
     if (env == nullptr) return kDefaultLayout;
     const std::optional<AccelLayout> layout = parseAccelLayout(env);
     if (!layout) {
-        throw std::invalid_argument(std::string("RT_BVH_LAYOUT=") + env +
-                                    ": not one of binary, float, quantized");
+        throw InputError(std::string("RT_BVH_LAYOUT=") + env + ": not one of binary, float, quantized");
     }
     return *layout;
 }

@@ -29,19 +29,45 @@ class Accel {
 public:
     virtual ~Accel() = default;
     // Closest hit with t in (0, ray.tMax]; returns false and leaves hit untouched on a miss.
-    virtual bool intersect(const Ray& ray, Hit& hit) const = 0;
+    bool intersect(const Ray& ray, Hit& hit) const { return queryable(ray) && closestHit(ray, hit); }
     // Whether anything is hit with t in (0, ray.tMax); stops at the first hit found.
-    virtual bool occluded(const Ray& ray) const = 0;
-    virtual AccelStats stats() const = 0;
+    bool occluded(const Ray& ray) const { return queryable(ray) && anyHit(ray); }
 
     // intersect() for every lane of `active`: lane i of hits gets what intersect()
     // would return for rays.ray(i). Returns the lanes that hit; lanes that miss and
     // lanes outside `active` are left untouched. Same results as single rays, bit
-    // for bit. This default loops over single rays; layouts with a packet kernel
-    // override it.
-    virtual PacketMask intersectPacket(const RayPacket& rays, PacketMask active, HitPacket& hits) const;
+    // for bit.
+    PacketMask intersectPacket(const RayPacket& rays, PacketMask active, HitPacket& hits) const {
+        active = queryableLanes(rays, active);
+        return active ? closestHitPacket(rays, active, hits) : 0;
+    }
     // occluded() for every lane of `active`; returns the occluded lanes (a subset of active).
-    virtual PacketMask occludedPacket(const RayPacket& rays, PacketMask active) const;
+    PacketMask occludedPacket(const RayPacket& rays, PacketMask active) const {
+        active = queryableLanes(rays, active);
+        return active ? anyHitPacket(rays, active) : 0;
+    }
+
+    virtual AccelStats stats() const = 0;
+
+    // Whether a ray can hit anything: finite origin and direction components and
+    // tMax > 0. The others (NaN or Inf from a broken path, a degenerate sample) miss
+    // without touching the tree: a NaN slab test would visit every node.
+    static bool queryable(const Ray& ray) {
+        // 0 x is 0 for finite x and NaN for NaN or Inf, so the sum is 0 exactly when all
+        // six are finite (one compare, no branch per component).
+        const Vec3 zero = 0.0f * ray.org + 0.0f * ray.dir;
+        return zero.x + zero.y + zero.z == 0.0f && ray.tMax > 0.0f;
+    }
+    // The lanes of `active` whose rays are queryable().
+    static PacketMask queryableLanes(const RayPacket& rays, PacketMask active);
+
+protected:
+    // The layouts' kernels, called with queryable rays only.
+    virtual bool closestHit(const Ray& ray, Hit& hit) const = 0;
+    virtual bool anyHit(const Ray& ray) const = 0;
+    // These loop over single rays; layouts with a packet kernel override them.
+    virtual PacketMask closestHitPacket(const RayPacket& rays, PacketMask active, HitPacket& hits) const;
+    virtual PacketMask anyHitPacket(const RayPacket& rays, PacketMask active) const;
 };
 
 // Node layouts, all built from the same binned-SAH binary tree:
@@ -57,7 +83,7 @@ std::optional<AccelLayout> parseAccelLayout(const std::string& name);
 
 // The layout buildAccel(scene) uses: the environment variable RT_BVH_LAYOUT
 // (binary|float|quantized) when set, else the fastest measured (bench/README.md).
-// Throws std::invalid_argument for any other value of RT_BVH_LAYOUT.
+// Throws InputError (one line; the command line exits 2) for any other value.
 AccelLayout defaultAccelLayout();
 
 // Binned-SAH BVH over the scene's triangles and spheres, in defaultAccelLayout().

@@ -55,7 +55,10 @@ class BvhAccel final : public Accel {
 public:
     explicit BvhAccel(const Scene& scene);
 
-    bool intersect(const Ray& ray, Hit& hit) const override {
+    AccelStats stats() const override { return stats_; }
+
+private:
+    bool closestHit(const Ray& ray, Hit& hit) const override {
         Hit closest;
         if (!traverse<false>(ray, ray.tMax, closest)) return false;
         hit = closest;
@@ -63,14 +66,11 @@ public:
     }
 
     // Open at tMax: a shadow ray aimed at a light's surface is not blocked by it.
-    bool occluded(const Ray& ray) const override {
+    bool anyHit(const Ray& ray) const override {
         Hit unused;
         return traverse<true>(ray, std::nextafter(ray.tMax, 0.0f), unused);
     }
 
-    AccelStats stats() const override { return stats_; }
-
-private:
     template <bool kAnyHit>
     bool traverse(const Ray& ray, float tMax, Hit& closest) const;
     template <bool kAnyHit>

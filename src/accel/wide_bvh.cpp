@@ -33,7 +33,10 @@ public:
         stats_.buildSeconds = timer.seconds();
     }
 
-    bool intersect(const Ray& ray, Hit& hit) const override {
+    AccelStats stats() const override { return stats_; }
+
+private:
+    bool closestHit(const Ray& ray, Hit& hit) const override {
         Hit closest;
         if (!traverseWide<Node, false>(view(), ray, ray.tMax, closest)) return false;
         hit = closest;
@@ -41,22 +44,19 @@ public:
     }
 
     // Open at tMax: a shadow ray aimed at a light's surface is not blocked by it.
-    bool occluded(const Ray& ray) const override {
+    bool anyHit(const Ray& ray) const override {
         Hit unused;
         return traverseWide<Node, true>(view(), ray, std::nextafter(ray.tMax, 0.0f), unused);
     }
 
-    PacketMask intersectPacket(const RayPacket& rays, PacketMask active, HitPacket& hits) const override {
+    PacketMask closestHitPacket(const RayPacket& rays, PacketMask active, HitPacket& hits) const override {
         return tracePacket<Node, false>(view(), rays, active, &hits);
     }
 
-    PacketMask occludedPacket(const RayPacket& rays, PacketMask active) const override {
+    PacketMask anyHitPacket(const RayPacket& rays, PacketMask active) const override {
         return tracePacket<Node, true>(view(), rays, active, nullptr);
     }
 
-    AccelStats stats() const override { return stats_; }
-
-private:
     WideBvhView<Node> view() const {
         return WideBvhView<Node>{nodes_.empty() ? nullptr : nodes_.data(), blocks_.data(), spheres_.data()};
     }
