@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,8 @@ struct RenderJob {
     int tile = 16;
     LightSelection lightSelection = LightSelection::Power;
     std::vector<Film>* bounceFilms = nullptr;  // optional per-bounce split
+    std::optional<AccelLayout> layout;          // unset: defaultAccelLayout()
+    bool cameraPackets = true;                  // RenderSettings::cameraPackets
 };
 
 struct Rendered {
@@ -34,7 +37,7 @@ struct Rendered {
 };
 
 inline Rendered renderScene(const Scene& scene, const RenderJob& job) {
-    const std::unique_ptr<Accel> accel = buildAccel(scene);
+    const std::unique_ptr<Accel> accel = job.layout ? buildAccel(scene, *job.layout) : buildAccel(scene);
     const LightSet lights(scene, job.lightSelection);
     const SceneView view{scene, *accel, lights};
     const std::unique_ptr<Integrator> integrator = makeIntegrator(job.integrator, view, job.integratorSettings);
@@ -45,6 +48,7 @@ inline Rendered renderScene(const Scene& scene, const RenderJob& job) {
     settings.sampler = job.sampler;
     settings.tileSize = job.tile;
     settings.bounceFilms = job.bounceFilms;
+    settings.cameraPackets = job.cameraPackets;
     Rendered r{Film(scene.camera.width, scene.camera.height), {}};
     r.stats = render(view, *integrator, settings, r.film, nullptr);
     return r;

@@ -95,6 +95,44 @@ TEST_CASE("determinism: the same image for any thread count and tile size") {
     CHECK_FALSE(sameFilm(one.film, otherSeed.film));
 }
 
+// The renderer traces camera rays in 4x4 packets by default (RenderSettings::
+// cameraPackets); the packet kernels return the single-ray hits bit for bit, so the
+// films must be identical. 22 pixels: blocks cut by the tile (16) and image edges.
+TEST_CASE("camera packets: the same film as one camera ray at a time") {
+    const auto checkSame = [](const Scene& scene, test::RenderJob job, const std::string& what) {
+        INFO(what);
+        job.cameraPackets = false;
+        const test::Rendered single = test::renderScene(scene, job);
+        job.cameraPackets = true;
+        const test::Rendered packets = test::renderScene(scene, job);
+        CHECK(sameFilm(single.film, packets.film));
+        CHECK(single.stats.rays == packets.stats.rays);
+    };
+    for (const BuiltinSceneInfo& info : builtinScenes()) {
+        const Scene scene = test::builtinScene(info.name, 22);
+        for (AccelLayout layout : kAccelLayouts) {
+            test::RenderJob job;
+            job.spp = 2;
+            job.layout = layout;
+            checkSame(scene, job, std::string(info.name) + ", " + accelLayoutName(layout));
+        }
+    }
+    // Every method that takes the traced hits, a thin lens (origins differ per
+    // lane), the Sobol sampler and the per-bounce films.
+    Scene lens = test::builtinScene("cornell-area-spheres", 22);
+    lens.camera.lensRadius = 0.05f;
+    lens.camera.focusDistance = 3.0f;
+    std::vector<Film> bounces(3, Film(22, 22));
+    for (const IntegratorInfo& method : integrators()) {
+        test::RenderJob job;
+        job.integrator = method.name;
+        job.spp = 2;
+        job.sampler = SamplerKind::Sobol;
+        job.bounceFilms = method.splitsBounces ? &bounces : nullptr;
+        checkSame(lens, job, std::string("thin lens, ") + method.name);
+    }
+}
+
 TEST_CASE("film: fixed point rounds, saturates and drops non-finite samples") {
     Film film(2, 1);
     FilmCounters counters;

@@ -1,6 +1,7 @@
 #include "render/renderer.h"
 
 #include <algorithm>
+#include <optional>
 #include <vector>
 
 #include "platform/signals.h"
@@ -23,32 +24,104 @@ struct Tiling {
     int count() const { return columns * rows; }
 };
 
+// Pixel blocks traced as one packet: lane i is pixel (i % 4, i / 4) of the block.
+constexpr int kBlockSide = 4;
+static_assert(kBlockSide * kBlockSide == kPacketSize, "one packet lane per pixel of a block");
+
+// One sample of one pixel: its sampler and camera ray. The sampler's first draws
+// place the ray, the rest are the integrator's.
+struct PixelSample {
+    Sampler sampler;
+    Ray ray;
+
+    PixelSample(const CameraRays& camera, const RenderSettings& settings, int x, int y, int width, int s)
+        : sampler(settings.sampler, settings.seed, uint64_t(y) * width + x, uint64_t(s)) {
+        // Box filter: the pixel's own square, uniformly.
+        const Vec2 jitter = sampler.next2D();
+        const Vec2 lens = sampler.next2D();
+        ray = camera.generate(float(x) + jitter.x, float(y) + jitter.y, lens);
+    }
+};
+
+// What a tile's samples go through: integrator, films and the worker's counters.
+struct TileContext {
+    const Integrator& integrator;
+    const RenderSettings& settings;
+    Film& film;
+    WorkerCounters& counters;
+    Spectrum* bounces;  // the sample's per-bounce radiance, bounceSlots entries
+    int bounceSlots;
+
+    // Adds Li of one sample to the films; first: its camera ray's hit when traced ahead.
+    void addSample(int x, int y, PixelSample& sample, const TracedHit* first) const {
+        std::fill(bounces, bounces + bounceSlots, Spectrum(0.0f));
+        const Spectrum L = first ? integrator.LiTraced(sample.ray, *first, sample.sampler, counters.path)
+                                 : integrator.Li(sample.ray, sample.sampler, counters.path);
+        film.addSample(x, y, L, counters.film);
+        FilmCounters uncounted;  // the image's own samples are the ones reported
+        for (int k = 0; k < bounceSlots; ++k) (*settings.bounceFilms)[k].addSample(x, y, bounces[k], uncounted);
+    }
+};
+
+// Samples [firstSample, endSample) of the pixels [x0, x1) x [y0, y1) of one block
+// (at most 4x4), the camera rays of each sample index traced as one packet. Every
+// pixel gets its samples in the same order as one ray at a time, so the same film.
+void renderBlockPackets(const TileContext& c, const CameraRays& camera, const Accel& accel, int x0, int y0, int x1,
+                        int y1, int firstSample, int endSample) {
+    PacketMask active = 0;
+    for (int lane = 0; lane < kPacketSize; ++lane) {
+        if (x0 + lane % kBlockSide < x1 && y0 + lane / kBlockSide < y1) active |= 1u << lane;
+    }
+    for (int s = firstSample; s < endSample; ++s) {
+        std::optional<PixelSample> samples[kPacketSize];
+        RayPacket rays;
+        for (int lane = 0; lane < kPacketSize; ++lane) {
+            if (!(active >> lane & 1u)) continue;
+            samples[lane].emplace(camera, c.settings, x0 + lane % kBlockSide, y0 + lane / kBlockSide, c.film.width(),
+                                  s);
+            rays.set(lane, samples[lane]->ray);
+        }
+        HitPacket hits;
+        const PacketMask found = accel.intersectPacket(rays, active, hits);
+        for (int lane = 0; lane < kPacketSize; ++lane) {
+            if (!(active >> lane & 1u)) continue;
+            ++c.counters.path.rays;  // the camera ray, traced here
+            TracedHit first;
+            first.found = found >> lane & 1u;
+            if (first.found) first.hit = hits.hit(lane);
+            c.addSample(x0 + lane % kBlockSide, y0 + lane / kBlockSide, *samples[lane], &first);
+        }
+    }
+}
+
 void renderTile(const Tiling& tiling, int tile, int firstSample, int endSample, const CameraRays& camera,
-                const Integrator& integrator, const RenderSettings& settings, Film& film, WorkerCounters& counters) {
+                const SceneView& view, const Integrator& integrator, const RenderSettings& settings, Film& film,
+                WorkerCounters& counters) {
     Spectrum bounces[kMaxBounceImages];
     const int bounceSlots = settings.bounceFilms ? int(settings.bounceFilms->size()) : 0;
     if (bounceSlots) {
         counters.path.bounceRadiance = bounces;
         counters.path.bounceSlots = bounceSlots;
     }
+    const TileContext context{integrator, settings, film, counters, bounces, bounceSlots};
     const int x0 = (tile % tiling.columns) * tiling.size;
     const int y0 = (tile / tiling.columns) * tiling.size;
     const int x1 = std::min(x0 + tiling.size, film.width());
     const int y1 = std::min(y0 + tiling.size, film.height());
-    for (int y = y0; y < y1; ++y) {
-        for (int x = x0; x < x1; ++x) {
-            const uint64_t pixel = uint64_t(y) * film.width() + x;
-            for (int s = firstSample; s < endSample; ++s) {
-                Sampler sampler(settings.sampler, settings.seed, pixel, uint64_t(s));
-                // Box filter: the pixel's own square, uniformly.
-                const Vec2 jitter = sampler.next2D();
-                const Vec2 lens = sampler.next2D();
-                const Ray ray = camera.generate(float(x) + jitter.x, float(y) + jitter.y, lens);
-                std::fill(bounces, bounces + bounceSlots, Spectrum(0.0f));
-                film.addSample(x, y, integrator.Li(ray, sampler, counters.path), counters.film);
-                FilmCounters uncounted;  // the image's own samples are the ones reported
-                for (int k = 0; k < bounceSlots; ++k)
-                    (*settings.bounceFilms)[k].addSample(x, y, bounces[k], uncounted);
+    if (settings.cameraPackets && integrator.usesTracedHits()) {
+        for (int by = y0; by < y1; by += kBlockSide) {
+            for (int bx = x0; bx < x1; bx += kBlockSide) {
+                renderBlockPackets(context, camera, view.accel, bx, by, std::min(bx + kBlockSide, x1),
+                                   std::min(by + kBlockSide, y1), firstSample, endSample);
+            }
+        }
+    } else {
+        for (int y = y0; y < y1; ++y) {
+            for (int x = x0; x < x1; ++x) {
+                for (int s = firstSample; s < endSample; ++s) {
+                    PixelSample sample(camera, settings, x, y, film.width(), s);
+                    context.addSample(x, y, sample, nullptr);
+                }
             }
         }
     }
@@ -78,7 +151,7 @@ RenderStats render(const SceneView& view, const Integrator& integrator, const Re
     while (timed ? (done == first || timer.seconds() < settings.timeSeconds) : done < target) {
         const int end = timed ? done + 1 : std::min(target, done + passSize);
         platform::parallelFor(tiling.count(), [&](int tile, int worker) {
-            renderTile(tiling, tile, done, end, camera, integrator, settings, film, counters[worker]);
+            renderTile(tiling, tile, done, end, camera, view, integrator, settings, film, counters[worker]);
         });
         done = end;
         passSize = std::min(passSize * 2, 16);

@@ -25,6 +25,10 @@ struct RenderSettings {
     // longer paths too, so the films sum to the image (successive approximations,
     // lecture sec. 4). At most kMaxBounceImages films, each of the image's size.
     std::vector<Film>* bounceFilms = nullptr;
+    // Camera rays of each 4x4 pixel block traced as one packet (Accel::intersectPacket)
+    // and their hits handed to Integrator::LiTraced, for the methods that take them.
+    // false: one camera ray at a time, traced by Li (the reference; same image).
+    bool cameraPackets = true;
 };
 
 struct RenderStats {
