@@ -35,6 +35,7 @@ expect_error "bad spp" "--spp: 'abc' is not an integer" cornell --spp abc
 expect_error "zero spp" "--spp: 0 is out of range" cornell --spp 0
 expect_error "unknown integrator" "unknown integrator 'nope'" cornell --integrator nope
 expect_error "spp and time" "exclude each other" cornell --spp 4 --time 1
+RT_BVH_LAYOUT=octree expect_error "bad RT_BVH_LAYOUT" "RT_BVH_LAYOUT=octree: not one of binary, float, quantized" cornell --spp 1
 
 printf 'material white kd 0.5 0.5 0.5\nsphere 0 0 0 1 white\nbogus 1 2 3\n' >bad-keyword.scene
 expect_error "malformed scene line" "bad-keyword.scene:3:" bad-keyword.scene
