@@ -62,6 +62,9 @@ if [ $rc -eq 0 ] && [ -s a.png ] && [ -s a.ppm ] && [ -s a.pfm ] && [ -s a.json 
 if grep -q "24x16, 2 spp" stderr.txt && grep -q "NaN/Inf dropped 0" stderr.txt; then ok; else bad "summary line: $(cat stderr.txt)"; fi
 if [ "$(head -c 3 a.pfm | od -An -c | tr -d ' ')" = 'PF\n' ]; then ok; else bad "PFM header"; fi
 if grep -q '"spp": 2' a.json && grep -q '"nonfinite_dropped": 0' a.json; then ok; else bad "stats JSON"; fi
+"$render" cornell --spp 1 --width 8 --height 8 --sampler sobol --seed 7 -o s.png --stats s.json --quiet 2>/dev/null
+if grep -q '"sampler": "sobol"' s.json && grep -q '"seed": 7' s.json && grep -q '"sampler": "independent"' a.json
+then ok; else bad "stats JSON: sampler and seed"; fi
 if [ -z "$(ls -A | grep -i tmp)" ]; then ok; else bad "temporary files left: $(ls -A)"; fi
 
 # Bit-identical for any thread count and tile size.

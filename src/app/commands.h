@@ -1,4 +1,4 @@
-// The two commands of the `render` program. Each returns the exit status; bad
+// The commands of the `render` program. Each returns the exit status; bad
 // input throws InputError (exit 2).
 #pragma once
 #include <functional>
@@ -17,5 +17,6 @@ struct SampleRendering {
 
 int renderCommand(int argc, char** argv, const SampleRendering& rendering = {});  // render [SCENE] [options]
 int mergeCommand(int argc, char** argv);  // render merge FILE.film... -o OUT...
+int benchCommand(int argc, char** argv);  // render --bench [--bench-scale F] [--threads N] [--results DIR]
 
 }  // namespace rt

@@ -205,6 +205,7 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     facts.simd = platform::simdLevel();
     facts.threadBackend = platform::threadBackendName();
     facts.seed = o.seed;
+    facts.sampler = samplerName(o.sampler);
     if (problem.empty() && !o.statsPath.empty()) problem = platform::replaceFileContents(o.statsPath, summaryJson(facts));
     if (!problem.empty()) {
         std::fprintf(stderr, "render: %s\n", problem.c_str());

@@ -8,6 +8,8 @@ namespace {
 
 double perSecond(uint64_t n, double seconds) { return seconds > 0.0 ? double(n) / seconds : 0.0; }
 
+}  // namespace
+
 std::string jsonString(const std::string& s) {
     std::string out = "\"";
     for (char c : s) {
@@ -22,8 +24,6 @@ std::string jsonString(const std::string& s) {
     }
     return out + "\"";
 }
-
-}  // namespace
 
 std::string summaryLine(const RunFacts& f) {
     const RenderStats& r = f.render;
@@ -47,7 +47,7 @@ std::string summaryJson(const RunFacts& f) {
         buf, sizeof buf,
         "{\n"
         "  \"scene\": %s,\n  \"integrator\": %s,\n  \"width\": %d,\n  \"height\": %d,\n  \"spp\": %d,\n"
-        "  \"seed\": %llu,\n  \"seconds\": %.6f,\n  \"paths\": %llu,\n  \"rays\": %llu,\n"
+        "  \"seed\": %llu,\n  \"sampler\": %s,\n  \"seconds\": %.6f,\n  \"paths\": %llu,\n  \"rays\": %llu,\n"
         "  \"paths_per_second\": %.1f,\n  \"rays_per_second\": %.1f,\n  \"threads\": %d,\n"
         "  \"thread_backend\": %s,\n  \"simd\": %s,\n  \"nonfinite_dropped\": %llu,\n"
         "  \"saturated\": %llu,\n  \"length_capped\": %llu,\n  \"triangles\": %zu,\n  \"spheres\": %zu,\n"
@@ -56,8 +56,8 @@ std::string summaryJson(const RunFacts& f) {
         "\"build_seconds\": %.6f, \"bytes\": %zu}\n"
         "}\n",
         jsonString(f.scene).c_str(), jsonString(f.integrator).c_str(), r.width, r.height, r.spp,
-        static_cast<unsigned long long>(f.seed), r.seconds, static_cast<unsigned long long>(r.paths),
-        static_cast<unsigned long long>(r.rays), perSecond(r.paths, r.seconds), perSecond(r.rays, r.seconds),
+        static_cast<unsigned long long>(f.seed), jsonString(f.sampler).c_str(), r.seconds,
+        static_cast<unsigned long long>(r.paths), static_cast<unsigned long long>(r.rays), perSecond(r.paths, r.seconds), perSecond(r.rays, r.seconds),
         r.threads, jsonString(f.threadBackend).c_str(), jsonString(f.simd).c_str(),
         static_cast<unsigned long long>(r.dropped), static_cast<unsigned long long>(r.saturated),
         static_cast<unsigned long long>(r.lengthCapped), f.triangles, f.spheres, f.lights, f.degenerateSkipped,

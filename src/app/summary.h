@@ -16,9 +16,12 @@ struct RunFacts {
     std::string simd;
     std::string threadBackend;
     uint64_t seed = 0;
+    std::string sampler;  // samplerName() of the render's sampler
 };
 
 std::string summaryLine(const RunFacts& f);
+// s as a JSON string literal: quoted, with quotes, backslashes and control characters escaped.
+std::string jsonString(const std::string& s);
 std::string summaryJson(const RunFacts& f);
 
 }  // namespace rt

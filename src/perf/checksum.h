@@ -1,0 +1,36 @@
+// Checksums of a benchmark's exact results, which must be the same on every machine
+// and thread count (see bench/README.md, "Benchmark mode", for the build options
+// that can change them). Every value is hashed as little-endian bytes, so the
+// checksums do not depend on the host's byte order.
+#pragma once
+#include <cstdint>
+
+#include "perf/ray_workload.h"
+#include "render/film.h"
+
+namespace rt::perf {
+
+// 64-bit FNV-1a (Fowler, Noll, Vo).
+class Fnv1a64 {
+public:
+    void add(uint64_t value, int bytes) {
+        for (int i = 0; i < bytes; ++i) {
+            state_ ^= (value >> (8 * i)) & 0xffu;
+            state_ *= 0x100000001b3ull;  // the 64-bit FNV prime
+        }
+    }
+    uint64_t value() const { return state_; }
+
+private:
+    uint64_t state_ = 0xcbf29ce484222325ull;  // the 64-bit FNV offset basis
+};
+
+// The width, the height and then, pixel by pixel in row order, the three fixed-point
+// sums and the sample count: the film's whole integer contents.
+uint64_t filmChecksum(const Film& film);
+
+// The bits of t of every ray the set uses (closest hit, or 1/0 for occlusion). Not
+// the primitive ids: a tie on a shared edge may go either way.
+uint64_t answersChecksum(const RaySet& set, const RayAnswers& answers);
+
+}  // namespace rt::perf
