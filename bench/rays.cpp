@@ -55,13 +55,13 @@ void subdivide(Scene& scene) {
     };
     std::vector<Triangle> coarse;
     coarse.swap(scene.triangles);
+    scene.triangleNormals.clear();  // the new vertices have no normals: every fine triangle is flat
     for (const Triangle& tri : coarse) {
         const auto [a, b, c] = tri.v;
         const uint32_t ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
         for (const std::array<uint32_t, 3>& v : {std::array<uint32_t, 3>{a, ab, ca}, {b, bc, ab}, {c, ca, bc}, {ab, bc, ca}}) {
             Triangle fine = tri;
             fine.v = v;
-            fine.n = {kNoNormal, kNoNormal, kNoNormal};
             scene.addTriangle(fine);
         }
     }

@@ -80,8 +80,8 @@ TEST_CASE("builtin: every listed scene builds completely, cornell first") {
         for (const Triangle& t : s.triangles) {
             CHECK(t.material < s.materials.size());
             for (uint32_t v : t.v) CHECK(v < s.positions.size());
-            CHECK(t.n[0] == kNoNormal);
         }
+        CHECK(!s.smoothShaded());
         for (const Sphere& sp : s.spheres) CHECK(sp.material < s.materials.size());
         for (const Material& m : s.materials) {
             CHECK(maxComponent(m.kd + m.ks + m.km) <= 1.0f);

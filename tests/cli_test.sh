@@ -61,6 +61,21 @@ rc=$?
 if [ $rc -eq 0 ] && [ -s a.png ] && [ -s a.ppm ] && [ -s a.pfm ] && [ -s a.json ]; then ok; else bad "render: rc $rc $(cat stderr.txt)"; fi
 if grep -q "24x16, 2 spp" stderr.txt && grep -q "NaN/Inf dropped 0" stderr.txt; then ok; else bad "summary line: $(cat stderr.txt)"; fi
 if [ "$(head -c 3 a.pfm | od -An -c | tr -d ' ')" = 'PF\n' ]; then ok; else bad "PFM header"; fi
+# --explain names the kernel and what this scene leaves out, renders nothing; the stats
+# JSON says the same; --kernel generic gives the specialised kernel's image.
+"$render" cornell --explain -o explained.png >explain.txt 2>stderr.txt
+if [ $? -eq 0 ] && [ ! -e explained.png ] && grep -q "kernel: diffuse+area-lights" explain.txt &&
+    grep -q "Phong, mirror and glass lobes" explain.txt && grep -q "sphere arrays" explain.txt &&
+    ! grep -q "light-selection table" explain.txt; then ok; else bad "--explain cornell: $(cat explain.txt stderr.txt)"; fi
+"$render" cornell-sun --explain >explain.txt 2>&1
+if grep -q "kernel: one-light" explain.txt && grep -q "light-selection table" explain.txt &&
+    ! grep -q "sphere arrays" explain.txt && ! grep -q "Phong" explain.txt; then ok; else bad "--explain cornell-sun: $(cat explain.txt)"; fi
+if grep -q '"kernel": "area-lights"' a.json && grep -q '"peak_resident_bytes": [1-9]' a.json &&
+    grep -q '"what": "texture coordinates' a.json && ! grep -q '"what": "sphere arrays' a.json; then ok; else bad "stats JSON: kernel, memory, left_out"; fi
+"$render" cornell-mirror-area --spp 2 --width 12 --height 12 -o auto.pfm --quiet 2>/dev/null
+"$render" cornell-mirror-area --spp 2 --width 12 --height 12 --kernel generic -o generic.pfm --quiet 2>/dev/null
+if cmp -s auto.pfm generic.pfm; then ok; else bad "--kernel generic changes the image"; fi
+expect_error "bad kernel" "--kernel: 'fast' is not auto or generic" cornell --kernel fast
 if grep -q '"spp": 2' a.json && grep -q '"nonfinite_dropped": 0' a.json; then ok; else bad "stats JSON"; fi
 "$render" cornell --spp 1 --width 8 --height 8 --sampler sobol --seed 7 -o s.png --stats s.json --quiet 2>/dev/null
 if grep -q '"sampler": "sobol"' s.json && grep -q '"seed": 7' s.json && grep -q '"sampler": "independent"' a.json
@@ -134,6 +149,39 @@ else
     if [ $rc -eq 2 ] && [ "$(grep -c '^render: ' stderr.txt)" -eq 1 ] && grep -q "missing.scene: no such file" stderr.txt &&
         [ ! -e mpibad.png ]; then ok; else bad "mpirun bad input: rc $rc $(cat stderr.txt)"; fi
 fi
+
+# Benchmark mode on a tiny workload: a table, a JSON file, and each film's checksum
+# equal to that of a normal render with the same settings (its --stats film_checksum).
+"$render" --bench --bench-scale 0.001 --results bres >bench.txt 2>stderr.txt
+rc=$?
+json=$(ls bres/bench-*.json 2>/dev/null | head -1)
+if [ $rc -eq 0 ] && [ -n "$json" ] && grep -q '^| cornell | pt-mis | sobol |' bench.txt &&
+    grep -q '"checksums_agree": true}' "$json"; then ok; else bad "--bench: rc $rc $(cat stderr.txt)"; fi
+field() { sed -n "s/.*\"$1\": \"*\([^,\"]*\)\"*,.*/\1/p"; }
+for scene in cornell-area-spheres cornell; do
+    row=$(grep '"integrator"' "$json" | grep "\"scene\": \"$scene\"" | head -1)
+    size=$(echo "$row" | field width)
+    "$render" $scene --width "$size" --height "$size" --spp "$(echo "$row" | field spp)" \
+        --seed "$(echo "$row" | field seed)" --sampler "$(echo "$row" | field sampler)" \
+        --integrator "$(echo "$row" | field integrator)" -o n.png --stats n.json --quiet 2>/dev/null
+    want=$(echo "$row" | field checksum)
+    if [ -n "$want" ] && [ "$(field film_checksum <n.json)" = "$want" ]; then ok
+    else bad "--bench $scene checksum $want, normal render $(field film_checksum <n.json)"; fi
+done
+"$render" --bench --bench-scale 0 >/dev/null 2>stderr.txt
+if [ $? -eq 2 ] && [ "$(wc -l <stderr.txt)" -eq 1 ] && grep -q -- "--bench-scale" stderr.txt; then ok
+else bad "--bench bad scale: $(cat stderr.txt)"; fi
+"$render" --bench cornell >/dev/null 2>stderr.txt
+if [ $? -eq 2 ] && grep -q "'cornell'" stderr.txt; then ok; else bad "--bench with a scene: $(cat stderr.txt)"; fi
+# Ctrl-C stops it cleanly: exit 130, no results file.
+"$render" --bench --results bint >/dev/null 2>stderr.txt &
+pid=$!
+sleep 1
+kill -INT $pid
+wait $pid
+rc=$?
+if [ $rc -eq 130 ] && [ -z "$(ls -A bint)" ] && grep -q "stopped by signal 2" stderr.txt; then ok
+else bad "--bench SIGINT: rc $rc $(ls -A bint) $(cat stderr.txt)"; fi
 
 "$render" --list-scenes >list.txt
 if grep -q "^  cornell " list.txt && grep -q "cornell-background" list.txt; then ok; else bad "--list-scenes"; fi

@@ -119,9 +119,9 @@ TEST_CASE("OBJ: negative (relative) indices, missing normals and texture coordin
     CHECK(s.positions.size() == 4);
     CHECK(s.triangles[0].v == std::array<uint32_t, 3>{0, 1, 2});
     CHECK(s.triangles[1].v == std::array<uint32_t, 3>{0, 2, 3});
-    CHECK(s.triangles[0].n[0] == kNoNormal);
-    CHECK(s.triangles[1].n[0] == kNoNormal);
-    CHECK(s.triangles[2].n == std::array<uint32_t, 3>{0, 0, 0});
+    CHECK(s.normalIndices(0) == kFlatNormals);
+    CHECK(s.normalIndices(1) == kFlatNormals);
+    CHECK(s.normalIndices(2) == NormalIndices{0, 0, 0});
     REQUIRE(s.normals.size() == 1);
     checkColor(s.normals[0], Vec3(0, 0, 1));
     CHECK(warnings.empty());
@@ -141,7 +141,8 @@ TEST_CASE("OBJ: a face missing normals on some corners is flat-shaded") {
     std::vector<std::string> warnings;
     loadObj(dir.write("mixed.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2 3//1\n"), s, warnings);
     REQUIRE(s.triangles.size() == 1);
-    CHECK(s.triangles[0].n == std::array<uint32_t, 3>{kNoNormal, kNoNormal, kNoNormal});
+    CHECK(s.normalIndices(0) == kFlatNormals);
+    CHECK(s.normals.empty());  // no face refers to the one normal
 }
 
 TEST_CASE("OBJ: transforms move positions and turn normals by the inverse transpose") {
@@ -428,7 +429,7 @@ TEST_CASE("scene file: every keyword, read back") {
     checkColor(s.positions[meshTri.v[0]], Vec3(1, 0, 0));
     checkColor(s.positions[meshTri.v[1]], Vec3(1, 2, 0));
     checkColor(s.positions[meshTri.v[2]], Vec3(-1, 0, 0));
-    checkColor(s.normals[meshTri.n[0]], Vec3(0, 0, 1));
+    checkColor(s.normals[s.normalIndices(0)[0]], Vec3(0, 0, 1));
 
     REQUIRE(s.spheres.size() == 1);
     checkColor(s.spheres[0].center, Vec3(0, 1, 2));

@@ -49,8 +49,8 @@ double noise(const Scene& scene, const char* integrator, int spp, const Integrat
 void addQuad(Scene& s, const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& p3, uint32_t material) {
     const uint32_t base = uint32_t(s.positions.size());
     for (const Vec3& p : {p0, p1, p2, p3}) s.positions.push_back(p);
-    s.addTriangle({{base, base + 1, base + 2}, {kNoNormal, kNoNormal, kNoNormal}, material});
-    s.addTriangle({{base, base + 2, base + 3}, {kNoNormal, kNoNormal, kNoNormal}, material});
+    s.addTriangle({{base, base + 1, base + 2}, material});
+    s.addTriangle({{base, base + 2, base + 3}, material});
 }
 
 // A scene where Whitted ray tracing and path tracing solve the same equation. One diffuse

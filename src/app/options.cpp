@@ -61,7 +61,7 @@ const char* usageText() {
            "              [--width W] [--height H] [--seed S] [--tile N] [--stats FILE.json]\n"
            "              [--exposure E] [--eye x,y,z] [--target x,y,z] [--up x,y,z] [--fov DEG]\n"
            "              [--checkpoint FILE] [--checkpoint-every S] [--resume FILE] [--shard K/N]\n"
-           "              [--quiet] [--list-scenes] [--help]\n"
+           "              [--kernel auto|generic] [--explain] [--quiet] [--list-scenes] [--help]\n"
            "       render merge FILE.film... -o OUT...\n"
            "\n"
            "  SCENE            a .scene file, an .obj file, or a built-in name (default: cornell)\n"
@@ -91,6 +91,9 @@ const char* usageText() {
            "  --solver S       radiosity: jacobi, gauss-seidel (default) or shooting\n"
            "  --form-factors F radiosity: montecarlo (default) or hemicube; --form-factor-rays N\n"
            "  --interpolate    radiosity: show vertex radiosity interpolated over each patch\n"
+           "  --kernel K       pt-*: auto (default: the kernel specialised to the scene's features)\n"
+           "                   or generic (every feature compiled in; the same image)\n"
+           "  --explain        print what is left out for this scene and why, and the kernel\n"
            "  --tile N         tile edge in pixels (default 16)\n"
            "  --stats FILE     write the summary as JSON\n"
            "  --exposure E     scale before PNG/PPM encoding (PFM stays linear)\n"
@@ -168,6 +171,13 @@ Options parseOptions(int argc, const char* const* argv) {
             const std::string s = value();
             if (!parseSamplerKind(s, o.sampler)) usageError("--sampler: '" + s + "' is not independent or sobol");
         }
+        else if (arg == "--kernel") {
+            const std::string k = value();
+            if (k == "auto") o.integratorSettings.forceGeneric = false;
+            else if (k == "generic") o.integratorSettings.forceGeneric = true;
+            else usageError("--kernel: '" + k + "' is not auto or generic");
+        }
+        else if (arg == "--explain") o.explain = true;
         else if (arg == "--tile") o.tile = int(parseInteger(arg, value(), 1, 4096));
         else if (arg == "--stats") o.statsPath = value();
         else if (arg == "--checkpoint") o.checkpointPath = value();

@@ -32,6 +32,7 @@ struct Options {
     std::string resumePath;
     int shardIndex = 0, shardCount = 0;  // --shard K/N: K in 1..N; 0/0 = not sharded
     float exposure = 1.0f;
+    bool explain = false;  // print what the scene leaves out and which kernel runs
     bool quiet = false;
     bool listScenes = false;
     bool help = false;

@@ -13,9 +13,12 @@
 #include "app/summary.h"
 #include "core/fingerprint.h"
 #include "integrator/integrator.h"
+#include "integrator/kernel.h"
+#include "integrator/path.h"
 #include "light/light_set.h"
 #include "platform/cpu.h"
 #include "platform/image.h"
+#include "platform/memory.h"
 #include "platform/signals.h"
 #include "platform/threads.h"
 #include "platform/timer.h"
@@ -94,6 +97,10 @@ Film resumeFilm(const Options& o, const Scene& scene, uint64_t fingerprint, Film
     return film;
 }
 
+size_t filmBytes(const Film& f) {
+    return f.rawSums().capacity() * sizeof(uint64_t) + f.rawCounts().capacity() * sizeof(uint32_t);
+}
+
 }  // namespace
 
 int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
@@ -147,6 +154,14 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     platform::setThreadCount(o.threads);  // before the integrator: radiosity solves in its constructor
     const std::unique_ptr<Integrator> integrator = makeIntegrator(o.integrator, view, o.integratorSettings);
     if (!integrator) throw InputError("unknown integrator '" + o.integrator + "' (see render --help)");
+    const Features features = detectFeatures(scene, lights);
+    std::vector<Omission> omitted = storageOmissions(features);
+    if (!integrator->kernel().empty())
+        for (const Omission& k : kernelOmissions(pathKernel(features, o.integratorSettings))) omitted.push_back(k);
+    if (o.explain) {
+        std::fputs(explainText(features, o.integrator, integrator->kernel(), omitted).c_str(), stdout);
+        return 0;
+    }
 
     RenderSettings settings;
     settings.spp = o.spp;
@@ -206,6 +221,14 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     facts.threadBackend = platform::threadBackendName();
     facts.seed = o.seed;
     facts.sampler = samplerName(o.sampler);
+    facts.features = features;
+    facts.kernel = integrator->kernel();
+    facts.omitted = omitted;
+    facts.sceneBytes = sceneBytes(scene);
+    facts.lightTableBytes = lights.bytes();
+    facts.filmBytes = filmBytes(film);
+    for (const Film& f : bounceFilms) facts.filmBytes += filmBytes(f);
+    facts.peakResidentBytes = platform::peakResidentBytes();
     if (problem.empty() && !o.statsPath.empty()) problem = platform::replaceFileContents(o.statsPath, summaryJson(facts));
     if (!problem.empty()) {
         std::fprintf(stderr, "render: %s\n", problem.c_str());

@@ -25,6 +25,30 @@ std::string jsonString(const std::string& s) {
     return out + "\"";
 }
 
+namespace {
+
+// The features, the kernel, what is left out and the memory, as JSON members.
+std::string featuresJson(const RunFacts& f) {
+    std::string omitted;
+    for (const Omission& o : f.omitted)
+        omitted += std::string(omitted.empty() ? "" : ",\n") + "    {\"what\": " + jsonString(o.what) +
+                   ", \"why\": " + jsonString(o.why) + "}";
+    char buf[1024];
+    const SceneBytes& b = f.sceneBytes;
+    std::snprintf(buf, sizeof buf,
+                  "  \"features\": {\"bsdfs\": %s, \"lights\": %s, \"smooth_normals\": %s, \"thin_lens\": %s},\n"
+                  "  \"kernel\": %s,\n"
+                  "  \"memory\": {\"peak_resident_bytes\": %zu, \"geometry\": %zu, \"normals\": %zu, \"uvs\": 0, "
+                  "\"materials\": %zu, \"bvh\": %zu, \"light_tables\": %zu, \"film\": %zu},\n",
+                  jsonString(bsdfKindsText(f.features)).c_str(), jsonString(lightKindsText(f.features)).c_str(),
+                  f.features.smoothNormals ? "true" : "false", f.features.thinLens ? "true" : "false",
+                  f.kernel.empty() ? "null" : jsonString(f.kernel).c_str(), f.peakResidentBytes, b.geometry,
+                  b.normals, b.materials, f.accel.bytes, f.lightTableBytes, f.filmBytes);
+    return buf + ("  \"left_out\": [\n" + omitted + "\n  ]\n");
+}
+
+}  // namespace
+
 std::string summaryLine(const RunFacts& f) {
     const RenderStats& r = f.render;
     char buf[512];
@@ -47,22 +71,36 @@ std::string summaryJson(const RunFacts& f) {
         buf, sizeof buf,
         "{\n"
         "  \"scene\": %s,\n  \"integrator\": %s,\n  \"width\": %d,\n  \"height\": %d,\n  \"spp\": %d,\n"
-        "  \"seed\": %llu,\n  \"sampler\": %s,\n  \"seconds\": %.6f,\n  \"paths\": %llu,\n  \"rays\": %llu,\n"
+        "  \"seed\": %llu,\n  \"sampler\": %s,\n  \"film_checksum\": \"%016llx\",\n"
+        "  \"seconds\": %.6f,\n  \"paths\": %llu,\n  \"rays\": %llu,\n"
         "  \"paths_per_second\": %.1f,\n  \"rays_per_second\": %.1f,\n  \"threads\": %d,\n"
         "  \"thread_backend\": %s,\n  \"simd\": %s,\n  \"nonfinite_dropped\": %llu,\n"
         "  \"saturated\": %llu,\n  \"length_capped\": %llu,\n  \"triangles\": %zu,\n  \"spheres\": %zu,\n"
         "  \"lights\": %zu,\n  \"degenerate_skipped\": %zu,\n"
         "  \"bvh\": {\"nodes\": %zu, \"leaves\": %zu, \"depth\": %d, \"sah_cost\": %.4f, "
-        "\"build_seconds\": %.6f, \"bytes\": %zu}\n"
-        "}\n",
+        "\"build_seconds\": %.6f, \"bytes\": %zu},\n",
         jsonString(f.scene).c_str(), jsonString(f.integrator).c_str(), r.width, r.height, r.spp,
-        static_cast<unsigned long long>(f.seed), jsonString(f.sampler).c_str(), r.seconds,
+        static_cast<unsigned long long>(f.seed), jsonString(f.sampler).c_str(),
+        static_cast<unsigned long long>(f.filmChecksum), r.seconds,
         static_cast<unsigned long long>(r.paths), static_cast<unsigned long long>(r.rays), perSecond(r.paths, r.seconds), perSecond(r.rays, r.seconds),
         r.threads, jsonString(f.threadBackend).c_str(), jsonString(f.simd).c_str(),
         static_cast<unsigned long long>(r.dropped), static_cast<unsigned long long>(r.saturated),
         static_cast<unsigned long long>(r.lengthCapped), f.triangles, f.spheres, f.lights, f.degenerateSkipped,
         f.accel.nodes, f.accel.leaves, f.accel.depth, f.accel.sahCost, f.accel.buildSeconds, f.accel.bytes);
-    return buf;
+    return buf + featuresJson(f) + "}\n";
+}
+
+std::string explainText(const Features& features, const std::string& integrator, const std::string& kernel,
+                        const std::vector<Omission>& omitted) {
+    const Features& f = features;
+    std::string text = "scene: " + std::to_string(f.triangles) + " triangles, " + std::to_string(f.spheres) +
+                       " spheres; BSDFs: " + bsdfKindsText(f) + "; lights (" + std::to_string(f.lightCount) +
+                       "): " + lightKindsText(f) + "; shading: " + (f.smoothNormals ? "smooth" : "flat") +
+                       "; camera: " + (f.thinLens ? "thin lens" : "pinhole") + "\n";
+    text += "integrator: " + integrator + ", kernel: " + (kernel.empty() ? "its only one" : kernel) + "\n";
+    text += "left out:\n";
+    for (const Omission& o : omitted) text += "  " + o.what + ": " + o.why + "\n";
+    return text;
 }
 
 }  // namespace rt

@@ -2,8 +2,11 @@
 #pragma once
 #include <string>
 
+#include <vector>
+
 #include "accel/accel.h"
 #include "render/renderer.h"
+#include "scene/features.h"
 
 namespace rt {
 
@@ -17,7 +20,17 @@ struct RunFacts {
     std::string threadBackend;
     uint64_t seed = 0;
     std::string sampler;  // samplerName() of the render's sampler
+    uint64_t filmChecksum = 0;  // perf::filmChecksum of the image (render --bench reports the same)
+    Features features;
+    std::string kernel;             // Integrator::kernel(); empty for methods with one kernel
+    std::vector<Omission> omitted;  // what the scene's storage and the kernel leave out
+    SceneBytes sceneBytes;
+    size_t lightTableBytes = 0, filmBytes = 0, peakResidentBytes = 0;
 };
+
+// render --explain: the scene's features, what is left out and why, and the kernel.
+std::string explainText(const Features& features, const std::string& integrator, const std::string& kernel,
+                        const std::vector<Omission>& omitted);
 
 std::string summaryLine(const RunFacts& f);
 // s as a JSON string literal: quoted, with quotes, backslashes and control characters escaped.

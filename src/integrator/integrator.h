@@ -57,6 +57,9 @@ struct IntegratorSettings {
     FormFactorMethod formFactors = FormFactorMethod::MonteCarlo;
     int formFactorRays = 256;  // per patch (hemicube: about this many pixels; stochastic: in the first sweep)
     bool interpolate = false;  // display vertex radiosity interpolated over each patch, not its constant
+    // pt-mis, pt-nee, pt-bsdf: run the generic kernel, not the one specialised to the
+    // scene (render --kernel generic). The image is the same; not in the fingerprint.
+    bool forceGeneric = false;
 };
 
 // A camera ray's closest hit, traced ahead by the caller (the renderer traces the
@@ -72,6 +75,9 @@ public:
     // Radiance arriving at the camera along ray (unit direction). sampler is this
     // sample's own stream.
     virtual Spectrum Li(const Ray& ray, Sampler& sampler, PathCounters& counters) const = 0;
+    // The kernel that runs (integrator/kernel.h's kernelName); empty for methods that
+    // have one kernel only.
+    virtual std::string kernel() const { return {}; }
     // Li(ray) when ray's closest hit is already known: `first`, what
     // accel.intersect(ray) returns. Must equal Li(ray, ...) bit for bit. The default
     // traces ray again; methods that start from `first` say so in usesTracedHits().
@@ -96,7 +102,7 @@ inline bool segmentHit(const Accel& accel, const Ray& ray, int segments, const T
     return accel.intersect(ray, hit);
 }
 
-// Every setting above enters the fingerprint of checkpoints and shard films.
+// Every setting above but forceGeneric enters the fingerprint of checkpoints and shard films.
 void addToFingerprint(Fingerprint& fp, const IntegratorSettings& settings);
 
 struct IntegratorInfo {

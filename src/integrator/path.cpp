@@ -1,10 +1,14 @@
 #include "integrator/path.h"
 
 #include <algorithm>
+#include <type_traits>
+#include <utility>
 
 #include "core/spawn.h"
+#include "integrator/kernel.h"
 #include "integrator/mis.h"
 #include "material/bsdf.h"
+#include "material/diffuse_bsdf.h"
 #include "scene/surface.h"
 
 namespace rt {
@@ -23,12 +27,22 @@ void addContribution(Spectrum& L, const Spectrum& c, int bounces, PathCounters& 
     if (counters.bounceRadiance) counters.bounceRadiance[std::min(bounces, counters.bounceSlots - 1)] += c;
 }
 
+// Kernel: the KernelFeature bits compiled in (integrator/kernel.h). Without one, the
+// code for it is left out: the branch is a compile-time constant.
+template <unsigned Kernel>
 class PathIntegrator final : public Integrator {
+    static constexpr bool kFullBsdf = Kernel & kKernelFullBsdf;
+    static constexpr bool kDeltaOrBackground = Kernel & kKernelDeltaOrBackground;
+    static constexpr bool kLightChoice = Kernel & kKernelLightChoice;
+    using BsdfType = std::conditional_t<kFullBsdf, Bsdf, DiffuseBsdf>;
+
 public:
     PathIntegrator(LightStrategy strategy, const SceneView& view, const IntegratorSettings& settings)
         : strategy_(strategy), view_(view), settings_(settings),
           maxSegments_(settings.maxDepth > 0 ? std::min(settings.maxDepth, kMaxPathSegments)
                                              : kMaxPathSegments) {}
+
+    std::string kernel() const override { return kernelName(Kernel); }
 
     Spectrum Li(const Ray& cameraRay, Sampler& sampler, PathCounters& counters) const override {
         return trace(cameraRay, nullptr, sampler, counters);
@@ -54,7 +68,7 @@ private:
         for (int segments = 1;; ++segments) {
             Hit hit;
             if (!segmentHit(view_.accel, ray, segments, first, hit, counters)) {
-                if (!isBlack(scene.background))
+                if (kDeltaOrBackground && !isBlack(scene.background))
                     addContribution(L, beta * scene.background *
                                            emissionWeight(prevDelta, prevPdfW, view_.lights.pdfBackground()),
                                     segments - 1, counters);
@@ -76,7 +90,7 @@ private:
                 break;
             }
 
-            const Bsdf bsdf(material, sp.ng, sp.ns, wo);
+            const BsdfType bsdf(material, sp.ng, sp.ns, wo);
             if (bsdf.isBlack()) break;
             const Survival survival = survivalAt(segments, bsdf, beta);
             if (strategy_ != LightStrategy::BsdfOnly && bsdf.hasNonDelta())
@@ -108,7 +122,7 @@ private:
         }
     };
 
-    Survival survivalAt(int segments, const Bsdf& bsdf, const Spectrum& beta) const {
+    Survival survivalAt(int segments, const BsdfType& bsdf, const Spectrum& beta) const {
         if (segments < settings_.minDepth) return {1.0f};
         switch (settings_.roulette) {
         case RouletteMode::Reflectance: return {bsdf.continuationProbability()};
@@ -130,14 +144,16 @@ private:
 
     // Next-event estimation: a shadow ray to a point on one light picked by the light
     // set's selection, or to every light under LightSelection::All.
-    Spectrum directLight(const SurfacePoint& sp, const Bsdf& bsdf, const Survival& survival, Sampler& sampler,
+    Spectrum directLight(const SurfacePoint& sp, const BsdfType& bsdf, const Survival& survival, Sampler& sampler,
                          PathCounters& counters) const {
         const LightSet& lights = view_.lights;
         if (lights.selection() != LightSelection::All) {
             LightSample ls;
             const float uSelect = sampler.next1D();
             const Vec2 u = sampler.next2D();
-            if (!lights.sample(sp.p, uSelect, u, ls)) return Spectrum(0.0f);
+            // One light: sample() would pick it and multiply by a probability of 1.
+            if (!(kLightChoice ? lights.sample(sp.p, uSelect, u, ls) : lights.sampleLight(0, sp.p, u, ls)))
+                return Spectrum(0.0f);
             return shadowedContribution(sp, bsdf, survival, ls, counters);
         }
         Spectrum sum(0.0f);
@@ -149,7 +165,7 @@ private:
         return sum;
     }
 
-    Spectrum shadowedContribution(const SurfacePoint& sp, const Bsdf& bsdf, const Survival& survival,
+    Spectrum shadowedContribution(const SurfacePoint& sp, const BsdfType& bsdf, const Survival& survival,
                                   const LightSample& ls, PathCounters& counters) const {
         float pdfBsdfW = 0.0f;
         const Spectrum f = bsdf.eval(ls.wi, &pdfBsdfW);
@@ -157,7 +173,7 @@ private:
 
         Ray shadow;
         shadow.org = offsetRayOrigin(sp.p, sp.pError, sp.ng, ls.wi);
-        if (ls.finite) {
+        if (!kDeltaOrBackground || ls.finite) {  // area lights are always finite
             const Vec3 d = ls.target - shadow.org;
             const float dist = glm::length(d);
             shadow.dir = d / dist;
@@ -169,7 +185,7 @@ private:
         ++counters.rays;
         if (view_.accel.occluded(shadow)) return Spectrum(0.0f);
         float w = 1.0f;
-        if (strategy_ == LightStrategy::Mis && !ls.delta && pdfBsdfW > 0.0f) {
+        if (strategy_ == LightStrategy::Mis && (!kDeltaOrBackground || !ls.delta) && pdfBsdfW > 0.0f) {
             // The BSDF technique reaches this direction with density q * pdf
             // (continuing is part of the technique, lecture sec. 6).
             const float q = survival.probability(f / pdfBsdfW);
@@ -186,9 +202,27 @@ private:
 
 }  // namespace
 
+namespace {
+
+template <unsigned... Kernels>
+std::unique_ptr<Integrator> makeKernel(unsigned kernel, LightStrategy strategy, const SceneView& view,
+                                       const IntegratorSettings& settings, std::integer_sequence<unsigned, Kernels...>) {
+    std::unique_ptr<Integrator> made;
+    ((kernel == Kernels ? (made = std::make_unique<PathIntegrator<Kernels>>(strategy, view, settings), 0) : 0), ...);
+    return made;
+}
+
+}  // namespace
+
+unsigned pathKernel(const Features& features, const IntegratorSettings& settings) {
+    return settings.forceGeneric ? kGenericKernel : kernelNeeds(features);
+}
+
 std::unique_ptr<Integrator> makePathIntegrator(LightStrategy strategy, const SceneView& view,
                                                const IntegratorSettings& settings) {
-    return std::make_unique<PathIntegrator>(strategy, view, settings);
+    // Every mask is instantiated, so the smallest kernel covering the scene is its own mask.
+    return makeKernel(pathKernel(detectFeatures(view.scene, view.lights), settings), strategy, view, settings,
+                      std::make_integer_sequence<unsigned, kGenericKernel + 1>());
 }
 
 }  // namespace rt

@@ -8,6 +8,7 @@
 //               and light-selection probabilities inside the densities (pt-mis).
 #pragma once
 #include "integrator/integrator.h"
+#include "scene/features.h"
 
 namespace rt {
 
@@ -16,6 +17,10 @@ enum class LightStrategy { BsdfOnly, LightOnly, Mis };
 // Hard cap on path length: a safety net only, counted when hit. The bias it causes
 // on a furnace of albedo rho is at most rho^cap of the answer (rho = 0.999: e^-65).
 constexpr int kMaxPathSegments = 1 << 16;
+
+// The kernel (integrator/kernel.h) makePathIntegrator runs for a scene of these
+// features: the generic one under settings.forceGeneric, else the smallest that covers them.
+unsigned pathKernel(const Features& features, const IntegratorSettings& settings);
 
 std::unique_ptr<Integrator> makePathIntegrator(LightStrategy strategy, const SceneView& view,
                                                const IntegratorSettings& settings);

@@ -33,6 +33,8 @@ public:
 
     bool empty() const { return lights_.empty(); }
     size_t size() const { return lights_.size(); }
+    // Bytes of the light list and the selection table (render --stats).
+    size_t bytes() const { return lights_.capacity() * sizeof(Light) + select_.size() * (sizeof(float) + sizeof(double)); }
     LightSelection selection() const { return selection_; }
 
     // Picks one light (by power or uniformly) and a point on it, as seen from p.

@@ -7,10 +7,8 @@ namespace rt {
 
 namespace {
 
-// Thresholds of the reference renderer (SmallVCM bsdf.hxx EPS_COSINE, EPS_PHONG): a
-// direction this close to the tangent plane counts as the other side, and the Phong lobe
-// is zero at or below this cosine to its axis.
-constexpr float kEpsCosine = 1e-6f;
+// Threshold of the reference renderer (SmallVCM bsdf.hxx EPS_PHONG): the Phong lobe is
+// zero at or below this cosine to its axis.
 constexpr float kEpsPhong = 1e-3f;
 
 // The largest float below one: a remapped random number must stay in [0, 1).
@@ -21,12 +19,12 @@ constexpr float kOneMinusEpsilon = 0x1.fffffep-1f;
 Bsdf::Bsdf(const Material& material, const Vec3& geometricNormal, const Vec3& shadingNormal,
            const Vec3& wo)
     : m_(material), wo_(wo) {
-    const float cosGeometric = glm::dot(wo, geometricNormal);
-    outside_ = cosGeometric >= 0.0f;
-    geometricNormal_ = outside_ ? geometricNormal : -geometricNormal;
-    const Vec3 n = glm::dot(shadingNormal, geometricNormal_) < 0.0f ? -shadingNormal : shadingNormal;
-    frame_ = Frame(n);
-    mirrorDir_ = glm::normalize(reflect(wo, n));
+    const SurfaceSide side(geometricNormal, shadingNormal, wo);
+    const float cosGeometric = side.cosGeometric;
+    outside_ = side.outside;
+    geometricNormal_ = side.geometricNormal;
+    frame_ = side.frame;
+    mirrorDir_ = glm::normalize(reflect(wo, frame_.n));
 
     // Selection proportional to each lobe's largest reflectance (SmallVCM
     // GetComponentProbabilities without the Fresnel split, which sampleSpecular does).

@@ -23,6 +23,24 @@
 
 namespace rt {
 
+// Threshold of the reference renderer (SmallVCM bsdf.hxx EPS_COSINE): a direction this
+// close to the tangent plane counts as the other side.
+constexpr float kEpsCosine = 1e-6f;
+
+// The side of a surface wo sees, as every BSDF here works it out (conventions above).
+struct SurfaceSide {
+    bool outside;           // wo on the front side of the un-flipped geometric normal
+    float cosGeometric;     // dot(wo, un-flipped geometric normal)
+    Vec3 geometricNormal;   // flipped to the side of wo
+    Frame frame;            // shading frame, normal flipped to the side of geometricNormal
+
+    SurfaceSide(const Vec3& ng, const Vec3& ns, const Vec3& wo) : cosGeometric(glm::dot(wo, ng)) {
+        outside = cosGeometric >= 0.0f;
+        geometricNormal = outside ? ng : -ng;
+        frame = Frame(glm::dot(ns, geometricNormal) < 0.0f ? -ns : ns);
+    }
+};
+
 struct BsdfSample {
     Vec3 wi;
     Spectrum weight{0.0f};

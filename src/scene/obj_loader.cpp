@@ -144,18 +144,19 @@ void loadObj(const std::string& path, Scene& scene, std::vector<std::string>& wa
             tri.material = materialOf(materialId);
             for (const std::array<uint32_t, 3>& c : corners) {
                 bool haveNormals = true;
+                NormalIndices n;
                 for (int j = 0; j < 3; ++j) {
                     const tinyobj::index_t& corner = idx[c[size_t(j)]];
                     tri.v[size_t(j)] = vertexBase + uint32_t(corner.vertex_index);
-                    tri.n[size_t(j)] = normalBase + uint32_t(corner.normal_index);
+                    n[size_t(j)] = normalBase + uint32_t(corner.normal_index);
                     haveNormals = haveNormals && corner.normal_index >= 0;
                 }
-                if (!haveNormals) tri.n = {kNoNormal, kNoNormal, kNoNormal};
+                if (!haveNormals) n = kFlatNormals;
                 if (mirrored) {
                     std::swap(tri.v[1], tri.v[2]);
-                    std::swap(tri.n[1], tri.n[2]);
+                    std::swap(n[1], n[2]);
                 }
-                scene.addTriangle(tri);
+                scene.addTriangle(tri, n);
             }
             first += size;
             ++face;
@@ -163,6 +164,11 @@ void loadObj(const std::string& path, Scene& scene, std::vector<std::string>& wa
         if (first != mesh.indices.size()) failDisagreement(path);
     }
     if (face != scan.faceSizes.size()) failDisagreement(path);
+    // Normals no face refers to are not kept (a flat-shaded mesh stores none).
+    if (!scene.smoothShaded()) {
+        scene.normals.clear();
+        scene.normals.shrink_to_fit();
+    }
 }
 
 }  // namespace rt

@@ -2,7 +2,7 @@
 
 namespace rt {
 
-bool Scene::addTriangle(const Triangle& tri) {
+bool Scene::addTriangle(const Triangle& tri, const NormalIndices& normalIndices) {
     const Vec3& a = positions[tri.v[0]];
     const Vec3& b = positions[tri.v[1]];
     const Vec3& c = positions[tri.v[2]];
@@ -12,8 +12,29 @@ bool Scene::addTriangle(const Triangle& tri) {
         ++degenerateSkipped;
         return false;
     }
+    if (normalIndices != kFlatNormals || smoothShaded()) {
+        triangleNormals.resize(triangles.size(), kFlatNormals);  // the flat ones so far
+        triangleNormals.push_back(normalIndices);
+    }
     triangles.push_back(tri);
     return true;
+}
+
+namespace {
+
+template <class T>
+size_t arrayBytes(const std::vector<T>& v) { return v.capacity() * sizeof(T); }
+
+}  // namespace
+
+SceneBytes sceneBytes(const Scene& s) {
+    SceneBytes b;
+    b.geometry = arrayBytes(s.positions) + arrayBytes(s.triangles) + arrayBytes(s.spheres) +
+                 arrayBytes(s.pointLights) + arrayBytes(s.directionalLights);
+    b.normals = arrayBytes(s.normals) + arrayBytes(s.triangleNormals);
+    b.materials = arrayBytes(s.materials);
+    for (const Material& m : s.materials) b.materials += m.name.capacity();
+    return b;
 }
 
 uint32_t Scene::addMaterial(const Material& m) {

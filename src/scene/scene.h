@@ -31,15 +31,17 @@ struct Material {
     bool reflects() const { return !isBlack(kd) || !isBlack(ks) || !isBlack(km); }
 };
 
-constexpr uint32_t kNoNormal = 0xffffffffu;
-
-// Vertex indices into Scene::positions; normal indices into Scene::normals, or
-// kNoNormal (flat shading with the geometric normal).
+// Vertex indices into Scene::positions.
 struct Triangle {
     std::array<uint32_t, 3> v;
-    std::array<uint32_t, 3> n{kNoNormal, kNoNormal, kNoNormal};
     uint32_t material = 0;
 };
+
+// A triangle's normal indices into Scene::normals, or kNoNormal (flat shading with the
+// geometric normal).
+constexpr uint32_t kNoNormal = 0xffffffffu;
+using NormalIndices = std::array<uint32_t, 3>;
+constexpr NormalIndices kFlatNormals{kNoNormal, kNoNormal, kNoNormal};
 
 struct Sphere {
     Vec3 center;
@@ -75,6 +77,9 @@ struct Scene {
     std::vector<Vec3> positions;
     std::vector<Vec3> normals;
     std::vector<Triangle> triangles;
+    // Empty while every triangle is flat-shaded, so flat meshes store no normal indices;
+    // from the first smooth triangle on, one entry per triangle.
+    std::vector<NormalIndices> triangleNormals;
     std::vector<Sphere> spheres;
     std::vector<PointLight> pointLights;
     std::vector<DirectionalLight> directionalLights;
@@ -85,10 +90,23 @@ struct Scene {
 
     // Adds a triangle unless it is degenerate (zero area, or non-finite), in which
     // case it is counted in degenerateSkipped. Returns whether it was added.
-    bool addTriangle(const Triangle& tri);
+    bool addTriangle(const Triangle& tri, const NormalIndices& normalIndices = kFlatNormals);
     uint32_t addMaterial(const Material& m);
+
+    const NormalIndices& normalIndices(size_t triangle) const {
+        return triangleNormals.empty() ? kFlatNormals : triangleNormals[triangle];
+    }
+    bool smoothShaded() const { return !triangleNormals.empty(); }
 
     size_t primitiveCount() const { return triangles.size() + spheres.size(); }
 };
+
+// Bytes the scene's arrays hold (capacity), by category, for render --stats.
+struct SceneBytes {
+    size_t geometry = 0;   // positions, triangles, spheres, point and directional lights
+    size_t normals = 0;    // vertex normals and per-triangle normal indices
+    size_t materials = 0;  // materials with their names
+};
+SceneBytes sceneBytes(const Scene& scene);
 
 }  // namespace rt

@@ -27,12 +27,12 @@ void addToFingerprint(Fingerprint& fp, const Scene& s) {
     }
     for (const Vec3& p : s.positions) addVec(fp, p);
     for (const Vec3& n : s.normals) addVec(fp, n);
-    for (const Triangle& t : s.triangles) {
+    for (size_t t = 0; t < s.triangles.size(); ++t) {
         for (int i = 0; i < 3; ++i) {
-            fp.add(t.v[i]);
-            fp.add(t.n[i]);
+            fp.add(s.triangles[t].v[i]);
+            fp.add(s.normalIndices(t)[i]);
         }
-        fp.add(t.material);
+        fp.add(s.triangles[t].material);
     }
     for (const Sphere& sp : s.spheres) {
         addVec(fp, sp.center);

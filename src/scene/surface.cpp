@@ -32,9 +32,9 @@ SurfacePoint triangleSurface(const Scene& scene, const Hit& hit) {
                 Vec3(errorGamma(2) * longestEdge);
     sp.ng = glm::normalize(glm::cross(p1 - p0, p2 - p0));
     sp.ns = sp.ng;
-    if (tri.n[0] != kNoNormal) {
-        const Vec3 n = b0 * scene.normals[tri.n[0]] + hit.u * scene.normals[tri.n[1]] +
-                       hit.v * scene.normals[tri.n[2]];
+    const NormalIndices& ni = scene.normalIndices(hit.prim);
+    if (ni[0] != kNoNormal) {
+        const Vec3 n = b0 * scene.normals[ni[0]] + hit.u * scene.normals[ni[1]] + hit.v * scene.normals[ni[2]];
         const float len = glm::length(n);
         if (len > 0.0f && std::isfinite(len)) {
             sp.ns = n / len;

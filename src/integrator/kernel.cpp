@@ -1,0 +1,45 @@
+#include "integrator/kernel.h"
+
+namespace rt {
+
+namespace {
+
+struct FeatureText {
+    KernelFeature feature;
+    const char* nameWithout;  // in kernelName when the feature is left out
+    Omission omission;
+};
+
+const FeatureText kFeatureTexts[] = {
+    {kKernelFullBsdf, "diffuse",
+     {"Phong, mirror and glass lobes (lobe choice, Phong axis, Fresnel)", "every material is diffuse only"}},
+    {kKernelDeltaOrBackground, "area-lights",
+     {"point, directional and background light paths", "the lights are area emitters only"}},
+    {kKernelLightChoice, "one-light", {"light selection per shadow ray", "the scene has exactly one light"}},
+};
+
+}  // namespace
+
+unsigned kernelNeeds(const Features& f) {
+    unsigned needs = 0;
+    if (f.glossy || f.specular()) needs |= kKernelFullBsdf;
+    if (f.deltaLights() || f.background) needs |= kKernelDeltaOrBackground;
+    if (f.lightCount != 1) needs |= kKernelLightChoice;
+    return needs;
+}
+
+std::string kernelName(unsigned kernel) {
+    std::string name;
+    for (const FeatureText& t : kFeatureTexts)
+        if (!(kernel & t.feature)) name += (name.empty() ? "" : "+") + std::string(t.nameWithout);
+    return name.empty() ? "generic" : name;
+}
+
+std::vector<Omission> kernelOmissions(unsigned kernel) {
+    std::vector<Omission> out;
+    for (const FeatureText& t : kFeatureTexts)
+        if (!(kernel & t.feature)) out.push_back(t.omission);
+    return out;
+}
+
+}  // namespace rt

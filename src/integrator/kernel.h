@@ -1,0 +1,30 @@
+// The compile-time feature masks the path tracers (integrator/path.cpp) are
+// instantiated for. A kernel compiled without a feature leaves that code out; the
+// renderer runs the smallest instantiation whose mask covers what the scene needs, chosen
+// once when the integrator is made. The generic kernel (every feature) remains, and every
+// kernel gives the generic one's image bit for bit (tests/features_test.cpp).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "scene/features.h"
+
+namespace rt {
+
+enum KernelFeature : unsigned {
+    kKernelFullBsdf = 1u << 0,       // Phong, mirror or glass lobes: the general Bsdf; else DiffuseBsdf
+    kKernelDeltaOrBackground = 1u << 1,  // point, directional or background lights (else area lights only)
+    kKernelLightChoice = 1u << 2,    // not exactly one light: a light is selected per shadow ray
+};
+constexpr unsigned kGenericKernel = kKernelFullBsdf | kKernelDeltaOrBackground | kKernelLightChoice;
+
+// The features of features' scene that a path-tracing kernel must have.
+unsigned kernelNeeds(const Features& features);
+
+// "generic", or what the kernel leaves out joined by '+' ("diffuse+area-lights+one-light").
+std::string kernelName(unsigned kernel);
+
+// What a kernel leaves out, and why (the scene's reason), for render --explain.
+std::vector<Omission> kernelOmissions(unsigned kernel);
+
+}  // namespace rt

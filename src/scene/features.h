@@ -1,0 +1,56 @@
+// What a loaded scene actually contains, worked out once after loading: the kinds of
+// scattering, light and geometry its primitives use. The renderer picks the smallest
+// path-tracing kernel that covers them (integrator/kernel.h) and reports what it left
+// out and why (render --explain, the stats JSON).
+#pragma once
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "scene/scene.h"
+
+namespace rt {
+
+class LightSet;
+
+struct Features {
+    // Lobes of the materials that some primitive uses (scene/scene.h's model).
+    bool diffuse = false;     // kd
+    bool glossy = false;      // ks, the Phong lobe
+    bool mirror = false;      // km with ior <= 0
+    bool dielectric = false;  // km with ior > 0 (Fresnel, refraction)
+    // Lights, as the light set counts them (power > 0, duplicate emitters once).
+    bool areaTriangles = false;
+    bool areaSpheres = false;
+    bool pointLights = false;
+    bool directionalLights = false;
+    bool background = false;
+    size_t lightCount = 0;
+    bool lightTable = false;  // the light set keeps a selection CDF (several lights, chosen by power)
+    // Geometry and camera.
+    size_t triangles = 0;
+    size_t spheres = 0;
+    bool smoothNormals = false;  // some triangle interpolates vertex normals
+    bool thinLens = false;       // lens radius > 0 (else pinhole)
+
+    bool deltaLights() const { return pointLights || directionalLights; }
+    bool specular() const { return mirror || dielectric; }
+};
+
+// lights must be the light set built from scene.
+Features detectFeatures(const Scene& scene, const LightSet& lights);
+
+// One thing the scene's storage or its light set does without, and why.
+struct Omission {
+    std::string what;
+    std::string why;
+};
+
+// What the scene and its light set leave out (data that is not stored or not built).
+std::vector<Omission> storageOmissions(const Features& features);
+
+// Short lists for people and JSON: "diffuse, glossy", "area triangles, point", ...
+std::string bsdfKindsText(const Features& features);
+std::string lightKindsText(const Features& features);
+
+}  // namespace rt

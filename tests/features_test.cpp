@@ -1,0 +1,178 @@
+// Scene features (scene/features.h), the kernels chosen from them (integrator/kernel.h),
+// what render --explain says is left out, and specialised against generic kernels.
+#include <doctest/doctest.h>
+
+#include <string>
+#include <vector>
+
+#include "app/summary.h"
+#include "integrator/kernel.h"
+#include "integrator/path.h"
+#include "light/light_set.h"
+#include "render_harness.h"
+#include "scene/builtin.h"
+#include "scene/features.h"
+#include "scene/obj_loader.h"
+#include "scratch_dir.h"
+
+namespace rt {
+namespace {
+
+Features featuresOf(const Scene& scene) { return detectFeatures(scene, LightSet(scene)); }
+
+Scene builtin(const std::string& name) {
+    Scene s;
+    REQUIRE(makeBuiltinScene(name, s));
+    return s;
+}
+
+bool mentions(const std::vector<Omission>& omitted, const std::string& what) {
+    for (const Omission& o : omitted)
+        if (o.what.find(what) != std::string::npos) return true;
+    return false;
+}
+
+// Expected features of one built-in scene, from its description (builtin_*.cpp).
+struct Expected {
+    const char* name;
+    const char* bsdfs;
+    const char* lights;
+    size_t lightCount;
+    bool spheres;
+    const char* kernel;
+};
+
+const Expected kBuiltins[] = {
+    {"cornell", "diffuse", "area triangles", 2, false, "diffuse+area-lights"},
+    {"cornell-sun", "diffuse, glossy, mirror, dielectric", "directional", 1, true, "one-light"},
+    {"cornell-mirror-area", "diffuse, glossy, mirror", "area triangles", 2, true, "area-lights"},
+    {"cornell-point", "diffuse, glossy, mirror, dielectric", "point", 1, true, "one-light"},
+    {"cornell-background", "diffuse, glossy, mirror, dielectric", "background", 1, true, "one-light"},
+    {"cornell-area-diffuse", "diffuse", "area triangles", 2, false, "diffuse+area-lights"},
+    {"cornell-area-spheres", "diffuse, glossy, mirror, dielectric", "area triangles", 2, true, "area-lights"},
+};
+
+}  // namespace
+
+TEST_CASE("features: every built-in scene, and the kernel chosen for it") {
+    CHECK(builtinScenes().size() == std::size(kBuiltins));  // a new scene needs its row here
+    for (const Expected& e : kBuiltins) {
+        CAPTURE(e.name);
+        const Scene s = builtin(e.name);
+        const Features f = featuresOf(s);
+        CHECK(bsdfKindsText(f) == e.bsdfs);
+        CHECK(lightKindsText(f) == e.lights);
+        CHECK(f.lightCount == e.lightCount);
+        CHECK((f.spheres > 0) == e.spheres);
+        CHECK(f.triangles == s.triangles.size());
+        CHECK(!f.smoothNormals);
+        CHECK(!f.thinLens);
+        CHECK(f.lightTable == (e.lightCount > 1));
+        CHECK(kernelName(kernelNeeds(f)) == e.kernel);
+        IntegratorSettings generic;
+        generic.forceGeneric = true;
+        CHECK(pathKernel(f, generic) == kGenericKernel);
+        CHECK(pathKernel(f, IntegratorSettings{}) == kernelNeeds(f));
+    }
+    CHECK(kernelName(kGenericKernel) == "generic");
+}
+
+TEST_CASE("features: OBJ files with and without normals, texture coordinates and emitters") {
+    test::ScratchDir dir;
+    dir.write("m.mtl",
+              "newmtl lamp\nKd 0 0 0\nKe 4 4 4\n"
+              "newmtl shiny\nKd 0.2 0.2 0.2\nKs 0.5 0.5 0.5\nNs 50\n"
+              "newmtl glass\nillum 7\nNi 1.5\n"
+              "newmtl unused\nillum 5\nKs 1 1 1\n");
+    const std::string quad = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 1\nvt 0 0\nvt 1 0\nvt 1 1\n";
+    struct Case {
+        const char* name;
+        std::string faces;
+        bool smooth;
+        const char* bsdfs;
+        const char* lights;
+    };
+    const Case cases[] = {
+        {"flat, no materials", "f 1 2 3\nf 1 3 4\n", false, "diffuse", "none"},
+        {"texture coordinates only", "f 1/1 2/2 3/3\n", false, "diffuse", "none"},
+        {"normals on every corner", "f 1//1 2//1 3//1\nf 1 3 4\n", true, "diffuse", "none"},
+        {"emitter", "mtllib m.mtl\nusemtl lamp\nf 1 2 3\nusemtl shiny\nf 1 3 4\n", false, "diffuse, glossy",
+         "area triangles"},
+        {"glass, with normals and texture coordinates", "mtllib m.mtl\nusemtl glass\nf 1/1/1 2/2/1 3/3/1\n", true,
+         "dielectric", "none"},
+    };
+    for (const Case& c : cases) {
+        CAPTURE(c.name);
+        Scene s;
+        std::vector<std::string> warnings;
+        loadObj(dir.write("t.obj", quad + c.faces), s, warnings);
+        const Features f = featuresOf(s);
+        CHECK(f.smoothNormals == c.smooth);
+        CHECK(bsdfKindsText(f) == c.bsdfs);  // the unused mirror material does not count
+        CHECK(lightKindsText(f) == c.lights);
+        CHECK(f.spheres == 0);
+        // Flat meshes store no normals and no normal indices; smooth ones one set per triangle.
+        CHECK(s.normals.empty() == !c.smooth);
+        CHECK(s.triangleNormals.size() == (c.smooth ? s.triangles.size() : 0));
+        CHECK(mentions(storageOmissions(f), "per-vertex normals") == !c.smooth);
+        CHECK(mentions(storageOmissions(f), "texture coordinates"));
+        CHECK(mentions(storageOmissions(f), "sphere arrays"));
+    }
+}
+
+TEST_CASE("features: a smooth triangle after flat ones keeps the flat ones flat") {
+    Scene s;
+    s.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+    s.normals = {Vec3(0, 0, 1)};
+    s.addMaterial(Material{});
+    s.addTriangle(Triangle{{0, 1, 2}});
+    CHECK(!s.smoothShaded());
+    CHECK(s.addTriangle(Triangle{{0, 1, 2}}, NormalIndices{0, 0, 0}));
+    REQUIRE(s.triangleNormals.size() == 2);
+    CHECK(s.normalIndices(0) == kFlatNormals);
+    CHECK(s.normalIndices(1) == NormalIndices{0, 0, 0});
+}
+
+TEST_CASE("explain: names what cornell and cornell-sun leave out") {
+    const Features cornell = featuresOf(builtin("cornell"));
+    std::vector<Omission> omitted = storageOmissions(cornell);
+    for (const Omission& o : kernelOmissions(kernelNeeds(cornell))) omitted.push_back(o);
+    const std::string text = explainText(cornell, "pt-mis", kernelName(kernelNeeds(cornell)), omitted);
+    CHECK(text.find("kernel: diffuse+area-lights") != std::string::npos);
+    CHECK(text.find("Phong, mirror and glass lobes") != std::string::npos);
+    CHECK(text.find("point, directional and background light paths") != std::string::npos);
+    CHECK(text.find("sphere arrays") != std::string::npos);
+    CHECK(text.find("per-vertex normals") != std::string::npos);
+    // Two lights chosen by power: the table and the choice stay.
+    CHECK(text.find("light-selection table") == std::string::npos);
+    CHECK(text.find("light selection per shadow ray") == std::string::npos);
+
+    const Features sun = featuresOf(builtin("cornell-sun"));
+    const std::vector<Omission> sunKernel = kernelOmissions(kernelNeeds(sun));
+    CHECK(mentions(sunKernel, "light selection per shadow ray"));
+    CHECK(!mentions(sunKernel, "Phong"));
+    CHECK(!mentions(sunKernel, "point, directional"));
+    CHECK(mentions(storageOmissions(sun), "light-selection table"));
+    CHECK(!mentions(storageOmissions(sun), "sphere arrays"));
+}
+
+TEST_CASE("kernels: specialised and generic give bit-identical films on every built-in scene") {
+    for (const BuiltinSceneInfo& info : builtinScenes()) {
+        Scene scene = builtin(info.name);
+        scene.camera.width = scene.camera.height = 20;
+        for (const char* method : {"pt-mis", "pt-nee", "pt-bsdf"}) {
+            CAPTURE(info.name);
+            CAPTURE(method);
+            test::RenderJob job;
+            job.integrator = method;
+            job.spp = 4;
+            const test::Rendered specialised = test::renderScene(scene, job);
+            job.integratorSettings.forceGeneric = true;
+            const test::Rendered generic = test::renderScene(scene, job);
+            CHECK(specialised.film.rawSums() == generic.film.rawSums());
+            CHECK(specialised.stats.rays == generic.stats.rays);
+        }
+    }
+}
+
+}  // namespace rt
