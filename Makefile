@@ -1,4 +1,5 @@
-# Plain GNU make. Targets: all (build/render), render, test, bench, fuzz, deps, clean.
+# Plain GNU make. Targets: all (build/render), render, test, bench, bench-tools, report, stability,
+# fuzz, deps, clean.
 # Options: OPENMP=0|1  SIMD=auto|scalar|sse4|avx2|avx512  DEBUG=1
 #          SANITIZE=address,undefined  CXX=clang++  MPI=1 (also build/render-mpi)  FUZZ_SECONDS=60
 CXX ?= g++
@@ -87,7 +88,7 @@ FUZZ_SRC := $(wildcard tests/fuzz/fuzz_*.cpp)
 FUZZ_OBJ := $(FUZZ_SRC:%.cpp=$(BUILD)/obj/%.o)
 FUZZ_BIN := $(FUZZ_SRC:tests/fuzz/%.cpp=$(BUILD)/%)
 
-.PHONY: all render test unit-test cli-test fuzz fuzz-targets fuzz-smoke bench deps clean
+.PHONY: all render test unit-test cli-test fuzz fuzz-targets fuzz-smoke bench bench-tools deps clean
 
 all: $(BUILD)/render $(if $(filter 1,$(MPI)),$(BUILD)/render-mpi)
 
@@ -104,8 +105,15 @@ cli-test: $(BUILD)/render $(MPI_BIN)
 	bash tests/cli_test.sh $(BUILD)/render $(MPI_BIN)
 	bash tests/cli_corpus_test.sh $(BUILD)/render
 
-bench: $(BENCH_BIN) $(BUILD)/render
-	@for b in $(BENCH_BIN); do echo "== $$b"; $$b || exit 1; done
+# Benchmark mode (render --bench; bench/README.md): a fixed workload of about 40 s on 2
+# cores, a table on stdout and JSON in bench/results/. BENCH_SCALE scales its work (and
+# with it the checksums). bench-tools builds the separate benches of bench/
+# (rays: the BVH layouts side by side); make report and make stability run their own.
+BENCH_SCALE ?= 1
+bench: $(BUILD)/render
+	$(BUILD)/render --bench --bench-scale $(BENCH_SCALE)
+
+bench-tools: $(BENCH_BIN)
 
 # Convergence report (bench/converge): error against time of the path tracers with
 # both samplers on cornell and a glossy scene, into out/report/ (references cached in

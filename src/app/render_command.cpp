@@ -16,6 +16,7 @@
 #include "integrator/kernel.h"
 #include "integrator/path.h"
 #include "light/light_set.h"
+#include "perf/checksum.h"
 #include "platform/cpu.h"
 #include "platform/image.h"
 #include "platform/memory.h"
@@ -221,6 +222,7 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     facts.threadBackend = platform::threadBackendName();
     facts.seed = o.seed;
     facts.sampler = samplerName(o.sampler);
+    facts.filmChecksum = perf::filmChecksum(film);
     facts.features = features;
     facts.kernel = integrator->kernel();
     facts.omitted = omitted;
