@@ -567,7 +567,7 @@ TEST_CASE("wide nodes: the planes a traversal reads contain every child box; unu
         for (int i = 0; i < 2000; ++i) {
             Vec3 dir = randomDirection(rng);
             if (i % 3 == 0) dir[i % 9 / 3] = 0.0f;
-            const WideRay ray(Ray{20.0f * random3(rng) - 10.0f, dir});
+            const WideRay ray(Ray{20.0f * random3(rng) - 10.0f, dir}, true);
             alignas(64) float tEntry[kWideWidth];
             unusedHit += hitChildren(floatNode, ray.box, kInfinity, tEntry) >> count != 0;
             unusedHit += hitChildren(quantizedNode, ray.box, kInfinity, tEntry) >> count != 0;

@@ -283,7 +283,7 @@ void traverseGroup(const WideBvhView<Node>& bvh, const PacketGroup& g, PacketSta
     };
     Entry stack[kWideStackCapacity];
     int size = 0;
-    stack[size++] = Entry{ChildRef::inner(0), g.lanes, 0.0f};
+    stack[size++] = Entry{bvh.root, g.lanes, 0.0f};
     while (size > 0) {
         Entry entry = stack[--size];
         if (kAnyHit) {

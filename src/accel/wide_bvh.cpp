@@ -19,6 +19,7 @@ public:
         WideTree tree = buildWideTree(scene, config);
         nodes_.reserve(tree.nodes.size());
         for (const WideBuildNode& node : tree.nodes) nodes_.emplace_back(node);
+        if (tree.nodes.size() == 1 && tree.nodes[0].count == 1) root_ = tree.nodes[0].child[0];
         blocks_ = std::move(tree.blocks);
         spheres_ = std::move(tree.spheres);
         assert(tree.nodes.empty() || wideStackEntries(tree.depth) <= kWideStackCapacity);
@@ -58,12 +59,14 @@ private:
     }
 
     WideBvhView<Node> view() const {
-        return WideBvhView<Node>{nodes_.empty() ? nullptr : nodes_.data(), blocks_.data(), spheres_.data()};
+        return WideBvhView<Node>{nodes_.empty() ? nullptr : nodes_.data(), blocks_.data(), spheres_.data(),
+                                 !blocks_.empty(), root_};
     }
 
     std::vector<Node> nodes_;  // 64-byte aligned: C++17 allocates over-aligned types aligned
     std::vector<TriangleBlock> blocks_;
     std::vector<WideSphere> spheres_;
+    ChildRef root_ = ChildRef::inner(0);
     AccelStats stats_;
 };
 

@@ -23,6 +23,10 @@ struct WideBvhView {
     const Node* nodes = nullptr;  // nodes[0] is the root; null when the tree is empty
     const TriangleBlock* blocks = nullptr;
     const WideSphere* spheres = nullptr;
+    bool hasTriangles = false;
+    // Where traversal starts: the root node, or the one leaf of a tree that is a
+    // single leaf (one sphere, a few triangles), whose exact tests need no box test.
+    ChildRef root = ChildRef::inner(0);
 };
 
 // Entries a traversal stack needs for a tree of `depth` levels (leaves counted): a
@@ -54,23 +58,25 @@ struct WideTriangleRay {
     int axisOrder[3];  // kx, ky, kz
     platform::vfloat orgPermuted[3], sx, sy, sz;
 
+    WideTriangleRay() = default;  // unset: for trees without triangles
     WideTriangleRay(const Vec3& origin, int kx, int ky, int kz, float shearX, float shearY, float shearZ)
         : axisOrder{kx, ky, kz}, sx(shearX), sy(shearY), sz(shearZ) {
         for (int i = 0; i < 3; ++i) orgPermuted[i] = origin[axisOrder[i]];
     }
+    explicit WideTriangleRay(const WatertightRay& w) : WideTriangleRay(w.org, w.kx, w.ky, w.kz, w.sx, w.sy, w.sz) {}
 };
 
-// Everything a single-ray traversal needs, made once per ray.
+// Everything a single-ray traversal needs, made once per ray. The triangle set-up
+// (a third of the per-ray set-up: permutation, shear, broadcasts) only when the
+// tree has triangles; sphere-only scenes skip it.
 struct WideRay {
     Vec3 org, dir;
     WideBoxRay box;
     WideTriangleRay triangle;
 
-    explicit WideRay(const Ray& ray) : WideRay(ray, WatertightRay(ray.org, ray.dir)) {}
-
-private:
-    WideRay(const Ray& ray, const WatertightRay& w)
-        : org(ray.org), dir(ray.dir), box(ray.org, 1.0f / ray.dir), triangle(ray.org, w.kx, w.ky, w.kz, w.sx, w.sy, w.sz) {}
+    WideRay(const Ray& ray, bool withTriangles)
+        : org(ray.org), dir(ray.dir), box(ray.org, 1.0f / ray.dir),
+          triangle(withTriangles ? WideTriangleRay(WatertightRay(ray.org, ray.dir)) : WideTriangleRay()) {}
 };
 
 // The slab test (slab_test.h) of every child against one ray: the hit children as
@@ -139,14 +145,14 @@ inline bool intersectSpheres(const WideSphere* spheres, int count, const Vec3& o
 template <class Node, bool kAnyHit>
 bool traverseWide(const WideBvhView<Node>& bvh, const Ray& ray, float tMax, Hit& closest) {
     if (bvh.nodes == nullptr) return false;
-    const WideRay wideRay(ray);
+    const WideRay wideRay(ray, bvh.hasTriangles);
     struct Entry {
         ChildRef ref;
         float tEntry;
     };
     Entry stack[kWideStackCapacity];
     int size = 0;
-    stack[size++] = Entry{ChildRef::inner(0), 0.0f};
+    stack[size++] = Entry{bvh.root, 0.0f};
     bool found = false;
     while (size > 0) {
         const Entry entry = stack[--size];
