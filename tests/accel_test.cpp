@@ -25,6 +25,7 @@
 #include "core/warp.h"
 #include "platform/cpu.h"
 #include "platform/simd.h"
+#include "platform/threads.h"
 #include "scene/input_error.h"
 
 using namespace rt;
@@ -753,9 +754,7 @@ TEST_CASE("BVH build: SAH splits, bin counts, determinism") {
             }
         }
     }
-    SUBCASE("the same input gives the same tree") {
-        const std::vector<Aabb> boxes = randomBoxes(6, 5000);
-        const Bvh a = buildFromBoxes(boxes), b = buildFromBoxes(boxes);
+    const auto checkSameTree = [](const Bvh& a, const Bvh& b) {
         CHECK(a.primOrder == b.primOrder);
         REQUIRE(a.nodes.size() == b.nodes.size());
         bool same = true;
@@ -765,6 +764,37 @@ TEST_CASE("BVH build: SAH splits, bin counts, determinism") {
         }
         CHECK(same);
         CHECK(a.sahCost == b.sahCost);
+        CHECK(a.depth == b.depth);
+        CHECK(a.leafCount == b.leafCount);
+    };
+    SUBCASE("the same input gives the same tree") {
+        const std::vector<Aabb> boxes = randomBoxes(6, 5000);
+        checkSameTree(buildFromBoxes(boxes), buildFromBoxes(boxes));
+    }
+    SUBCASE("the parallel build: the same tree on any thread count, the serial build's splits") {
+        const std::vector<Aabb> boxes = randomBoxes(7, 20000);
+        BvhBuildConfig parallel;
+        parallel.parallelGrain = 64;  // 20000 / 64: about 300 subtree tasks
+        BvhBuildConfig serial;
+        serial.parallelGrain = 1 << 30;
+        const int savedThreads = platform::threadCount();
+        platform::setThreadCount(1);
+        const Bvh one = buildFromBoxes(boxes, parallel);
+        const Bvh reference = buildFromBoxes(boxes, serial);
+        checkTreeInvariants(one, boxes, parallel);
+        for (int threads : {2, 3}) {
+            INFO(threads << " threads");
+            platform::setThreadCount(threads);
+            checkSameTree(one, buildFromBoxes(boxes, parallel));
+        }
+        platform::setThreadCount(savedThreads);
+        // Only the node numbering differs from the serial build: the same splits, so
+        // the same primitive order, leaves and depth, and the cost up to summation order.
+        CHECK(one.primOrder == reference.primOrder);
+        CHECK(one.nodes.size() == reference.nodes.size());
+        CHECK(one.leafCount == reference.leafCount);
+        CHECK(one.depth == reference.depth);
+        CHECK(one.sahCost == doctest::Approx(reference.sahCost).epsilon(1e-12));
     }
 }
 

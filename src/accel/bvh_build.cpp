@@ -5,6 +5,8 @@
 #include <cassert>
 #include <numeric>
 
+#include "platform/threads.h"
+
 namespace rt {
 namespace {
 
@@ -67,6 +69,19 @@ private:
         uint32_t begin, end;  // slots of primOrder
         int level;            // root = 1
     };
+    // What a (sub)tree adds to the Bvh's totals; summed in a fixed order.
+    struct Totals {
+        size_t leafCount = 0;
+        int depth = 0;
+        double areaWeightedCost = 0.0;  // sum of cost * area; divided by the root's area at the end
+        double unweightedCost = 0.0;    // the same with every area ratio 1
+    };
+
+    // Builds the subtree of `root` into nodes (root.node already there), primitives
+    // in primOrder. Nodes of at most deferBelow primitives (0: none) are not split
+    // but appended to `deferred`, in depth-first order.
+    void buildSubtree(const Task& root, std::vector<uint32_t>& primOrder, std::vector<BvhNode>& nodes,
+                      Totals& totals, uint32_t deferBelow, std::vector<Task>* deferred) const;
 
     SahSplit findSahSplit(const uint32_t* prims, uint32_t count,
                           const std::array<AxisBinning, 3>& binnings, double nodeArea) const;
@@ -141,6 +156,11 @@ uint32_t* Builder::medianSplit(uint32_t* begin, uint32_t* end, const Aabb& centr
     return mid;
 }
 
+// The tree is the same whatever the thread count: the top levels are built first,
+// on the calling thread, down to the nodes of at most `grain` primitives (a fixed
+// function of the input), then those subtrees are built as independent tasks into
+// their own node arrays and spliced in, in depth-first order. Each subtree works on
+// its own slots of primOrder, and the totals are summed in the same order.
 Bvh Builder::build() {
     Bvh bvh;
     const uint32_t primCount = static_cast<uint32_t>(primBounds_.size());
@@ -151,17 +171,64 @@ Bvh Builder::build() {
 
     bvh.nodes.reserve(2 * static_cast<size_t>(primCount) - 1);
     bvh.nodes.emplace_back();
-    double rootArea = 0.0;
-    double areaWeightedCost = 0.0;  // sum of cost * area; divided by the root's area at the end
-    double unweightedCost = 0.0;    // the same with every area ratio 1
+    const uint32_t grain =
+        primCount > 2 * uint32_t(config_.parallelGrain) ? std::max(uint32_t(config_.parallelGrain), primCount / 64) : 0;
+    Totals totals;
+    std::vector<Task> subtrees;
+    buildSubtree(Task{0, 0, primCount, 1}, bvh.primOrder, bvh.nodes, totals, grain, &subtrees);
+
+    struct Subtree {
+        std::vector<BvhNode> nodes;  // [0] is the subtree's root; child indices local
+        Totals totals;
+    };
+    std::vector<Subtree> built(subtrees.size());
+    platform::parallelFor(int(subtrees.size()), [&](int i, int) {
+        Task local = subtrees[i];
+        local.node = 0;
+        built[i].nodes.reserve(2 * size_t(local.end - local.begin) - 1);
+        built[i].nodes.emplace_back();
+        buildSubtree(local, bvh.primOrder, built[i].nodes, built[i].totals, 0, nullptr);
+    });
+    for (size_t i = 0; i < subtrees.size(); ++i) {
+        // Local node j > 0 goes to offset + j; leaves keep their primOrder slots.
+        const uint32_t offset = static_cast<uint32_t>(bvh.nodes.size()) - 1;
+        const std::vector<BvhNode>& nodes = built[i].nodes;
+        for (size_t j = 0; j < nodes.size(); ++j) {
+            BvhNode node = nodes[j];
+            if (!node.isLeaf()) node.first += offset;
+            if (j == 0) {
+                bvh.nodes[subtrees[i].node] = node;
+            } else {
+                bvh.nodes.push_back(node);
+            }
+        }
+        const Totals& t = built[i].totals;
+        totals.leafCount += t.leafCount;
+        totals.depth = std::max(totals.depth, t.depth);
+        totals.areaWeightedCost += t.areaWeightedCost;
+        totals.unweightedCost += t.unweightedCost;
+    }
+    bvh.leafCount = totals.leafCount;
+    bvh.depth = totals.depth;
+    const double rootArea = bvh.nodes[0].bounds.halfArea();
+    bvh.sahCost = rootArea > 0.0 ? totals.areaWeightedCost / rootArea : totals.unweightedCost;
+    return bvh;
+}
+
+void Builder::buildSubtree(const Task& root, std::vector<uint32_t>& primOrder, std::vector<BvhNode>& nodes,
+                           Totals& totals, uint32_t deferBelow, std::vector<Task>* deferred) const {
     // Depth first, left child first; an explicit stack, since degenerate input
     // can make the tree as deep as maxDepth.
-    std::vector<Task> tasks{Task{0, 0, primCount, 1}};
+    std::vector<Task> tasks{root};
     while (!tasks.empty()) {
         const Task task = tasks.back();
         tasks.pop_back();
-        uint32_t* prims = bvh.primOrder.data() + task.begin;
+        uint32_t* prims = primOrder.data() + task.begin;
         const uint32_t count = task.end - task.begin;
+        if (count <= deferBelow && deferred != nullptr) {
+            deferred->push_back(task);
+            continue;
+        }
 
         Aabb bounds, centroidBounds;
         for (uint32_t i = 0; i < count; ++i) {
@@ -169,8 +236,7 @@ Bvh Builder::build() {
             centroidBounds.extend(centroids_[prims[i]]);
         }
         const double area = bounds.halfArea();
-        if (task.node == 0) rootArea = area;
-        bvh.nodes[task.node].bounds = bounds;
+        nodes[task.node].bounds = bounds;
 
         const std::array<AxisBinning, 3> binnings{AxisBinning(centroidBounds, 0, config_.binCount),
                                                   AxisBinning(centroidBounds, 1, config_.binCount),
@@ -183,12 +249,12 @@ Bvh Builder::build() {
         const double leafCost = config_.intersectionCost * count;
         if (count <= static_cast<uint32_t>(config_.maxLeafSize) &&
             (!split.valid() || leafCost * area <= split.cost)) {
-            bvh.nodes[task.node].first = task.begin;
-            bvh.nodes[task.node].count = count;
-            ++bvh.leafCount;
-            bvh.depth = std::max(bvh.depth, task.level);
-            areaWeightedCost += leafCost * area;
-            unweightedCost += leafCost;
+            nodes[task.node].first = task.begin;
+            nodes[task.node].count = count;
+            ++totals.leafCount;
+            totals.depth = std::max(totals.depth, task.level);
+            totals.areaWeightedCost += leafCost * area;
+            totals.unweightedCost += leafCost;
             continue;
         }
 
@@ -204,17 +270,15 @@ Bvh Builder::build() {
         const uint32_t splitSlot = task.begin + static_cast<uint32_t>(mid - prims);
         assert(splitSlot > task.begin && splitSlot < task.end);
 
-        const uint32_t leftChild = static_cast<uint32_t>(bvh.nodes.size());
-        bvh.nodes.emplace_back();
-        bvh.nodes.emplace_back();
-        bvh.nodes[task.node].first = leftChild;
-        areaWeightedCost += config_.traversalCost * area;
-        unweightedCost += config_.traversalCost;
+        const uint32_t leftChild = static_cast<uint32_t>(nodes.size());
+        nodes.emplace_back();
+        nodes.emplace_back();
+        nodes[task.node].first = leftChild;
+        totals.areaWeightedCost += config_.traversalCost * area;
+        totals.unweightedCost += config_.traversalCost;
         tasks.push_back(Task{leftChild + 1, splitSlot, task.end, task.level + 1});
         tasks.push_back(Task{leftChild, task.begin, splitSlot, task.level + 1});
     }
-    bvh.sahCost = rootArea > 0.0 ? areaWeightedCost / rootArea : unweightedCost;
-    return bvh;
 }
 
 }  // namespace

@@ -22,6 +22,9 @@ struct BvhBuildConfig {
     double traversalCost = 1.0;    // SAH cost of visiting an inner node ...
     double intersectionCost = 1.0; // ... relative to testing one primitive
     int maxDepth = kBvhMaxDepth;   // levels, root = 1; nodes near it get median splits
+    // Inputs of more than twice this many primitives are built on the platform
+    // threads: subtrees of at most max(parallelGrain, n / 64) primitives are tasks.
+    int parallelGrain = 4096;
 
     static constexpr int kMaxBins = 32;
 };
@@ -49,7 +52,8 @@ struct Bvh {
 };
 
 // primBounds[i] and centroids[i] describe primitive i; every centroid lies in its
-// box. The inputs must be finite. The same inputs always give the same tree.
+// box. The inputs must be finite. The same inputs always give the same tree, whatever
+// the thread count (platform::threadCount()).
 // Leaves hold at most config.maxLeafSize primitives and the depth never exceeds
 // config.maxDepth (asserted to be reachable: about log2(n / maxLeafSize) + 1).
 Bvh buildBvh(const std::vector<Aabb>& primBounds, const std::vector<Vec3>& centroids,
