@@ -1,5 +1,5 @@
-# Plain GNU make. Targets: all (build/render), render, test, bench, bench-tools, report, stability,
-# fuzz, deps, clean.
+# Plain GNU make. Targets: all (build/render), render, test, bench, bench-tools, bench-embree,
+# report, stability, fuzz, deps, clean.
 # Options: OPENMP=0|1  SIMD=auto|scalar|sse4|avx2|avx512  DEBUG=1
 #          SANITIZE=address,undefined  CXX=clang++  MPI=1 (also build/render-mpi)  FUZZ_SECONDS=60
 CXX ?= g++
@@ -114,6 +114,21 @@ bench: $(BUILD)/render
 	$(BUILD)/render --bench --bench-scale $(BENCH_SCALE)
 
 bench-tools: $(BENCH_BIN)
+
+# Embree comparison (bench/README.md, "Ray kernels"): installs Debian's libembree-dev
+# where it is missing (as root), then builds bench/rays with Embree 3 beside our
+# layouts as $(BUILD)/bench/rays-embree. Never a dependency of the renderer.
+.PHONY: bench-embree
+bench-embree: $(BUILD)/librender.a
+	@if [ ! -f /usr/include/embree3/rtcore.h ]; then \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libembree-dev; \
+	  else echo "bench-embree: run: sudo apt-get install -y libembree-dev"; exit 1; fi; \
+	fi
+	@mkdir -p $(BUILD)/bench
+	$(CXX) $(CXXFLAGS) -DRT_WITH_EMBREE bench/rays.cpp $(BUILD)/librender.a $(LDFLAGS) $(LDLIBS) -lembree3 \
+	    -o $(BUILD)/bench/rays-embree
+	@echo "bench-embree: built $(BUILD)/bench/rays-embree; run it from the repository root: $(BUILD)/bench/rays-embree [SIZE [SCENE]]"
 
 # Convergence report (bench/converge): error against time of the path tracers with
 # both samplers on cornell and a glossy scene, into out/report/ (references cached in

@@ -2,7 +2,10 @@
 // shared and noisy: compare the ratios): camera rays (single and 4x4 packets),
 // diffuse bounce rays from the camera hits (cosine-distributed, single), and shadow
 // rays from the camera hits toward one point (single and packets), on 1 thread and
-// on all; build time and bytes per triangle. Scenes: the Cornell box, the Stanford
+// on all; build time (on 1 thread and on all: the same tree) and bytes per triangle.
+// Built as build/bench/rays-embree (make bench-embree, -DRT_WITH_EMBREE), it traces the
+// same rays with Embree 3 (bench/embree_accel.h) and adds its figures and the ratios
+// float / embree to every row. Scenes: the Cornell box, the Stanford
 // bunny (../shared/meshes/bunny.obj, skipped with a message when absent) and the
 // bunny after two levels of 4:1 midpoint subdivision (1.2M triangles; a fixed-seed
 // soup of 1M small triangles without the bunny). Every layout's answers are checked
@@ -20,6 +23,7 @@
 //                                     SCENE: cornell, bunny, bunny-x16 or soup only
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -36,6 +40,9 @@
 #include "scene/builtin.h"
 #include "scene/load.h"
 #include "scene/obj_loader.h"
+#ifdef RT_WITH_EMBREE
+#include "bench/embree_accel.h"
+#endif
 
 namespace {
 
@@ -67,27 +74,71 @@ void subdivide(Scene& scene) {
     }
 }
 
+// Rays on which Embree's answer differs from ours beyond rounding: hit against miss
+// (or occluded against not), or t more than 1e-4 relative apart. Its triangle test is
+// not ours, so rays through shared edges may legitimately differ; printed, not failed.
+size_t disagreements(const RaySet& set, const RayAnswers& got, const RayAnswers& reference) {
+    size_t differ = 0;
+    for (size_t i = 0; i < set.rays.size(); ++i) {
+        if (!set.used(i)) continue;
+        const float a = got.t[i], b = reference.t[i];
+        differ += std::isinf(a) != std::isinf(b) || std::fabs(a - b) > 1e-4f * std::fabs(b);
+    }
+    return differ;
+}
+
+// The layouts (and Embree, in rays-embree) built on `threads` threads.
+std::vector<std::unique_ptr<Accel>> buildAll(const Scene& scene, int threads) {
+    platform::setThreadCount(threads);
+    std::vector<std::unique_ptr<Accel>> accels;
+    for (AccelLayout layout : kAccelLayouts) accels.push_back(buildAccel(scene, layout));
+#ifdef RT_WITH_EMBREE
+    accels.push_back(std::make_unique<bench::EmbreeAccel>(scene, threads));
+#endif
+    return accels;
+}
+
 bool benchScene(const std::string& name, const Scene& scene, int size) {
     const size_t triangles = scene.triangles.size();
+    const int allThreads = platform::hardwareThreads();
     std::printf("\n### %s: %zu triangles, %zu spheres\n\n", name.c_str(), triangles, scene.spheres.size());
-    std::printf("| layout | children | build s | bytes/tri | nodes | leaves | depth | SAH cost |\n|---|---|---|---|---|---|---|---|\n");
-    std::vector<std::unique_ptr<Accel>> accels;
-    platform::setThreadCount(0);
-    for (AccelLayout layout : kAccelLayouts) {
-        accels.push_back(buildAccel(scene, layout));
-        const AccelStats s = accels.back()->stats();
-        std::printf("| %s | %d | %.3f | %.1f | %zu | %zu | %d | %.2f |\n", s.layout, s.width, s.buildSeconds,
-                    double(s.bytes) / double(std::max<size_t>(1, triangles + scene.spheres.size())), s.nodes, s.leaves,
-                    s.depth, s.sahCost);
+    // Built on 1 thread, then on all (the trees must be the same); the latter are traced.
+    const std::vector<std::unique_ptr<Accel>> serial = buildAll(scene, 1);
+    const std::vector<std::unique_ptr<Accel>> accels = buildAll(scene, allThreads);
+    const size_t ours = std::size(kAccelLayouts);  // accels[ours], if there, is Embree
+    const bool withEmbree = accels.size() > ours;
+    std::printf("| layout | children | build s, 1 thread | build s, %d threads | bytes/tri | nodes | leaves | depth | "
+                "SAH cost |\n|---|---|---|---|---|---|---|---|---|\n",
+                allThreads);
+    bool ok = true;
+    const auto bytesPerTriangle = [&](const AccelStats& s) {
+        return double(s.bytes) / double(std::max<size_t>(1, triangles + scene.spheres.size()));
+    };
+    for (size_t a = 0; a < accels.size(); ++a) {
+        const AccelStats s = accels[a]->stats(), one = serial[a]->stats();
+        std::printf("| %s | %d | %.3f | %.3f | %.1f | %zu | %zu | %d | %.2f |\n", s.layout, s.width, one.buildSeconds,
+                    s.buildSeconds, bytesPerTriangle(s), s.nodes, s.leaves, s.depth, s.sahCost);
+        if (a < ours && (s.nodes != one.nodes || s.leaves != one.leaves || s.sahCost != one.sahCost)) {
+            std::printf("MISMATCH: %s: the tree built on %d threads differs from the one built on 1\n", s.layout,
+                        allThreads);
+            ok = false;
+        }
+    }
+    if (withEmbree) {
+        const AccelStats f = accels[1]->stats(), e = accels[ours]->stats();
+        std::printf("\nfloat / embree: build time %.2f (on 1 thread %.2f), bytes per triangle %.2f (Embree's "
+                    "width and SAH cost are not exposed)\n",
+                    f.buildSeconds / e.buildSeconds, serial[1]->stats().buildSeconds / serial[ours]->stats().buildSeconds,
+                    bytesPerTriangle(f) / bytesPerTriangle(e));
     }
     const RayWorkload w = makeRayWorkload(scene, *accels[0], size);
     std::printf("\n%zu camera rays, %zu diffuse and %zu shadow rays (the camera hits)\n\n", w.camera.count,
                 w.diffuse.count, w.shadow.count);
-    std::printf("| threads | rays | Mrays/s binary | float | quantized | float / binary | quantized / binary | load |\n");
-    std::printf("|---|---|---|---|---|---|---|---|\n");
-    bool ok = true;
+    std::printf("| threads | rays | Mrays/s binary | float | quantized | float / binary | quantized / binary | load |%s\n",
+                withEmbree ? " embree | float / embree | disagree |" : "");
+    std::printf("|---|---|---|---|---|---|---|---|%s\n", withEmbree ? "---|---|---|" : "");
     std::vector<int> threadCounts{1};
-    if (platform::hardwareThreads() > 1) threadCounts.push_back(platform::hardwareThreads());
+    if (allThreads > 1) threadCounts.push_back(allThreads);
     for (int threads : threadCounts) {
         platform::setThreadCount(threads);
         for (int kind = 0; kind < kRayKindCount; ++kind) {
@@ -107,7 +158,7 @@ bool benchScene(const std::string& name, const Scene& scene, int size) {
             PassTimes unused;
             tracePass(*accels[0], w, k == kCameraPacket ? kCameraSingle : k == kShadowPacket ? kShadowSingle : k,
                       reference, unused);
-            for (size_t a = 0; a < accels.size(); ++a) {
+            for (size_t a = 0; a < ours; ++a) {
                 const size_t wrong = mismatches(set, answers[a], reference);
                 if (wrong > 0) {
                     std::printf("MISMATCH: %s, %s: %zu rays differ from the binary BVH's single rays\n",
@@ -116,9 +167,14 @@ bool benchScene(const std::string& name, const Scene& scene, int size) {
                 }
             }
             const auto mrays = [&](size_t a) { return double(set.count) / best[a].seconds() * 1e-6; };
-            std::printf("| %d | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f |\n", threads, kRayKindNames[k], mrays(0),
+            std::printf("| %d | %s | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f |", threads, kRayKindNames[k], mrays(0),
                         mrays(1), mrays(2), best[0].seconds() / best[1].seconds(), best[0].seconds() / best[2].seconds(),
                         best[0].wall / best[0].seconds());
+            if (withEmbree) {
+                std::printf(" %.2f | %.2f | %zu |", mrays(ours), best[ours].seconds() / best[1].seconds(),
+                            disagreements(set, answers[ours], reference));
+            }
+            std::printf("\n");
             std::fflush(stdout);
         }
     }
