@@ -4,6 +4,7 @@
 // a checksum or ray answer differs between thread counts or kernels; 2 for bad
 // arguments; 128 + signal when Ctrl-C or SIGTERM stops it (no JSON is written then).
 #include <cerrno>
+#include <cstdarg>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/options.h"
 #include "app/summary.h"
 #include "perf/bench_workload.h"
 #include "platform/cpu.h"
@@ -32,6 +34,7 @@ struct BenchOptions {
     double scale = 1.0;
     int threads = 0;  // the "all threads" count; 0: every hardware thread
     std::string resultsDir = "bench/results";
+    bool help = false;
 };
 
 double numberArgument(const std::string& flag, const std::string& text, double lo, double hi) {
@@ -56,6 +59,10 @@ BenchOptions parseBenchOptions(int argc, char** argv) {
         const std::string arg = argv[i];
         const bool hasValue = i + 1 < argc;
         if (arg == "--bench" || arg == "--quiet" || arg == "-q") continue;  // no progress bar to hide
+        if (arg == "--help" || arg == "-h") {
+            o.help = true;
+            continue;
+        }
         if ((arg == "--bench-scale" || arg == "--threads" || arg == "--results") && !hasValue)
             throw InputError(arg + " needs a value (see render --help)");
         if (arg == "--bench-scale") o.scale = numberArgument(arg, argv[++i], 1e-4, 100.0);
@@ -67,21 +74,29 @@ BenchOptions parseBenchOptions(int argc, char** argv) {
     return o;
 }
 
-std::string hex(uint64_t v) {
-    char buf[24];
-    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+// snprintf into a string (the JSON rows, which stay well under the buffer).
+std::string formatted(const char* format, ...) __attribute__((format(printf, 1, 2)));
+std::string formatted(const char* format, ...) {
+    char buf[1024];
+    va_list args;
+    va_start(args, format);
+    std::vsnprintf(buf, sizeof buf, format, args);
+    va_end(args);
     return buf;
 }
+
+std::string hex(uint64_t v) { return formatted("%016llx", static_cast<unsigned long long>(v)); }
 
 // "[a, b]" of per-thread-count figures.
 std::string jsonList(const std::vector<double>& values) {
     std::string out = "[";
-    for (size_t i = 0; i < values.size(); ++i) {
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "%s%.4f", i ? ", " : "", values[i]);
-        out += buf;
-    }
+    for (size_t i = 0; i < values.size(); ++i) out += formatted("%s%.4f", i ? ", " : "", values[i]);
     return out + "]";
+}
+
+// One table cell per value, each printed with format (" %.2f |").
+void printCells(const std::vector<double>& values, const char* format) {
+    for (double v : values) std::printf(format, v);
 }
 
 double geometricMean(const std::vector<double>& values) {
@@ -99,6 +114,12 @@ std::string utcStamp() {
     return buf;
 }
 
+#ifdef __clang__
+constexpr const char* kCompiler = "clang " __clang_version__;
+#else
+constexpr const char* kCompiler = "g++ " __VERSION__;
+#endif
+
 // What one run of the benchmark measured, printed as it goes and saved at the end.
 class BenchReport {
 public:
@@ -107,18 +128,20 @@ public:
                     platform::cpuName().c_str(), platform::simdLevel().c_str(), platform::simdWidthFloats(),
                     platform::hardwareThreads(), platform::threadBackendName(), o.scale);
         json_ = "{\n  \"benchmark\": \"render --bench\",\n  \"utc\": " + jsonString(utcStamp()) +
-                ",\n  \"scale\": " + std::to_string(o.scale) + ",\n  \"cpu\": " + jsonString(platform::cpuName()) +
+                ",\n  \"scale\": " + formatted("%g", o.scale) + ",\n  \"cpu\": " + jsonString(platform::cpuName()) +
                 ",\n  \"simd\": " + jsonString(platform::simdLevel()) +
                 ",\n  \"simd_lanes\": " + std::to_string(platform::simdWidthFloats()) +
                 ",\n  \"hardware_threads\": " + std::to_string(platform::hardwareThreads()) +
                 ",\n  \"thread_backend\": " + jsonString(platform::threadBackendName()) +
-                ",\n  \"compiler\": " + jsonString(__VERSION__) + ",\n  \"threads\": " +
-                jsonList(std::vector<double>(threads.begin(), threads.end())) + ",\n";
+                ",\n  \"compiler\": " + jsonString(kCompiler) + ",\n  \"threads\": [";
+        for (size_t i = 0; i < threads.size(); ++i) json_ += formatted("%s%d", i ? ", " : "", threads[i]);
+        json_ += "],\n";
     }
 
     void beginRays() {
-        std::printf("\n### Ray kernels (Mrays/s; checksum: the t of every ray)\n\n| scene | triangles | layout | kind |");
-        for (int t : threads_) std::printf(" %d thread%s |", t, t > 1 ? "s" : "");
+        std::printf("\n### Ray kernels (Mrays/s; checksum: the t of every ray)\n\n");
+        std::printf("| scene | triangles | layout | kind |");
+        printThreadColumns();
         std::printf(" scaling | load | checksum |\n|---|---:|---|---|%s---:|---:|---|\n", columns().c_str());
         json_ += "  \"rays\": [\n";
     }
@@ -132,19 +155,17 @@ public:
             rayMrays_.push_back(mrays);
             std::printf("| %s | %zu | %s | %s |", r.spec.scene.c_str(), r.triangles, r.layout.c_str(),
                         kRayKindNames[kind]);
-            for (double m : mrays) std::printf(" %.2f |", m);
+            printCells(mrays, " %.2f |");
             std::printf(" %.2f | %.1f | %s |\n", scaling, k.load.back(), hex(k.checksum).c_str());
             std::fflush(stdout);
-            char buf[512];
-            std::snprintf(buf, sizeof buf,
-                          "    %s{\"scene\": %s, \"triangles\": %zu, \"layout\": %s, \"camera_size\": %d, "
+            json_ += formatted(
+                          "%s    {\"scene\": %s, \"triangles\": %zu, \"layout\": %s, \"camera_size\": %d, "
                           "\"kind\": %s, \"rays\": %zu, \"mrays_per_second\": %s, \"scaling\": %.4f, "
                           "\"load\": %s, \"checksum\": \"%s\", \"mismatches\": %zu}",
                           rayRows_++ ? ",\n" : "", jsonString(r.spec.scene).c_str(), r.triangles,
                           jsonString(r.layout).c_str(), r.spec.size, jsonString(kRayKindNames[kind]).c_str(), k.rays,
                           jsonList(mrays).c_str(), scaling, jsonList(k.load).c_str(), hex(k.checksum).c_str(),
                           k.mismatches);
-            json_ += buf;
             if (k.mismatches) problems_.push_back(r.spec.scene + ", " + kRayKindNames[kind] + ": " +
                                                   std::to_string(k.mismatches) + " ray answers differ");
         }
@@ -154,37 +175,40 @@ public:
         json_ += "\n  ],\n  \"renders\": [\n";
         std::printf("\n### Renderer (Mpaths/s; checksum: the film's integers)\n\n"
                     "| scene | integrator | sampler | size | spp |");
-        for (int t : threads_) std::printf(" %d thread%s |", t, t > 1 ? "s" : "");
-        std::printf(" scaling | Mrays/s | checksum |\n|---|---|---|---|---:|%s---:|---:|---|\n", columns().c_str());
+        printThreadColumns();
+        std::printf(" scaling | Mrays/s %d threads | CPU use | checksum |\n", threads_.back());
+        std::printf("|---|---|---|---|---:|%s---:|---:|---|---|\n", columns().c_str());
     }
 
     void addRender(const RenderCase& c, const std::vector<RenderRun>& runs) {
-        std::vector<double> mpaths, mrays;
+        std::vector<double> mpaths, mrays, cpuUse;
         bool agree = true;
         for (const RenderRun& run : runs) {
             mpaths.push_back(double(run.stats.paths) / run.stats.seconds * 1e-6);
             mrays.push_back(double(run.stats.rays) / run.stats.seconds * 1e-6);
+            cpuUse.push_back(run.cpuUse);
             agree = agree && run.checksum == runs.front().checksum;
         }
         const double scaling = mpaths.back() / mpaths.front();
         renderMpaths_.push_back(mpaths);
         std::printf("| %s | %s | %s | %d | %d |", c.scene.c_str(), c.integrator.c_str(), samplerName(c.sampler), c.size,
                     c.spp);
-        for (double m : mpaths) std::printf(" %.3f |", m);
-        std::printf(" %.2f | %.2f | %s%s |\n", scaling, mrays.back(), hex(runs.front().checksum).c_str(),
-                    agree ? "" : " MISMATCH");
+        printCells(mpaths, " %.3f |");
+        std::printf(" %.2f | %.2f |", scaling, mrays.back());
+        printCells(cpuUse, " %.2f");
+        std::printf(" | %s%s |\n", hex(runs.front().checksum).c_str(), agree ? "" : " MISMATCH");
         std::fflush(stdout);
-        char buf[512];
-        std::snprintf(buf, sizeof buf,
-                      "    %s{\"scene\": %s, \"integrator\": %s, \"sampler\": \"%s\", \"seed\": %llu, \"width\": %d, "
+        json_ += formatted(
+                      "%s    {\"scene\": %s, \"integrator\": %s, \"sampler\": \"%s\", \"seed\": %llu, \"width\": %d, "
                       "\"height\": %d, \"spp\": %d, \"mpaths_per_second\": %s, \"mrays_per_second\": %s, "
-                      "\"scaling\": %.4f, \"checksum\": \"%s\", \"checksums_agree\": %s}",
+                      "\"scaling\": %.4f, \"cpu_use\": %s, \"checksum\": \"%s\", \"checksums_agree\": %s}",
                       renderRows_++ ? ",\n" : "", jsonString(c.scene).c_str(), jsonString(c.integrator).c_str(),
                       samplerName(c.sampler), static_cast<unsigned long long>(c.seed), c.size, c.size, c.spp,
-                      jsonList(mpaths).c_str(), jsonList(mrays).c_str(), scaling, hex(runs.front().checksum).c_str(),
+                      jsonList(mpaths).c_str(), jsonList(mrays).c_str(), scaling, jsonList(cpuUse).c_str(),
+                      hex(runs.front().checksum).c_str(),
                       agree ? "true" : "false");
-        json_ += buf;
-        if (!agree) problems_.push_back(c.scene + " (" + samplerName(c.sampler) + "): the film differs between thread counts");
+        if (!agree)
+            problems_.push_back(c.scene + " (" + samplerName(c.sampler) + "): the film differs between thread counts");
     }
 
     // The summary table and line; returns the JSON document.
@@ -192,27 +216,28 @@ public:
         const std::vector<double> paths = columnMeans(renderMpaths_), rays = columnMeans(rayMrays_);
         const double peakMiB = double(platform::peakResidentBytes()) / (1024.0 * 1024.0);
         std::printf("\n### Summary (geometric means)\n\n| figure |");
-        for (int t : threads_) std::printf(" %d thread%s |", t, t > 1 ? "s" : "");
+        printThreadColumns();
         std::printf(" scaling |\n|---|%s---:|\n| Mpaths/s |", columns().c_str());
-        for (double p : paths) std::printf(" %.3f |", p);
+        printCells(paths, " %.3f |");
         std::printf(" %.2f |\n| Mrays/s (kernels) |", paths.back() / paths.front());
-        for (double r : rays) std::printf(" %.2f |", r);
+        printCells(rays, " %.2f |");
         std::printf(" %.2f |\n\npeak memory %.1f MiB, %.1f s in all\n", rays.back() / rays.front(), peakMiB, seconds);
         for (const std::string& p : problems_) std::printf("MISMATCH: %s\n", p.c_str());
-        char buf[512];
-        std::snprintf(buf, sizeof buf,
+        return json_ + formatted(
                       "\n  ],\n  \"summary\": {\"mpaths_per_second\": %s, \"path_scaling\": %.4f, "
                       "\"mrays_per_second\": %s, \"ray_scaling\": %.4f, \"peak_memory_bytes\": %zu, "
                       "\"seconds\": %.3f, \"checksums_agree\": %s}\n}\n",
                       jsonList(paths).c_str(), paths.back() / paths.front(), jsonList(rays).c_str(),
                       rays.back() / rays.front(), platform::peakResidentBytes(), seconds,
                       problems_.empty() ? "true" : "false");
-        return json_ + buf;
     }
 
     bool agreed() const { return problems_.empty(); }
 
 private:
+    void printThreadColumns() const {
+        for (int t : threads_) std::printf(" %d thread%s |", t, t > 1 ? "s" : "");
+    }
     std::string columns() const {
         std::string c;
         for (size_t i = 0; i < threads_.size(); ++i) c += "---:|";
@@ -246,6 +271,10 @@ int stopped() {
 
 int benchCommand(int argc, char** argv) {
     const BenchOptions o = parseBenchOptions(argc, argv);
+    if (o.help) {
+        std::fputs(usageText(), stdout);
+        return 0;
+    }
     std::error_code error;
     std::filesystem::create_directories(o.resultsDir, error);
     const std::string jsonPath = (std::filesystem::path(o.resultsDir) / ("bench-" + utcStamp() + ".json")).string();

@@ -63,6 +63,7 @@ const char* usageText() {
            "              [--checkpoint FILE] [--checkpoint-every S] [--resume FILE] [--shard K/N]\n"
            "              [--kernel auto|generic] [--explain] [--quiet] [--list-scenes] [--help]\n"
            "       render merge FILE.film... -o OUT...\n"
+           "       render --bench [--bench-scale F] [--threads N] [--results DIR]\n"
            "\n"
            "  SCENE            a .scene file, an .obj file, or a built-in name (default: cornell)\n"
            "  -o FILE          output; repeatable; .png (sRGB 8-bit), .ppm (P6), .pfm (linear\n"
@@ -106,7 +107,10 @@ const char* usageText() {
            "  --shard K/N      render only shard K of N of the samples (write -o NAME.film, then\n"
            "                   `render merge` the N films: the same image as one render)\n"
            "  --quiet          no progress bar\n"
-           "  --list-scenes    print the built-in scenes\n";
+           "  --list-scenes    print the built-in scenes\n"
+           "  --bench          the benchmark: a fixed workload (about 40 s on 2 cores), a table on\n"
+           "                   stdout, JSON in DIR (default bench/results); --bench-scale F scales\n"
+           "                   its work, --threads N the \"all threads\" runs (bench/README.md)\n";
 }
 
 Options parseOptions(int argc, const char* const* argv) {

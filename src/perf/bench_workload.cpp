@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <ctime>
 
 #include "accel/accel.h"
 #include "integrator/integrator.h"
@@ -88,7 +89,10 @@ RenderRun runRenderCase(const RenderCase& spec, int threads) {
     settings.sampler = spec.sampler;
     Film film(spec.size, spec.size);
     RenderRun run;
+    const std::clock_t cpuStart = std::clock();  // all threads' processor time
     run.stats = render(view, *integrator, settings, film, nullptr);
+    const double cpuSeconds = double(std::clock() - cpuStart) / CLOCKS_PER_SEC;
+    run.cpuUse = cpuSeconds / (run.stats.seconds * threads);
     run.checksum = filmChecksum(film);
     return run;
 }
@@ -100,13 +104,13 @@ Workload benchWorkload(double scale) {
     w.rayPasses = 5;
     w.rays = {{"cornell", raySize(512)}, {"soup", raySize(512)}};
     const SamplerKind independent = SamplerKind::Independent, sobol = SamplerKind::Sobol;
-    // About 4 s each on one Zen 4 core: cornell (area light, diffuse) with both
+    // 3 to 4 s each on one Zen 4 core: cornell (area light, diffuse) with both
     // samplers; Phong, mirror and glass spheres; a mirror sphere's caustics; a sun.
     w.renders = {{"cornell", "pt-mis", independent, 1, 256, spp(64)},
                  {"cornell", "pt-mis", sobol, 1, 256, spp(64)},
-                 {"cornell-area-spheres", "pt-mis", independent, 1, 256, spp(48)},
-                 {"cornell-mirror-area", "pt-mis", independent, 1, 256, spp(48)},
-                 {"cornell-sun", "pt-mis", independent, 1, 256, spp(48)}};
+                 {"cornell-area-spheres", "pt-mis", independent, 1, 256, spp(32)},
+                 {"cornell-mirror-area", "pt-mis", independent, 1, 256, spp(32)},
+                 {"cornell-sun", "pt-mis", independent, 1, 256, spp(32)}};
     return w;
 }
 

@@ -62,8 +62,11 @@ struct RenderCase {
 };
 
 struct RenderRun {
-    RenderStats stats;  // stats.stopped: a stop signal cut it short
+    RenderStats stats;      // stats.stopped: a stop signal cut it short
     uint64_t checksum = 0;  // filmChecksum of the image
+    // Processor time of the whole process over stats.seconds x threads: about 1 when the
+    // render had its cores to itself, less on a machine loaded with other work.
+    double cpuUse = 0.0;
 };
 
 RenderRun runRenderCase(const RenderCase& spec, int threads);
