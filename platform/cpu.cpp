@@ -1,4 +1,5 @@
 #include "platform/cpu.h"
+#include "platform/simd.h"
 
 #if defined(__linux__)
 #include <fstream>
@@ -6,34 +7,11 @@
 
 namespace platform {
 
-namespace {
+// The lane type simd.h picked, so the report is the kernels' width: on armv7, NEON
+// without AArch64 builds the scalar lanes (simd.h's NEON lanes are AArch64 only).
+std::string simdLevel() { return kSimdName; }
 
-// One table so the name and the width can never disagree.
-struct SimdLevel {
-    const char* name;
-    int widthFloats;
-};
-
-constexpr SimdLevel kBuildLevel =
-#if defined(RT_SIMD_SCALAR)
-    {"scalar", 1};
-#elif defined(__AVX512F__)
-    {"avx512", 16};
-#elif defined(__AVX2__)
-    {"avx2", 8};
-#elif defined(__SSE4_2__) || defined(__SSE4_1__)
-    {"sse4", 4};
-#elif defined(__ARM_NEON)
-    {"neon", 4};
-#else
-    {"scalar", 1};
-#endif
-
-}  // namespace
-
-std::string simdLevel() { return kBuildLevel.name; }
-
-int simdWidthFloats() { return kBuildLevel.widthFloats; }
+int simdWidthFloats() { return kSimdWidth; }
 
 std::string cpuName() {
 #if defined(__linux__)
