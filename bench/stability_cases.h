@@ -31,6 +31,7 @@
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "scene/builtin.h"
+#include "scene/recenter.h"
 
 namespace rt::stability {
 
@@ -50,8 +51,12 @@ struct RenderSpec {
     uint64_t seed = 1;
 };
 
-inline Image renderImage(const Scene& scene, const RenderSpec& spec) {
+// As `render` does: in coordinates near the camera (scene/recenter.h), which no image
+// depends on; the scene's own stays the caller's (references are computed in it).
+inline Image renderImage(const Scene& given, const RenderSpec& spec) {
     const platform::Timer timer;
+    Scene scene = given;
+    moveToRenderOrigin(scene);
     const std::unique_ptr<Accel> accel = buildAccel(scene);
     const LightSet lights(scene);
     const SceneView view{scene, *accel, lights};

@@ -22,9 +22,11 @@ TEST_CASE("bounce images sum to the image; bounce 0 is the emission alone") {
     job.bounceFilms = &bounces;
     const test::Rendered full = test::renderScene(scene, job);
 
-    // Each film rounds each sample to 2^-24 on its own: the sum of `slots` films may
-    // differ from the image by that rounding, never more.
-    const double tolerance = (slots + 1) * 0.5 / Film::kScale;
+    // Each film rounds each sample to a multiple of 2^-24 on its own, dithered (film.h):
+    // down or up, so by less than 2^-24 (round-to-nearest was half that). A pixel's mean
+    // errs by less than that too, so the sum of `slots` films and the image may differ by
+    // (slots + 1) 2^-24, never more.
+    const double tolerance = (slots + 1) * 1.0 / Film::kScale;
     const std::vector<float> image = full.film.resolve();
     std::vector<std::vector<float>> split;
     for (const Film& f : bounces) split.push_back(f.resolve());

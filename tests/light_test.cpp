@@ -70,6 +70,60 @@ TEST_CASE("area light sampling: pdf matches pdfArea, and E[1/pdf] is the solid a
     CHECK(std::fabs(mean - omega) < 5.0 * se);
 }
 
+TEST_CASE("coplanar overlapping emitters: light sampling counts their surface once, pdfArea is its density") {
+    // The square [-1,1]^2 at z = 1 cut along one diagonal and again along the other (two
+    // emitters over every point), and a neighbour square [1,3] x [-1,1] sharing an edge
+    // (touching, not overlapping). All face the origin.
+    Scene s;
+    Material light;
+    light.ke = Spectrum(1.0f);
+    s.addMaterial(light);
+    s.positions = {Vec3(-1, -1, 1), Vec3(1, -1, 1), Vec3(1, 1, 1), Vec3(-1, 1, 1), Vec3(3, -1, 1), Vec3(3, 1, 1)};
+    auto facingOrigin = [&](uint32_t a, uint32_t b, uint32_t c) {
+        const Vec3 n = glm::cross(s.positions[b] - s.positions[a], s.positions[c] - s.positions[a]);
+        REQUIRE(s.addTriangle(n.z < 0.0f ? Triangle{{a, b, c}} : Triangle{{a, c, b}}));
+    };
+    facingOrigin(0, 1, 2);  // diagonal 0-2
+    facingOrigin(0, 2, 3);
+    facingOrigin(0, 1, 3);  // diagonal 1-3
+    facingOrigin(1, 2, 3);
+    facingOrigin(1, 4, 5);  // the neighbour
+    facingOrigin(1, 5, 2);
+    const LightSet lights(s);
+    REQUIRE(lights.size() == 6);
+    const Vec3 origin(0.0f);
+    Rng rng(9, 0, 0);
+    const int n = 200000;
+    double sum = 0.0, sum2 = 0.0;
+    int checked = 0;
+    for (int i = 0; i < n; ++i) {
+        LightSample ls;
+        if (!lights.sample(origin, rng.next1D(), Vec2(rng.next1D(), rng.next1D()), ls)) continue;
+        sum += 1.0 / ls.pdf;
+        sum2 += 1.0 / (double(ls.pdf) * ls.pdf);
+        // Whichever emitter a ray toward the point hits, its density is the sample's.
+        const DVec3 q = DVec3(ls.wi) / double(ls.wi.z);
+        for (uint32_t prim = 0; prim < 6 && i < 2000; ++prim) {
+            const Triangle& t = s.triangles[prim];
+            const DVec3 a(s.positions[t.v[0]]), b(s.positions[t.v[1]]), c(s.positions[t.v[2]]);
+            const double e0 = glm::cross(c - b, q - b).z, e1 = glm::cross(a - c, q - c).z, e2 = glm::cross(b - a, q - a).z;
+            const double margin = 1e-4;  // well inside: away from the diagonals and edges
+            if (!((e0 < -margin && e1 < -margin && e2 < -margin) || (e0 > margin && e1 > margin && e2 > margin))) continue;
+            CHECK(lights.pdfArea(prim, origin, Vec3(q), Vec3(0, 0, -1)) == doctest::Approx(ls.pdf).epsilon(1e-4));
+            ++checked;
+        }
+    }
+    const double mean = sum / n;
+    const double se = std::sqrt((sum2 / n - mean * mean) / n);
+    // The solid angle of the union: each point counted once (twice without the fix).
+    const DVec3 q0(-1, -1, 1), q1(1, -1, 1), q2(1, 1, 1), q3(-1, 1, 1), q4(3, -1, 1), q5(3, 1, 1);
+    const double omega = triangleSolidAngle(q0, q1, q2) + triangleSolidAngle(q0, q2, q3) +
+                         triangleSolidAngle(q1, q4, q5) + triangleSolidAngle(q1, q5, q2);
+    INFO(mean << " +- " << se << " vs " << omega);
+    CHECK(std::fabs(mean - omega) < 5.0 * se);
+    CHECK(checked > 1000);
+}
+
 TEST_CASE("an emitter is not seen from behind, unless two-sided") {
     Scene s = twoTriangleLights();
     s.triangles.pop_back();

@@ -136,11 +136,11 @@ TEST_CASE("camera packets: the same film as one camera ray at a time") {
 TEST_CASE("film: fixed point rounds, saturates and drops non-finite samples") {
     Film film(2, 1);
     FilmCounters counters;
-    film.addSample(0, 0, Spectrum(0.25f, 1.0f, 3.0f), counters);
-    film.addSample(0, 0, Spectrum(0.25f, 1.0f, 3.0f), counters);
-    film.addSample(1, 0, Spectrum(std::nanf(""), 1.0f, 1.0f), counters);
-    film.addSample(1, 0, Spectrum(1e30f, 1.0f, 1.0f), counters);
-    film.addSample(1, 0, Spectrum(1e30f, 1.0f, 1.0f), counters);
+    film.addSample(0, 0, Spectrum(0.25f, 1.0f, 3.0f), 1, counters);
+    film.addSample(0, 0, Spectrum(0.25f, 1.0f, 3.0f), 2, counters);
+    film.addSample(1, 0, Spectrum(std::nanf(""), 1.0f, 1.0f), 3, counters);
+    film.addSample(1, 0, Spectrum(1e30f, 1.0f, 1.0f), 4, counters);
+    film.addSample(1, 0, Spectrum(1e30f, 1.0f, 1.0f), 5, counters);
     const std::vector<float> rgb = film.resolve();
     CHECK(rgb[0] == 0.25f);
     CHECK(rgb[1] == 1.0f);

@@ -1,16 +1,16 @@
 // Numerical stability (issue 6): the cheapest versions of bench/stability's cases
 // (bench/stability_cases.h: analytic answers, references in double, exact twins), and
 // the self-intersection, offset and counter tests. Fixed seeds; tolerances of 5
-// standard errors from the measured spread. Cases with a known cause outside the files
-// this suite's author owns are marked should_fail, with the cause: when the fix lands
-// they fail loudly, and the marker goes.
+// standard errors from the measured spread.
 #include <doctest/doctest.h>
 
 #include "accel/accel.h"
 #include "accel/sphere_test.h"
 #include "bench/stability_cases.h"
+#include "core/rng.h"
 #include "core/spawn.h"
 #include "platform/threads.h"
+#include "scene/recenter.h"
 #include "scene/surface.h"
 
 namespace rt {
@@ -87,13 +87,41 @@ TEST_CASE("stability: a light of area 2.5e-9 with the normal power equals its 1e
     checkRow(tinyLightCase(24, 16));
 }
 
-TEST_CASE("stability: far from the origin the image equals its twin at the origin" * doctest::should_fail()) {
-    // Known failure (bench/stability, bench/README.md): at 1e5 a float ulp is 0.0078, so the
-    // 0.02-thick light box is 2.5 ulps thick while robust offsets are ~5 ulps: light leaks
-    // onto the ceiling around it (+2% there, 9 standard errors). Fix: render in coordinates
-    // relative to the camera (or the scene's centre), see the report of issue 6.
+TEST_CASE("stability: far from the origin the image equals its twin at the origin") {
+    // At 1e5 a float ulp is 0.0078: the 0.02-thick light box would be 2.5 ulps thick
+    // while robust offsets are ~5 ulps, and light leaked onto the ceiling around it (+2%
+    // there, 9 standard errors). The renderer works near the camera (scene/recenter.h).
     const Threads threads;
     checkRow(translatedCornellCase("cornell-area-diffuse", 1e5, 48, 64));
+}
+
+TEST_CASE("the render origin: the camera inside the scene's box, else the box's nearest point") {
+    Scene far = transformed(builtinScene("cornell-area-diffuse", 8), 1.0, DVec3(1e5, -1e5, 1e5));
+    far.pointLights.push_back({far.camera.eye + Vec3(0.5f, 0.25f, 1.0f), Spectrum(1.0f)});
+    const Scene original = far;
+    // The small Cornell set's camera is outside its box, in front of the open side.
+    Vec3 lo(kInfinity), hi(-kInfinity);
+    for (const Vec3& p : far.positions) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    const Vec3 expected = glm::clamp(far.camera.eye, lo, hi);
+    const Vec3 origin = moveToRenderOrigin(far);
+    CHECK(origin == expected);
+    CHECK(origin != original.camera.eye);
+    // Near the origin each coordinate moved exactly (Sterbenz): nothing is lost.
+    for (size_t i = 0; i < far.positions.size(); ++i) CHECK(far.positions[i] + origin == original.positions[i]);
+    for (size_t i = 0; i < far.spheres.size(); ++i) CHECK(far.spheres[i].center + origin == original.spheres[i].center);
+    CHECK(far.pointLights[0].position + origin == original.pointLights[0].position);
+    CHECK(far.camera.eye + origin == original.camera.eye);
+    CHECK(far.camera.forward == original.camera.forward);
+    CHECK(maxComponent(glm::abs(far.camera.eye)) < 10.0f);
+    // A camera inside the box becomes the origin; moving again changes nothing.
+    Scene inside = original;
+    inside.camera.eye = 0.5f * (lo + hi);
+    CHECK(moveToRenderOrigin(inside) == 0.5f * (lo + hi));
+    CHECK(inside.camera.eye == Vec3(0.0f));
+    CHECK(moveToRenderOrigin(inside) == Vec3(0.0f));
 }
 
 // ---- Degenerate geometry, grazing rays -----------------------------------------------------
@@ -103,11 +131,10 @@ TEST_CASE("stability: furnaces of slivers, needles, duplicate and zero-area tria
     for (FaceMesh mesh : {FaceMesh::Strips, FaceMesh::Fan, FaceMesh::Degenerate}) checkRow(degenerateCase(mesh, 8, 32));
 }
 
-TEST_CASE("stability: coplanar overlapping emitters are counted once" * doctest::should_fail()) {
-    // Known failure: light sampling counts each of two overlapping coplanar emitters (cut
-    // along different diagonals, so not exact duplicates), while rays see one surface:
-    // pt-mis +22%, pt-bsdf right. Exact duplicates are merged by LightSet. Fix: see the
-    // report of issue 6 (a shadow ray must reach the sampled emitter itself).
+TEST_CASE("stability: coplanar overlapping emitters are counted once") {
+    // Two overlapping coplanar emitters (cut along different diagonals, so not exact
+    // duplicates) where rays see one surface: light sampling counted both (pt-mis +22%,
+    // pt-bsdf right) until LightSet gave each overlapped point one owner.
     const Threads threads;
     checkRow(degenerateCase(FaceMesh::Coplanar, 16, 32));
 }
@@ -124,10 +151,9 @@ TEST_CASE("stability: every built-in scene renders without NaN/Inf or saturated 
     checkRow(builtinScenesCase(16, 2));
 }
 
-TEST_CASE("stability: a dim scene (Le 1e-9) is not rounded to black by the film" * doctest::should_fail()) {
-    // Known failure: the film rounds each sample to the nearest 2^-24, silently: samples of
-    // 1e-8 become 0 (measured 77% too dark). Fix (render/film.cpp): unbiased dithered
-    // rounding, see the report of issue 6.
+TEST_CASE("stability: a dim scene (Le 1e-9) is not rounded to black by the film") {
+    // Rounding each sample to the nearest 2^-24 made samples of 1e-8 zero (77% too dark);
+    // the film's rounding is dithered, unbiased (render/film.h).
     const Threads threads;
     checkRow(radianceScaleCase(1e-9f, 4, 16));
 }
@@ -173,13 +199,6 @@ std::array<Vec3, 3> randomTriangle(Rng& rng, TriangleShape shape) {
     return p;
 }
 
-// Height over longest edge (in double): 0.87 for an equilateral triangle, 0 for a needle.
-double shapeRatio(const std::array<Vec3, 3>& p) {
-    const DVec3 a(p[0]), b(p[1]), c(p[2]);
-    const double longest = std::max(glm::length(b - a), std::max(glm::length(c - b), glm::length(a - c)));
-    return glm::length(glm::cross(b - a, c - a)) / (longest * longest);
-}
-
 // Spawns rays from points where rays hit random triangles and counts those that find the
 // triangle again; `rays` counts those spawned.
 long triangleSelfHits(TriangleShape shape, int triangles, uint64_t seed, long& rays) {
@@ -192,9 +211,6 @@ long triangleSelfHits(TriangleShape shape, int triangles, uint64_t seed, long& r
         const std::array<Vec3, 3> p = randomTriangle(rng, shape);
         scene.positions.assign(p.begin(), p.end());
         if (!scene.addTriangle(Triangle{{0, 1, 2}})) continue;
-        // Generic and axis-aligned: well-shaped (height over longest edge >= 0.05); three
-        // random points are sometimes a sliver, which is the other test's business.
-        if ((shape == TriangleShape::Generic || shape == TriangleShape::AxisAligned) && shapeRatio(p) < 0.05) continue;
         const std::unique_ptr<Accel> accel = buildAccel(scene);
         const float b1 = rng.next1D(), b2 = rng.next1D();
         const Vec2 b = sampleUniformTriangle(Vec2(b1, b2));
@@ -227,11 +243,11 @@ TEST_CASE("spawned rays never find the triangle they leave: generic and axis-ali
     }
 }
 
-TEST_CASE("spawned rays never find the sliver or long triangle they leave" * doctest::should_fail()) {
-    // Known failure (accel/triangle_test.h): the watertight test's t has no conservative
-    // bound, and on a 1:1000 sliver or a 1e4-long triangle its error (~u R^2 / (h cos)) is
-    // far larger than the point's own error: 8-20% of spawned rays hit the triangle again
-    // (even at t of 0.1 triangle sizes). Fix: see the report of issue 6.
+TEST_CASE("spawned rays never find the sliver or long triangle they leave") {
+    // On a 1:1000 sliver or a 1e4-long triangle the error of the watertight test's t
+    // (~u R^2 / (h cos)) is far larger than the point's own error: 8-20% of spawned rays
+    // hit the triangle again (even at t of 0.1 triangle sizes) until hits within t's
+    // conservative error bound were rejected (accel/triangle_test.h).
     for (TriangleShape shape : {TriangleShape::Sliver, TriangleShape::Long}) {
         long rays = 0;
         const long selfHits = triangleSelfHits(shape, 1000, 21 + int(shape), rays);
@@ -294,11 +310,11 @@ TEST_CASE("shadow rays between two mutually visible points are never blocked") {
     // a log-uniform height: from head-on to grazing. The height is at least 1e-5 of the
     // coordinates (~170 ulps): surfaces a few ulps apart cannot be told apart by offsets
     // that must exceed the points' own error (7 ulps of the coordinates, pbrt).
+    // Any triangle shape: three random points are sometimes a sliver.
     Rng rng(41, 0, 0);
     long blocked = 0, rays = 0;
     for (int k = 0; k < 3000; ++k) {
         std::array<Vec3, 3> a = randomTriangle(rng, TriangleShape::AxisAligned);
-        if (shapeRatio(a) < 0.05) continue;  // slivers: see the should_fail case above
         const float size = glm::length(a[1] - a[0]);
         const float height = std::fmax(size * logUniform(rng, -4.0f, 0.0f), 1e-5f * maxComponent(glm::abs(a[0])));
         const Vec3 shift = Vec3(0.0f, 0.0f, height) + size * 2.0f * Vec3(rng.next1D() - 0.5f, rng.next1D() - 0.5f, 0.0f);
@@ -384,6 +400,28 @@ TEST_CASE("rays with NaN or infinite components find nothing") {
 }
 
 // ---- Counters on crafted input -------------------------------------------------------------
+
+TEST_CASE("film: dithered rounding is unbiased, and the bits depend on the samples' keys only") {
+    // 1e-9 is 0.0168 of the film's unit 2^-24: each sample adds 0 or 1 unit, 1 with
+    // probability 0.0168 (round-to-nearest gave 0 always).
+    const int n = 400000;
+    const float L = 1e-9f;
+    Film forward(1, 1), backward(1, 1);
+    FilmCounters counters;
+    for (int i = 0; i < n; ++i) forward.addSample(0, 0, Spectrum(L), hashKey(1, 0, uint64_t(i)), counters);
+    for (int i = n - 1; i >= 0; --i) backward.addSample(0, 0, Spectrum(L), hashKey(1, 0, uint64_t(i)), counters);
+    for (int c = 0; c < 3; ++c) CHECK(forward.sums(0, 0)[c] == backward.sums(0, 0)[c]);  // any order, same bits
+    const double p = double(L) * Film::kScale;            // the fraction, in units
+    const double sigma = std::sqrt(p * (1.0 - p) / n);    // of the mean, in units
+    const double mean = double(forward.resolve()[0]) * Film::kScale;
+    INFO("mean " << mean << " units, expected " << p << " +- " << sigma);
+    CHECK(std::fabs(mean - p) <= 5.0 * sigma);
+    // Whole units are never dithered; the rounding is down or up, never further.
+    CHECK(Film::quantize(3.0, 0.999) == 3u * uint64_t(Film::kScale));
+    CHECK(Film::quantize(0x1p-25, 0.49) == 1u);
+    CHECK(Film::quantize(0x1p-25, 0.51) == 0u);
+    CHECK(Film::quantize(Film::kMaxSample, 0.9) == uint64_t(1) << 63);
+}
 
 TEST_CASE("saturated and non-finite samples are counted, not written") {
     const Threads threads;

@@ -17,6 +17,7 @@
 #include <utility>
 
 #include "core/math.h"
+#include "core/spawn.h"
 
 namespace rt {
 
@@ -44,17 +45,60 @@ struct WatertightRay {
     }
 };
 
+// Whether a hit at t is certain: t exceeds a conservative bound on its rounding error.
+// A ray within that bound may really be leaving the plane (its exact t negative), as
+// every ray spawned from the triangle is; without the test, 8-20% of the rays spawned
+// from slivers and long triangles found them again (tests/stability_test.cpp).
+//
+// The bound follows Pharr, Jakob & Humphreys (PBR 3rd ed., sec. 3.9.6) with two terms
+// tightened. deltaX, deltaY bound the sheared coordinates' error (the translation
+// p - org, the shear's product and difference, the shear factors taken as exact: they
+// define the ray), deltaE each edge function's. Then t = sum e_i z_i / det errs by
+// sum de_i (z_i - t_exact) / det plus the rounding of z and of the sum: with
+// S = 3 deltaE / |det| < 1, by at most S / (1 - S) max|z_i - t| + gamma(12) max|z_i|.
+// pbrt's has max|z_i| in the S term: the spread of z about t is the same where a ray
+// leaves a triangle or skims a huge one, and tiny for a thin triangle seen head-on
+// from afar (pbrt's bound rejected some of those). Where S >= 1 the edge functions'
+// error rivals det (a sliver seen edge-on, a ray at grazing in its plane): t is
+// unknown. Either way a hit on a triangle wholly in front of the origin (every z_i
+// positive beyond its rounding) is certain: t, whatever the edge functions' errors,
+// is a mean of the z_i with the weights e_i / det, of one sign where the test hits.
+// (A ray leaving a triangle has a corner behind it: the origin is inside, up to the
+// offset, which points along the ray.)
+// The arguments are the test's own intermediates (a, b, c: the vertices minus the ray
+// origin, in its axis order kx, ky, kz; sheared x, y; scaled z); max and products in
+// one order, as triangle_test_simd.h repeats it lane by lane.
+inline float maxAbs(float x, float y, float z) { return std::fmax(std::fmax(std::fabs(x), std::fabs(y)), std::fabs(z)); }
+
+// The cheap sufficient case, tested first: the triangle is wholly in front.
+inline bool whollyInFront(float az, float bz, float cz) {
+    return std::fmin(std::fmin(az, bz), cz) > errorGamma(6) * maxAbs(az, bz, cz);
+}
+
+inline bool tIsCertain(float t, const Vec3& a, const Vec3& b, const Vec3& c, float sx, float sy, float ax,
+                       float ay, float bx, float by, float cx, float cy, float az, float bz, float cz, float det) {
+    if (whollyInFront(az, bz, cz)) return true;
+    const float maxX = maxAbs(ax, bx, cx), maxY = maxAbs(ay, by, cy), maxZ = maxAbs(az, bz, cz);
+    const float maxU = maxAbs(a.x, b.x, c.x), maxV = maxAbs(a.y, b.y, c.y), maxW = maxAbs(a.z, b.z, c.z);
+    const float deltaX = errorGamma(3) * (maxU + std::fabs(sx) * maxW) + errorGamma(1) * maxX;
+    const float deltaY = errorGamma(3) * (maxV + std::fabs(sy) * maxW) + errorGamma(1) * maxY;
+    const float deltaE = 2.0f * (errorGamma(2) * maxX * maxY + deltaY * maxX + deltaX * maxY);
+    const float S = 3.0f * deltaE / std::fabs(det);
+    const float spread = maxAbs(az - t, bz - t, cz - t);
+    return S < 1.0f && t > (1.0f + errorGamma(4)) * S / (1.0f - S) * spread + errorGamma(12) * maxZ;
+}
+
 struct TriangleHit {
     float t;
     float u, v;  // barycentrics of p1 and p2
 };
 
-// Hits from either side with t in (0, tMax]. A ray in the triangle's plane never
-// hits; a triangle of zero area may (rounding in the shear can leave its corners
-// not quite collinear), so callers leave such triangles out. A ray starting on
-// the triangle may find it again at a t of rounding size (unless the origin lies
-// exactly in the plane and the plane is normal to the dominant axis, or the origin
-// is a vertex): callers offset the origins of rays they spawn from surfaces.
+// Hits from either side with t in (0, tMax], certain (tIsCertain). A ray in the triangle's plane
+// never hits; a triangle of zero area may (rounding in the shear can leave its corners
+// not quite collinear), so callers leave such triangles out. A ray whose origin is
+// off the triangle's plane on the side it leaves (callers offset the origins of rays
+// they spawn from surfaces past the point's error) never finds it again: its exact t
+// is negative, so the computed one is at most the bound.
 inline bool intersectTriangle(const WatertightRay& ray, const Vec3& p0, const Vec3& p1,
                               const Vec3& p2, float tMax, TriangleHit& hit) {
     const Vec3 a = p0 - ray.org;
@@ -89,6 +133,8 @@ inline bool intersectTriangle(const WatertightRay& ray, const Vec3& p0, const Ve
     // less on the value callers use most.
     const float t = tScaled / det;
     if (!(t > 0.0f && t <= tMax)) return false;
+    const Vec3 ak(a[ray.kx], a[ray.ky], a[ray.kz]), bk(b[ray.kx], b[ray.ky], b[ray.kz]), ck(c[ray.kx], c[ray.ky], c[ray.kz]);
+    if (!tIsCertain(t, ak, bk, ck, ray.sx, ray.sy, ax, ay, bx, by, cx, cy, az, bz, cz, det)) return false;
     const float invDet = 1.0f / det;
     hit = TriangleHit{t, e1 * invDet, e2 * invDet};
     return true;

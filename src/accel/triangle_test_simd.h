@@ -4,6 +4,7 @@
 // so every lane gives the scalar test's result bit for bit (tests check it); the
 // scalar test stays separate as the reference.
 #pragma once
+#include "core/spawn.h"
 #include "platform/simd.h"
 
 namespace rt {
@@ -49,6 +50,34 @@ inline void recomputeEdgesInDouble(uint32_t lanes, const platform::vfloat shear[
     e2 = platform::vfloat::load(e[2]);
 }
 
+inline platform::vfloat maxAbs(platform::vfloat x, platform::vfloat y, platform::vfloat z) {
+    const platform::vfloat zero(0.0f);
+    return platform::max(platform::max(platform::max(x, zero - x), platform::max(y, zero - y)),
+                         platform::max(z, zero - z));
+}
+
+// triangle_test.h's tIsCertain on the lanes of `hit`, the same operations in the same
+// order; the full bound only where some lane's triangle is not wholly in front.
+inline platform::vmask tIsCertain(platform::vmask hit, platform::vfloat t, const platform::vfloat a[3],
+                                  const platform::vfloat b[3], const platform::vfloat c[3], platform::vfloat sx,
+                                  platform::vfloat sy, platform::vfloat sz, const platform::vfloat shear[6],
+                                  platform::vfloat det) {
+    using platform::vfloat;
+    const vfloat zs[3] = {sz * a[2], sz * b[2], sz * c[2]};
+    const vfloat maxZ = maxAbs(zs[0], zs[1], zs[2]);
+    const platform::vmask front = platform::min(platform::min(zs[0], zs[1]), zs[2]) > vfloat(errorGamma(6)) * maxZ;
+    if (platform::none(hit & !front)) return hit;
+    const vfloat maxX = maxAbs(shear[0], shear[2], shear[4]), maxY = maxAbs(shear[1], shear[3], shear[5]);
+    const vfloat maxU = maxAbs(a[0], b[0], c[0]), maxV = maxAbs(a[1], b[1], c[1]), maxW = maxAbs(a[2], b[2], c[2]);
+    const vfloat deltaX = vfloat(errorGamma(3)) * (maxU + maxAbs(sx, sx, sx) * maxW) + vfloat(errorGamma(1)) * maxX;
+    const vfloat deltaY = vfloat(errorGamma(3)) * (maxV + maxAbs(sy, sy, sy) * maxW) + vfloat(errorGamma(1)) * maxY;
+    const vfloat deltaE = vfloat(2.0f) * (vfloat(errorGamma(2)) * maxX * maxY + deltaY * maxX + deltaX * maxY);
+    const vfloat S = vfloat(3.0f) * deltaE / maxAbs(det, det, det);
+    const vfloat spread = maxAbs(zs[0] - t, zs[1] - t, zs[2] - t);
+    return hit & (front | ((S < vfloat(1.0f)) & (t > vfloat(1.0f + errorGamma(4)) * S / (vfloat(1.0f) - S) * spread +
+                                                       vfloat(errorGamma(12)) * maxZ)));
+}
+
 }  // namespace detail
 
 // a, b, c: the vertices minus the ray origin, in the ray's axis order (kx, ky, kz of
@@ -72,7 +101,8 @@ inline TriangleLanes intersectTriangleLanes(const platform::vfloat a[3], const p
     const vfloat det = e0 + e1 + e2;
     const vfloat tScaled = e0 * (sz * a[2]) + e1 * (sz * b[2]) + e2 * (sz * c[2]);
     const vfloat t = tScaled / det;
-    const vmask hit = (!(negative & positive)) & (!(det == zero)) & (t > zero) & (t <= tMax);
+    vmask hit = (!(negative & positive)) & (!(det == zero)) & (t > zero) & (t <= tMax);
+    if (platform::any(hit)) hit = detail::tIsCertain(hit, t, a, b, c, sx, sy, sz, shear, det);
     return TriangleLanes{hit, t, e1, e2, det};
 }
 

@@ -27,6 +27,7 @@
 #include "scene/builtin.h"
 #include "scene/input_error.h"
 #include "scene/load.h"
+#include "scene/recenter.h"
 #include "scene/scene_fingerprint.h"
 
 namespace rt {
@@ -120,6 +121,7 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     std::vector<std::string> warnings;
     Scene scene = loadScene(o.scene, warnings);
     applyCameraOverrides(o, scene.camera);
+    moveToRenderOrigin(scene);  // after the overrides, which are in the scene's own coordinates
 
     std::vector<std::string> outputs = o.outputs;
     if (outputs.empty()) {

@@ -57,6 +57,80 @@ GeometryKey geometryKey(const Scene& scene, uint32_t prim) {
     return key;
 }
 
+// Triangle `prim` of the scene in double: exact copies of the float corners.
+std::array<DVec3, 3> cornersOf(const Scene& scene, uint32_t prim) {
+    const Triangle& t = scene.triangles[prim];
+    return {DVec3(scene.positions[t.v[0]]), DVec3(scene.positions[t.v[1]]), DVec3(scene.positions[t.v[2]])};
+}
+
+DVec3 normalOf(const std::array<DVec3, 3>& p) { return glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0])); }
+
+int dominantAxis(const DVec3& n) {
+    const DVec3 a = glm::abs(n);
+    return a.x > a.y ? (a.x > a.z ? 0 : 2) : (a.y > a.z ? 1 : 2);
+}
+
+// The 2D coordinates of p with axis `drop` left out.
+struct Flat {
+    double x, y;
+};
+Flat flatten(const DVec3& p, int drop) { return {p[(drop + 1) % 3], p[(drop + 2) % 3]}; }
+
+double edgeFunction(const Flat& a, const Flat& b, const Flat& q) { return (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x); }
+
+// Whether q, projected along the triangle's dominant normal axis, lies in it (edges included).
+bool containsProjected(const std::array<DVec3, 3>& p, const DVec3& q) {
+    const int drop = dominantAxis(normalOf(p));
+    const Flat a = flatten(p[0], drop), b = flatten(p[1], drop), c = flatten(p[2], drop), f = flatten(q, drop);
+    const double e0 = edgeFunction(b, c, f), e1 = edgeFunction(c, a, f), e2 = edgeFunction(a, b, f);
+    return (e0 >= 0.0 && e1 >= 0.0 && e2 >= 0.0) || (e0 <= 0.0 && e1 <= 0.0 && e2 <= 0.0);
+}
+
+// Whether two triangles' interiors overlap in the 2D projection dropping axis `drop`
+// (separating axis test over their six edges; triangles that only touch, as neighbours
+// sharing an edge do exactly, are separated).
+bool overlapProjected(const std::array<DVec3, 3>& p, const std::array<DVec3, 3>& q, int drop) {
+    Flat a[3], b[3];
+    for (int i = 0; i < 3; ++i) {
+        a[i] = flatten(p[i], drop);
+        b[i] = flatten(q[i], drop);
+    }
+    for (const Flat* t : {a, b})
+        for (int e = 0; e < 3; ++e) {
+            const Flat& u = t[e];
+            const Flat& v = t[(e + 1) % 3];
+            const double mx = -(v.y - u.y), my = v.x - u.x;
+            double loA = kInfinity, hiA = -kInfinity, loB = kInfinity, hiB = -kInfinity;
+            for (int i = 0; i < 3; ++i) {
+                const double da = mx * a[i].x + my * a[i].y, db = mx * b[i].x + my * b[i].y;
+                loA = std::min(loA, da);
+                hiA = std::max(hiA, da);
+                loB = std::min(loB, db);
+                hiB = std::max(hiB, db);
+            }
+            if (hiA <= loB || hiB <= loA) return false;
+        }
+    return true;
+}
+
+// Whether emitting triangles p and q lie in one plane (within the rounding of float
+// corners: 16 u of their coordinates and size) and emit to the same side(s).
+bool coplanarSameSide(const std::array<DVec3, 3>& p, const std::array<DVec3, 3>& q, bool pTwoSided, bool qTwoSided) {
+    if (pTwoSided != qTwoSided) return false;
+    const DVec3 np = normalOf(p), nq = normalOf(q);
+    if (!pTwoSided && glm::dot(np, nq) <= 0.0) return false;
+    double scale = 0.0;
+    for (int i = 0; i < 3; ++i)
+        scale = std::max({scale, std::fabs(p[i].x), std::fabs(p[i].y), std::fabs(p[i].z), std::fabs(q[i].x),
+                          std::fabs(q[i].y), std::fabs(q[i].z),
+                          glm::length(p[(i + 1) % 3] - p[i]), glm::length(q[(i + 1) % 3] - q[i])});
+    const double tolerance = 16.0 * 0x1p-24 * scale;
+    for (int i = 0; i < 3; ++i)
+        if (std::fabs(glm::dot(np, q[i] - p[0])) > tolerance || std::fabs(glm::dot(nq, p[i] - q[0])) > tolerance)
+            return false;
+    return true;
+}
+
 }  // namespace
 
 double areaLightPower(const Material& m, float area) {
@@ -104,10 +178,64 @@ LightSet::LightSet(const Scene& scene, LightSelection selection) : scene_(scene)
         lights_.push_back({Kind::Background, 0});
         power.push_back(4.0 * kPi * kPi * double(r) * r * average(scene.background));
     }
+    findCoplanarOverlaps();
     for (double phi : power) totalPower_ += phi;
     if (lights_.size() > 1 && selection_ == LightSelection::Power) select_ = Distribution1D(power);
     for (size_t i = 0; i < lights_.size(); ++i)
         if (lights_[i].kind == Kind::Background) backgroundPdf_ = pickProbability(i) * uniformSpherePdfW();
+}
+
+void LightSet::findCoplanarOverlaps() {
+    // Every emitting triangle, exact duplicates too (not lights, but rays hit them).
+    struct Box {
+        uint32_t prim;
+        Vec3 lo, hi;
+    };
+    std::vector<Box> boxes;
+    Vec3 cLo(kInfinity), cHi(-kInfinity);
+    for (uint32_t prim = 0; prim < scene_.triangles.size(); ++prim) {
+        if (!scene_.materials[scene_.triangles[prim].material].emits() || !(primitiveArea(scene_, prim) > 0.0f)) continue;
+        Box b{prim, Vec3(kInfinity), Vec3(-kInfinity)};
+        for (const uint32_t v : scene_.triangles[prim].v) {
+            b.lo = glm::min(b.lo, scene_.positions[v]);
+            b.hi = glm::max(b.hi, scene_.positions[v]);
+        }
+        // Padded by the coplanarity tolerance (and more): boxes of one plane can be flat.
+        const Vec3 pad = 0x1p-18f * (glm::max(glm::abs(b.lo), glm::abs(b.hi)) + (b.hi - b.lo));
+        b.lo -= pad;
+        b.hi += pad;
+        cLo = glm::min(cLo, b.lo);
+        cHi = glm::max(cHi, b.hi);
+        boxes.push_back(b);
+    }
+    if (boxes.size() < 2) return;
+    // Sweep along the widest axis: only boxes that overlap along it are compared (pairs
+    // grow as n^2 only if all emitters stack along every axis).
+    const Vec3 extent = cHi - cLo;
+    const int axis = extent.x > extent.y ? (extent.x > extent.z ? 0 : 2) : (extent.y > extent.z ? 1 : 2);
+    std::sort(boxes.begin(), boxes.end(), [axis](const Box& a, const Box& b) { return a.lo[axis] < b.lo[axis]; });
+    for (size_t i = 0; i < boxes.size(); ++i)
+        for (size_t j = i + 1; j < boxes.size() && boxes[j].lo[axis] <= boxes[i].hi[axis]; ++j) {
+            const Box &a = boxes[i], &b = boxes[j];
+            if (glm::any(glm::lessThan(a.hi, b.lo)) || glm::any(glm::lessThan(b.hi, a.lo))) continue;
+            const std::array<DVec3, 3> p = cornersOf(scene_, a.prim), q = cornersOf(scene_, b.prim);
+            const Material &mp = scene_.materials[scene_.triangles[a.prim].material],
+                           &mq = scene_.materials[scene_.triangles[b.prim].material];
+            if (!coplanarSameSide(p, q, mp.twoSidedEmission, mq.twoSidedEmission) ||
+                !overlapProjected(p, q, dominantAxis(normalOf(p))))
+                continue;
+            coveredBy_[std::max(a.prim, b.prim)].push_back(std::min(a.prim, b.prim));
+        }
+    for (auto& entry : coveredBy_) std::sort(entry.second.begin(), entry.second.end());
+}
+
+uint32_t LightSet::ownerAt(uint32_t prim, const Vec3& q) const {
+    if (coveredBy_.empty()) return prim;
+    const auto it = coveredBy_.find(prim);
+    if (it == coveredBy_.end()) return prim;
+    for (const uint32_t lower : it->second)  // ascending: the first that contains q is the lowest
+        if (containsProjected(cornersOf(scene_, lower), DVec3(q))) return lower;
+    return prim;
 }
 
 float LightSet::pickProbability(size_t i) const {
@@ -192,6 +320,7 @@ bool LightSet::sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample
         qError = errorGamma(6) * (glm::abs(b0 * p0) + glm::abs(b.x * p1) + glm::abs(b.y * p2));
         n = glm::normalize(glm::cross(p1 - p0, p2 - p0));
         mat = tri.material;
+        if (ownerAt(light.index, q) != light.index) return false;  // counted by the owner's samples
     } else {
         const Sphere& s = scene_.spheres[light.index - scene_.triangles.size()];
         n = sampleUniformSphere(u);
@@ -215,7 +344,8 @@ bool LightSet::sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample
     return true;
 }
 
-float LightSet::pdfArea(uint32_t prim, const Vec3& from, const Vec3& pLight, const Vec3& nLight) const {
+float LightSet::pdfArea(uint32_t hitPrim, const Vec3& from, const Vec3& pLight, const Vec3& nLight) const {
+    const uint32_t prim = ownerAt(hitPrim, pLight);
     const Vec3 d = pLight - from;
     const float dist2 = glm::dot(d, d);
     const float cosLight = std::fabs(glm::dot(nLight, d)) / std::sqrt(dist2);

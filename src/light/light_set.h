@@ -5,6 +5,7 @@
 // Every sampling density here includes the light-selection probability, so the
 // MIS weights see the density of the whole technique (Veach 1997, sec. 9.2).
 #pragma once
+#include <unordered_map>
 #include <vector>
 
 #include "core/distribution.h"
@@ -47,6 +48,7 @@ public:
 
     // Solid-angle density with which sample() would have produced the direction from
     // `from` to the point pLight with geometric normal nLight on emitting primitive prim.
+    // Where emitters overlap coplanar, the density of the one that owns pLight.
     float pdfArea(uint32_t prim, const Vec3& from, const Vec3& pLight, const Vec3& nLight) const;
     // Density with which sample() produces a given background direction.
     float pdfBackground() const { return backgroundPdf_; }
@@ -63,6 +65,10 @@ private:
 
     bool sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample& out) const;
     float pickProbability(size_t i) const;
+    void findCoplanarOverlaps();
+    // The emitting triangle whose emission at point q of emitting primitive prim counts:
+    // prim itself, unless it overlaps lower-numbered emitters coplanar there.
+    uint32_t ownerAt(uint32_t prim, const Vec3& q) const;
 
     const Scene& scene_;
     LightSelection selection_;
@@ -70,6 +76,14 @@ private:
     Distribution1D select_;   // by power; empty when there is one light or no choice by power
     double totalPower_ = 0.0;
     float backgroundPdf_ = 0.0f;
+    // Emitting triangles that overlap others coplanar, emitting to the same side(s):
+    // rays see one surface there, emitting once, but each emitter's samples would count
+    // it. The lowest-numbered emitter containing a point owns it: the others' samples
+    // there are rejected, and a ray's hit there gets the owner's density, so light
+    // sampling counts the surface once and MIS sees the density it really has.
+    // Triangle -> the lower-numbered emitting triangles it overlaps; empty in scenes
+    // without such overlaps (the common case costs one test).
+    std::unordered_map<uint32_t, std::vector<uint32_t>> coveredBy_;
 };
 
 // Power of each kind of light, the quantity lights are chosen by: the average over

@@ -1,11 +1,27 @@
 #include "render/film.h"
 
+#include <cmath>
+
+#include "core/rng.h"
+
 namespace rt {
 
 Film::Film(int width, int height)
     : width_(width), height_(height), sum_(size_t(width) * height * 3, 0), count_(size_t(width) * height, 0) {}
 
-void Film::addSample(int x, int y, const Spectrum& L, FilmCounters& counters) {
+double Film::ditherOf(uint64_t sampleKey) {
+    // Its own stream: the sample's random numbers use hashKey(...) directly (core/rng.h).
+    return double(mix64(sampleKey ^ 0xd1b54a32d192ed03ull) >> 11) * 0x1p-53;
+}
+
+uint64_t Film::quantize(double v, double dither) {
+    // v 2^24 is exact in double (v is a float), and so are its floor and fraction;
+    // floor(v 2^24 + dither) would round the sum first (a bias of up to its ulp).
+    const double scaled = v * kScale, whole = std::floor(scaled);
+    return uint64_t(whole) + (dither < scaled - whole ? 1u : 0u);
+}
+
+void Film::addSample(int x, int y, const Spectrum& L, uint64_t sampleKey, FilmCounters& counters) {
     // A non-finite or negative sample is a bug somewhere upstream; it must never
     // reach the film, and the count tells that it happened.
     if (!isFinite(L) || L.x < 0.0f || L.y < 0.0f || L.z < 0.0f) {
@@ -15,13 +31,15 @@ void Film::addSample(int x, int y, const Spectrum& L, FilmCounters& counters) {
     }
     uint64_t* s = &sum_[3 * index(x, y)];
     bool saturated = false;
+    // One dither for the three channels: each channel's rounding is unbiased on its own.
+    const double dither = ditherOf(sampleKey);
     for (int c = 0; c < 3; ++c) {
         double v = double(L[c]);
         if (v > kMaxSample) {
             v = kMaxSample;
             saturated = true;
         }
-        s[c] = saturatingAdd(s[c], uint64_t(v * kScale + 0.5), saturated);  // rounded to nearest
+        s[c] = saturatingAdd(s[c], quantize(v, dither), saturated);
     }
     if (saturated) ++counters.saturated;
     ++count_[index(x, y)];

@@ -3,9 +3,13 @@
 // the same bit for bit whatever the thread count, tile order, or split of samples
 // over passes, processes or resumed runs.
 //
-// Format: 64-bit unsigned, kFracBits = 24 fractional bits. Resolution of one sample
-// 2^-24 ~ 6.0e-8 (in the scene's radiance units); one sample, and a pixel's sum of
-// samples, saturate at 2^39 ~ 5.5e11. Saturation clamps, never wraps, and is counted.
+// Format: 64-bit unsigned, kFracBits = 24 fractional bits. One sample is rounded to a
+// multiple of 2^-24 ~ 6.0e-8 (in the scene's radiance units) by unbiased dithered
+// rounding: up with probability equal to the fraction cut off, the dither a hash of the
+// sample's key, so the expected value is the sample itself (a scene of radiance 1e-9
+// is not rounded to black) and the bits still depend on (seed, pixel, sample) only.
+// One sample, and a pixel's sum of samples, saturate at 2^39 ~ 5.5e11. Saturation
+// clamps, never wraps, and is counted.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -31,9 +35,16 @@ public:
     int width() const { return width_; }
     int height() const { return height_; }
 
-    // Adds one sample of radiance L to pixel (x, y). Only one worker writes a pixel
-    // at a time (tiles own their pixels), so no atomics.
-    void addSample(int x, int y, const Spectrum& L, FilmCounters& counters);
+    // Adds one sample of radiance L to pixel (x, y). sampleKey identifies the sample
+    // (hashKey(seed, pixel, sample index)): its dither comes from it. Only one worker
+    // writes a pixel at a time (tiles own their pixels), so no atomics.
+    void addSample(int x, int y, const Spectrum& L, uint64_t sampleKey, FilmCounters& counters);
+
+    // Fixed-point value of one (clamped, non-negative) sample channel v: floor(v 2^24),
+    // plus 1 when dither < the fraction cut off. dither is uniform in [0, 1).
+    static uint64_t quantize(double v, double dither);
+    // The dither of the sample with key sampleKey, uniform in [0, 1) (53 bits).
+    static double ditherOf(uint64_t sampleKey);
 
     uint32_t sampleCount(int x, int y) const { return count_[index(x, y)]; }
     const uint64_t* sums(int x, int y) const { return &sum_[3 * index(x, y)]; }

@@ -4,6 +4,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/rng.h"
 #include "platform/signals.h"
 #include "platform/threads.h"
 #include "platform/timer.h"
@@ -28,14 +29,16 @@ struct Tiling {
 constexpr int kBlockSide = 4;
 static_assert(kBlockSide * kBlockSide == kPacketSize, "one packet lane per pixel of a block");
 
-// One sample of one pixel: its sampler and camera ray. The sampler's first draws
-// place the ray, the rest are the integrator's.
+// One sample of one pixel: its sampler, camera ray and film dither key. The
+// sampler's first draws place the ray, the rest are the integrator's.
 struct PixelSample {
     Sampler sampler;
     Ray ray;
+    uint64_t key;  // the film's dither
 
     PixelSample(const CameraRays& camera, const RenderSettings& settings, int x, int y, int width, int s)
-        : sampler(settings.sampler, settings.seed, uint64_t(y) * width + x, uint64_t(s)) {
+        : sampler(settings.sampler, settings.seed, uint64_t(y) * width + x, uint64_t(s)),
+          key(hashKey(settings.seed, uint64_t(y) * width + x, uint64_t(s))) {
         // Box filter: the pixel's own square, uniformly.
         const Vec2 jitter = sampler.next2D();
         const Vec2 lens = sampler.next2D();
@@ -57,9 +60,10 @@ struct TileContext {
         std::fill(bounces, bounces + bounceSlots, Spectrum(0.0f));
         const Spectrum L = first ? integrator.LiTraced(sample.ray, *first, sample.sampler, counters.path)
                                  : integrator.Li(sample.ray, sample.sampler, counters.path);
-        film.addSample(x, y, L, counters.film);
+        film.addSample(x, y, L, sample.key, counters.film);
         FilmCounters uncounted;  // the image's own samples are the ones reported
-        for (int k = 0; k < bounceSlots; ++k) (*settings.bounceFilms)[k].addSample(x, y, bounces[k], uncounted);
+        for (int k = 0; k < bounceSlots; ++k)
+            (*settings.bounceFilms)[k].addSample(x, y, bounces[k], sample.key, uncounted);
     }
 };
 

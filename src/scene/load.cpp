@@ -7,6 +7,7 @@
 #include "scene/builtin.h"
 #include "scene/input_error.h"
 #include "scene/obj_loader.h"
+#include "scene/recenter.h"
 #include "scene/scene_file.h"
 
 namespace rt {
@@ -46,17 +47,8 @@ Scene loadScene(const std::string& arg, std::vector<std::string>& warnings) {
 
 void frameCamera(Scene& scene) {
     if (scene.cameraSet) return;
-    Vec3 lo(kInfinity), hi(-kInfinity);
-    for (const Triangle& tri : scene.triangles)
-        for (const uint32_t v : tri.v) {
-            lo = glm::min(lo, scene.positions[v]);
-            hi = glm::max(hi, scene.positions[v]);
-        }
-    for (const Sphere& s : scene.spheres) {
-        lo = glm::min(lo, s.center - Vec3(s.radius));
-        hi = glm::max(hi, s.center + Vec3(s.radius));
-    }
-    if (!(lo.x <= hi.x)) return;  // no geometry
+    Vec3 lo, hi;
+    if (!geometryBounds(scene, lo, hi)) return;
     Camera& c = scene.camera;
     const Vec3 centre = 0.5f * (lo + hi);
     const float radius = 0.5f * glm::length(hi - lo);

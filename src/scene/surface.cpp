@@ -17,15 +17,17 @@ SurfacePoint triangleSurface(const Scene& scene, const Hit& hit) {
     // than org + t dir (pbrt-v3 sec. 3.9.4).
     sp.p = b0 * p0 + hit.u * p1 + hit.v * p2;
     // The interpolation's rounding (pbrt-v3 sec. 3.9.4), and a floor of 2 ulps of the
-    // triangle's longest edge: the watertight test (accel/triangle_test.h) has no
-    // conservative bound on t, and its t errs by about an ulp of the vertices' distance
-    // from the ray's origin, whatever p's own error. On a plane whose coordinate along its
-    // normal is small next to the triangle (a ground plane at z = 0, where the first term
-    // is exactly 0 along z), rays spawned at grazing to middle angles found the plane
-    // again: 9% to 31% of them at random sizes and places (tests/stability_test.cpp), and
-    // a huge plane at z = 0 under a sky came out 4% dark (bench/stability). 1 ulp already
-    // stops all of those; the floor is far below the first term wherever the triangle is
-    // small next to its distance from the origin.
+    // triangle's longest edge. On a plane whose coordinate along its normal is small next
+    // to the triangle (a ground plane at z = 0, where the first term is exactly 0 along
+    // z) the first term alone would leave the origin on the plane, not on the side the
+    // ray leaves to; and the triangle test's vertices relative to the origin are rounded
+    // to about an ulp of the edge. With the floor, rays spawned at grazing to middle
+    // angles never find the plane again, and a huge plane at z = 0 under a sky is right
+    // (bench/stability; before it, 9% to 31% of such rays re-hit it and the plane came
+    // out 4% dark). Rays leaving slivers need the test's own bound on t as well
+    // (accel/triangle_test.h, tIsCertain): no offset this tight covers their t's error.
+    // The floor is far below the first term wherever the triangle is small next to its
+    // distance from the origin.
     const float longestEdge =
         std::fmax(glm::length(p1 - p0), std::fmax(glm::length(p2 - p1), glm::length(p0 - p2)));
     sp.pError = errorGamma(7) * (glm::abs(b0 * p0) + glm::abs(hit.u * p1) + glm::abs(hit.v * p2)) +
