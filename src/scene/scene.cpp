@@ -37,6 +37,17 @@ SceneBytes sceneBytes(const Scene& s) {
     return b;
 }
 
+void Scene::shrinkToFit() {
+    materials.shrink_to_fit();
+    positions.shrink_to_fit();
+    normals.shrink_to_fit();
+    triangles.shrink_to_fit();
+    triangleNormals.shrink_to_fit();
+    spheres.shrink_to_fit();
+    pointLights.shrink_to_fit();
+    directionalLights.shrink_to_fit();
+}
+
 uint32_t Scene::addMaterial(const Material& m) {
     materials.push_back(m);
     return static_cast<uint32_t>(materials.size() - 1);

@@ -97,6 +97,8 @@ struct Scene {
         return triangleNormals.empty() ? kFlatNormals : triangleNormals[triangle];
     }
     bool smoothShaded() const { return !triangleNormals.empty(); }
+    // Frees the arrays' spare capacity (loaders grow them by doubling), once loading is done.
+    void shrinkToFit();
 
     size_t primitiveCount() const { return triangles.size() + spheres.size(); }
 };
