@@ -66,7 +66,14 @@ public:
     EmbreeAccel& operator=(const EmbreeAccel&) = delete;
 
     AccelStats stats() const override { return stats_; }
-    bool nativePackets16() const { return native16_; }
+
+    // "Embree 3.13.5, rtcIntersect16": the library's version and the packet calls used.
+    std::string describe() const {
+        const auto version = [&](RTCDeviceProperty p) { return std::to_string(rtcGetDeviceProperty(device_, p)); };
+        return "Embree " + version(RTC_DEVICE_PROPERTY_VERSION_MAJOR) + "." + version(RTC_DEVICE_PROPERTY_VERSION_MINOR) +
+               "." + version(RTC_DEVICE_PROPERTY_VERSION_PATCH) +
+               (native16_ ? ", packets: rtcIntersect16/rtcOccluded16" : ", packets: 2 x rtcIntersect8/rtcOccluded8");
+    }
 
 private:
     static bool countBytes(void* user, ssize_t bytes, bool /*post*/) {

@@ -124,6 +124,9 @@ bool benchScene(const std::string& name, const Scene& scene, int size) {
             ok = false;
         }
     }
+#ifdef RT_WITH_EMBREE
+    std::printf("\n%s\n", static_cast<const bench::EmbreeAccel&>(*accels[ours]).describe().c_str());
+#endif
     if (withEmbree) {
         const AccelStats f = accels[1]->stats(), e = accels[ours]->stats();
         std::printf("\nfloat / embree: build time %.2f (on 1 thread %.2f), bytes per triangle %.2f (Embree's "

@@ -3,6 +3,8 @@
 // order given, then spheres T..T+S-1.
 #pragma once
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 #include <memory>
 #include <optional>
 #include <string>
@@ -60,6 +62,16 @@ public:
     }
     // The lanes of `active` whose rays are queryable().
     static PacketMask queryableLanes(const RayPacket& rays, PacketMask active);
+
+    // The float just below tMax > 0 (+inf: the largest finite one): any-hit queries
+    // are open at tMax. std::nextafter without its library call.
+    static float openEnd(float tMax) {
+        uint32_t bits;
+        std::memcpy(&bits, &tMax, sizeof bits);
+        --bits;
+        std::memcpy(&tMax, &bits, sizeof bits);
+        return tMax;
+    }
 
 protected:
     // The layouts' kernels, called with queryable rays only.

@@ -68,7 +68,7 @@ private:
     // Open at tMax: a shadow ray aimed at a light's surface is not blocked by it.
     bool anyHit(const Ray& ray) const override {
         Hit unused;
-        return traverse<true>(ray, std::nextafter(ray.tMax, 0.0f), unused);
+        return traverse<true>(ray, openEnd(ray.tMax), unused);
     }
 
     template <bool kAnyHit>

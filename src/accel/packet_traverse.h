@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cassert>
 
+#include "accel/accel.h"
 #include "accel/ray_packet.h"
 #include "accel/wide_traverse.h"
 
@@ -316,6 +317,10 @@ void traverseGroup(const WideBvhView<Node>& bvh, const PacketGroup& g, PacketSta
             if (childRays[slot] == 0) continue;
             assert(size < kWideStackCapacity);
             const Entry pushed{node.child[slot], childRays[slot], childEntry[slot]};
+            if constexpr (kAnyHit) {
+                stack[size++] = pushed;
+                continue;
+            }
             int i = size++;
             for (; i > base && stack[i - 1].tEntry < pushed.tEntry; --i) stack[i] = stack[i - 1];
             stack[i] = pushed;
@@ -347,7 +352,7 @@ PacketMask tracePacket(const WideBvhView<Node>& bvh, const RayPacket& rays, Pack
         PacketState state;
         for (int lane = 0; lane < kPacketSize; ++lane) {
             // Any-hit is open at tMax, as occluded() is.
-            state.tMax[lane] = kAnyHit ? std::nextafter(group.tMax[lane], 0.0f) : group.tMax[lane];
+            state.tMax[lane] = kAnyHit ? Accel::openEnd(group.tMax[lane]) : group.tMax[lane];
         }
         if (group.intervalUsable) {
             traverseGroup<Node, kAnyHit, true>(bvh, group, state);

@@ -47,7 +47,7 @@ private:
     // Open at tMax: a shadow ray aimed at a light's surface is not blocked by it.
     bool anyHit(const Ray& ray) const override {
         Hit unused;
-        return traverseWide<Node, true>(view(), ray, std::nextafter(ray.tMax, 0.0f), unused);
+        return traverseWide<Node, true>(view(), ray, openEnd(ray.tMax), unused);
     }
 
     PacketMask closestHitPacket(const RayPacket& rays, PacketMask active, HitPacket& hits) const override {

@@ -168,6 +168,10 @@ bool traverseWide(const WideBvhView<Node>& bvh, const Ray& ray, float tMax, Hit&
                 const int slot = platform::lowestBit(hits);
                 assert(size < kWideStackCapacity);
                 Entry pushed{node.child[slot], tEntry[slot]};
+                if constexpr (kAnyHit) {
+                    stack[size++] = pushed;
+                    continue;
+                }
                 int i = size++;
                 for (; i > base && stack[i - 1].tEntry < pushed.tEntry; --i) stack[i] = stack[i - 1];
                 stack[i] = pushed;
