@@ -4,8 +4,8 @@
 // a checksum or ray answer differs between thread counts or kernels; 2 for bad
 // arguments; 128 + signal when Ctrl-C or SIGTERM stops it (no JSON is written then).
 #include <cerrno>
-#include <cstdarg>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "accel/accel.h"
 #include "app/commands.h"
 #include "app/options.h"
 #include "app/summary.h"
@@ -281,6 +282,7 @@ int benchCommand(int argc, char** argv) {
     const std::string problem = platform::checkWritable(jsonPath);
     if (!problem.empty()) throw InputError(problem);
 
+    defaultAccelLayout();  // a bad RT_BVH_LAYOUT fails here, before any output
     const int all = o.threads ? o.threads : platform::hardwareThreads();
     const std::vector<int> threads = all > 1 ? std::vector<int>{1, all} : std::vector<int>{1};
     const Workload workload = benchWorkload(o.scale);
