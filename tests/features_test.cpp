@@ -156,6 +156,29 @@ TEST_CASE("explain: names what cornell and cornell-sun leave out") {
     CHECK(!mentions(storageOmissions(sun), "sphere arrays"));
 }
 
+TEST_CASE("explain: a method that samples no lights says what that leaves out") {
+    REQUIRE(findIntegrator("pt-bsdf"));
+    CHECK(!findIntegrator("pt-bsdf")->samplesLights);
+    CHECK(findIntegrator("pt-mis")->samplesLights);
+    CHECK(findIntegrator("nope") == nullptr);
+    const std::vector<Omission> point = lightSamplingOmissions("pt-bsdf", featuresOf(builtin("cornell-point")));
+    CHECK(mentions(point, "light sampling"));
+    CHECK(mentions(point, "point and directional lights"));
+    CHECK(!mentions(lightSamplingOmissions("pt-bsdf", featuresOf(builtin("cornell"))), "point and directional"));
+}
+
+TEST_CASE("kernels: pt-bsdf's image does not depend on the light selection it never uses") {
+    // render builds its light set without a selection table for such a method.
+    Scene scene = builtin("cornell-area-spheres");
+    scene.camera.width = scene.camera.height = 16;
+    test::RenderJob job;
+    job.integrator = "pt-bsdf";
+    job.spp = 4;
+    const test::Rendered byPower = test::renderScene(scene, job);
+    job.lightSelection = LightSelection::Uniform;
+    CHECK(test::renderScene(scene, job).film.rawSums() == byPower.film.rawSums());
+}
+
 TEST_CASE("kernels: specialised and generic give bit-identical films on every built-in scene") {
     for (const BuiltinSceneInfo& info : builtinScenes()) {
         Scene scene = builtin(info.name);

@@ -149,7 +149,11 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     if (scene.degenerateSkipped)
         warnings.push_back(std::to_string(scene.degenerateSkipped) + " degenerate triangles skipped");
     const std::unique_ptr<Accel> accel = buildAccel(scene);
-    const LightSet lights(scene, o.lightSelection);
+    // A method that never samples lights needs no selection table: uniform keeps none, and
+    // its densities, which such a method never weighs, are all the choice changes.
+    const IntegratorInfo* method = findIntegrator(o.integrator);
+    const bool samplesLights = !method || method->samplesLights;
+    const LightSet lights(scene, samplesLights ? o.lightSelection : LightSelection::Uniform);
     if (lights.empty()) warnings.push_back("the scene has no light and no background: the image will be black");
     if (rendering.reports)
         for (const std::string& w : warnings) std::fprintf(stderr, "render: warning: %s\n", w.c_str());
@@ -160,6 +164,8 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     if (!integrator) throw InputError("unknown integrator '" + o.integrator + "' (see render --help)");
     const Features features = detectFeatures(scene, lights);
     std::vector<Omission> omitted = storageOmissions(features);
+    if (!samplesLights)
+        for (const Omission& l : lightSamplingOmissions(o.integrator, features)) omitted.push_back(l);
     if (!integrator->kernel().empty())
         for (const Omission& k : kernelOmissions(pathKernel(features, o.integratorSettings))) omitted.push_back(k);
     if (o.explain) {

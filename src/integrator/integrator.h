@@ -109,7 +109,11 @@ struct IntegratorInfo {
     const char* name;
     const char* description;
     bool splitsBounces = false;  // fills PathCounters::bounceRadiance (render --bounces)
+    bool samplesLights = true;   // aims rays at lights; else light counts only when hit (render --explain)
 };
+
+// The IntegratorInfo of a method, or nullptr when name is not a known method.
+const IntegratorInfo* findIntegrator(const std::string& name);
 const std::vector<IntegratorInfo>& integrators();
 
 // nullptr when name is not a known method.

@@ -42,4 +42,13 @@ std::vector<Omission> kernelOmissions(unsigned kernel) {
     return out;
 }
 
+std::vector<Omission> lightSamplingOmissions(const std::string& integrator, const Features& f) {
+    std::vector<Omission> out{{"light sampling (shadow rays toward lights)",
+                               integrator + " counts light only where its paths hit an emitter"}};
+    if (f.deltaLights())
+        out.push_back({"point and directional lights",
+                       "no path of " + integrator + " can hit them: they add nothing to the image"});
+    return out;
+}
+
 }  // namespace rt

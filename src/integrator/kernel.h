@@ -27,4 +27,7 @@ std::string kernelName(unsigned kernel);
 // What a kernel leaves out, and why (the scene's reason), for render --explain.
 std::vector<Omission> kernelOmissions(unsigned kernel);
 
+// What a method that does not sample lights (IntegratorInfo::samplesLights) leaves out.
+std::vector<Omission> lightSamplingOmissions(const std::string& integrator, const Features& features);
+
 }  // namespace rt

@@ -10,7 +10,7 @@ const std::vector<IntegratorInfo>& integrators() {
     static const std::vector<IntegratorInfo> list = {
         {"pt-mis", "path tracing, light and BSDF sampling combined by MIS (default)", true},
         {"pt-nee", "path tracing, light sampling for direct light, no MIS", true},
-        {"pt-bsdf", "path tracing, BSDF sampling only: light counted when a path hits it", true},
+        {"pt-bsdf", "path tracing, BSDF sampling only: light counted when a path hits it", true, false},
         {"pt-uniform", "path tracing v0: Le + 2 pi fr cos Li, uniform hemisphere directions, roulette on the "
                        "reflectance; mirror/glass by their delta lobe, point/directional lights by shadow rays; "
                        "unbiased, very noisy"},
@@ -32,6 +32,12 @@ const std::vector<IntegratorInfo>& integrators() {
                                  "meshing-sensitive, and noisy per patch"},
     };
     return list;
+}
+
+const IntegratorInfo* findIntegrator(const std::string& name) {
+    for (const IntegratorInfo& m : integrators())
+        if (name == m.name) return &m;
+    return nullptr;
 }
 
 void addToFingerprint(Fingerprint& fp, const IntegratorSettings& s) {
