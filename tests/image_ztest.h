@@ -16,6 +16,9 @@
 //             1 - alpha quantile. A small bias spread over the image (a light 3% too
 //             bright) moves every pixel's t a little and shows up here, long before any
 //             single pixel stands out.
+// The count has power only against a bias comparable to the pixels' standard errors:
+// a bias of 1% under 5% noise per pixel needs a region mean (checkRegionsAgree in
+// render_harness.h), which pools the pixels. The two complement each other.
 // Use 16 batches or more per image: with fewer, Student's heavy tails let only pixels
 // some 20 standard errors off count as outliers. An analytic reference has variance 0
 // (exactImage). Welch's test is slightly conservative: about 4.5% of pixels fall below

@@ -276,13 +276,13 @@ int benchCommand(int argc, char** argv) {
         std::fputs(usageText(), stdout);
         return 0;
     }
+    defaultAccelLayout();  // a bad RT_BVH_LAYOUT fails here, before any output
     std::error_code error;
     std::filesystem::create_directories(o.resultsDir, error);
     const std::string jsonPath = (std::filesystem::path(o.resultsDir) / ("bench-" + utcStamp() + ".json")).string();
     const std::string problem = platform::checkWritable(jsonPath);
     if (!problem.empty()) throw InputError(problem);
 
-    defaultAccelLayout();  // a bad RT_BVH_LAYOUT fails here, before any output
     const int all = o.threads ? o.threads : platform::hardwareThreads();
     const std::vector<int> threads = all > 1 ? std::vector<int>{1, all} : std::vector<int>{1};
     const Workload workload = benchWorkload(o.scale);
