@@ -315,7 +315,7 @@ TEST_CASE("builtin cornell: the light") {
         checkNear(normalOf(s, t), Vec3(0.0f, -1.0f, 0.0f), 1e-6);
         for (int k = 0; k < 3; ++k) CHECK(corner(s, t, k).y == 548.7f);  // just under the ceiling
         CHECK(m.ke == Spectrum(17.0f, 12.0f, 4.0f));
-        CHECK(!m.reflects());
+        CHECK(m.kd == Spectrum(0.78f));  // the published light also reflects
     }
     CHECK(area == doctest::Approx(130.0 * 105.0).epsilon(1e-6));
 }
@@ -340,7 +340,7 @@ TEST_CASE("builtin cornell: room faces face the room, block faces face out") {
             if (inside) owner = &b;
         }
         INFO("triangle centroid ", str(c), " normal ", str(n));
-        CHECK(materialOf(s, t).reflects() != materialOf(s, t).emits());
+        CHECK(materialOf(s, t).reflects());
         if (owner) {
             ++owner->count;
             CHECK(glm::dot(n, c - owner->centre) > 0.0f);
