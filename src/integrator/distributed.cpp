@@ -27,7 +27,7 @@ namespace rt {
 
 namespace {
 
-class DistributedIntegrator final : public Integrator {
+class DistributedIntegrator final : public CameraPathIntegrator {
 public:
     DistributedIntegrator(const SceneView& view, const IntegratorSettings& settings)
         : view_(view), mis_(settings.mis), lightSamples_(std::max(1, settings.lightSamples)),
@@ -35,18 +35,9 @@ public:
           diffuse_(materialsWithLobes(view.scene, kDiffuseLobe)),
           reflecting_(materialsWithLobes(view.scene, kPhongLobe | kIdealLobe)) {}
 
-    Spectrum Li(const Ray& cameraRay, Sampler& sampler, PathCounters& counters) const override {
-        return trace(cameraRay, nullptr, sampler, counters);
-    }
-    Spectrum LiTraced(const Ray& cameraRay, const TracedHit& first, Sampler& sampler,
-                      PathCounters& counters) const override {
-        return trace(cameraRay, &first, sampler, counters);
-    }
-    bool usesTracedHits() const override { return true; }
-
 private:
-    // The path from cameraRay; its first hit is `first` when given (LiTraced).
-    Spectrum trace(const Ray& cameraRay, const TracedHit* first, Sampler& sampler, PathCounters& counters) const {
+    Spectrum trace(const Ray& cameraRay, const TracedHit* first, Sampler& sampler,
+                   PathCounters& counters) const override {
         const Scene& scene = view_.scene;
         const LightSet& lights = view_.lights;
         Spectrum L(0.0f);

@@ -90,6 +90,24 @@ public:
     virtual bool usesTracedHits() const { return false; }
 };
 
+// A method that traces a path from the camera ray and can start from its traced
+// hit: Li and LiTraced are both trace(), with the hit or without.
+class CameraPathIntegrator : public Integrator {
+public:
+    Spectrum Li(const Ray& ray, Sampler& sampler, PathCounters& counters) const final {
+        return trace(ray, nullptr, sampler, counters);
+    }
+    Spectrum LiTraced(const Ray& ray, const TracedHit& first, Sampler& sampler, PathCounters& counters) const final {
+        return trace(ray, &first, sampler, counters);
+    }
+    bool usesTracedHits() const final { return true; }
+
+protected:
+    // The path from cameraRay; its first hit is `first` when given (see segmentHit).
+    virtual Spectrum trace(const Ray& cameraRay, const TracedHit* first, Sampler& sampler,
+                           PathCounters& counters) const = 0;
+};
+
 // The closest hit of a path's segment `segments` (1: the camera ray): `first` for the
 // camera ray when given, else traced (and counted).
 inline bool segmentHit(const Accel& accel, const Ray& ray, int segments, const TracedHit* first, Hit& hit,

@@ -30,7 +30,7 @@ void addContribution(Spectrum& L, const Spectrum& c, int bounces, PathCounters& 
 // Kernel: the KernelFeature bits compiled in (integrator/kernel.h). Without one, the
 // code for it is left out: the branch is a compile-time constant.
 template <unsigned Kernel>
-class PathIntegrator final : public Integrator {
+class PathIntegrator final : public CameraPathIntegrator {
     static constexpr bool kFullBsdf = Kernel & kKernelFullBsdf;
     static constexpr bool kDeltaOrBackground = Kernel & kKernelDeltaOrBackground;
     static constexpr bool kLightChoice = Kernel & kKernelLightChoice;
@@ -44,18 +44,9 @@ public:
 
     std::string kernel() const override { return kernelName(Kernel); }
 
-    Spectrum Li(const Ray& cameraRay, Sampler& sampler, PathCounters& counters) const override {
-        return trace(cameraRay, nullptr, sampler, counters);
-    }
-    Spectrum LiTraced(const Ray& cameraRay, const TracedHit& first, Sampler& sampler,
-                      PathCounters& counters) const override {
-        return trace(cameraRay, &first, sampler, counters);
-    }
-    bool usesTracedHits() const override { return true; }
-
 private:
-    // The path from cameraRay; its first hit is `first` when given (LiTraced).
-    Spectrum trace(const Ray& cameraRay, const TracedHit* first, Sampler& sampler, PathCounters& counters) const {
+    Spectrum trace(const Ray& cameraRay, const TracedHit* first, Sampler& sampler,
+                   PathCounters& counters) const override {
         const Scene& scene = view_.scene;
         Spectrum L(0.0f);
         Spectrum beta(1.0f);
@@ -204,23 +195,32 @@ private:
 
 namespace {
 
+// Kernel is instantiated only where this build compiles its features.
+template <unsigned Kernel>
+void makeIfCompiled(unsigned kernel, LightStrategy strategy, const SceneView& view, const IntegratorSettings& settings,
+                    std::unique_ptr<Integrator>& made) {
+    if constexpr ((Kernel & ~kCompiledKernelFeatures) == 0)
+        if (kernel == Kernel) made = std::make_unique<PathIntegrator<Kernel>>(strategy, view, settings);
+}
+
 template <unsigned... Kernels>
 std::unique_ptr<Integrator> makeKernel(unsigned kernel, LightStrategy strategy, const SceneView& view,
                                        const IntegratorSettings& settings, std::integer_sequence<unsigned, Kernels...>) {
     std::unique_ptr<Integrator> made;
-    ((kernel == Kernels ? (made = std::make_unique<PathIntegrator<Kernels>>(strategy, view, settings), 0) : 0), ...);
+    (makeIfCompiled<Kernels>(kernel, strategy, view, settings, made), ...);
     return made;
 }
 
 }  // namespace
 
 unsigned pathKernel(const Features& features, const IntegratorSettings& settings) {
-    return settings.forceGeneric ? kGenericKernel : kernelNeeds(features);
+    return settings.forceGeneric ? kCompiledKernelFeatures : kernelNeeds(features);
 }
 
 std::unique_ptr<Integrator> makePathIntegrator(LightStrategy strategy, const SceneView& view,
                                                const IntegratorSettings& settings) {
-    // Every mask is instantiated, so the smallest kernel covering the scene is its own mask.
+    // Every mask the build compiles is instantiated, so the smallest kernel covering the
+    // scene is its own mask; nullptr when the build leaves out what the scene needs.
     return makeKernel(pathKernel(detectFeatures(view.scene, view.lights), settings), strategy, view, settings,
                       std::make_integer_sequence<unsigned, kGenericKernel + 1>());
 }

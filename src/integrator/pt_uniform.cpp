@@ -25,25 +25,16 @@ namespace rt {
 
 namespace {
 
-class UniformPathIntegrator final : public Integrator {
+class UniformPathIntegrator final : public CameraPathIntegrator {
 public:
     UniformPathIntegrator(const SceneView& view, const IntegratorSettings& settings)
         : view_(view), deltaLights_(view.scene, PointLights::AreaLights::Skip),
           maxSegments_(settings.maxDepth > 0 ? std::min(settings.maxDepth, kMaxPathSegments) : kMaxPathSegments),
           ideal_(materialsWithLobes(view.scene, kIdealLobe)) {}
 
-    Spectrum Li(const Ray& cameraRay, Sampler& sampler, PathCounters& counters) const override {
-        return trace(cameraRay, nullptr, sampler, counters);
-    }
-    Spectrum LiTraced(const Ray& cameraRay, const TracedHit& first, Sampler& sampler,
-                      PathCounters& counters) const override {
-        return trace(cameraRay, &first, sampler, counters);
-    }
-    bool usesTracedHits() const override { return true; }
-
 private:
-    // The path from cameraRay; its first hit is `first` when given (LiTraced).
-    Spectrum trace(const Ray& cameraRay, const TracedHit* first, Sampler& sampler, PathCounters& counters) const {
+    Spectrum trace(const Ray& cameraRay, const TracedHit* first, Sampler& sampler,
+                   PathCounters& counters) const override {
         const Scene& scene = view_.scene;
         Spectrum L(0.0f);
         Spectrum beta(1.0f);
