@@ -2,12 +2,14 @@
 # report, stability, fuzz, deps, clean.
 # Options: OPENMP=0|1  SIMD=auto|scalar|sse4|avx2|avx512  DEBUG=1
 #          SANITIZE=address,undefined  CXX=clang++  MPI=1 (also build/render-mpi)  FUZZ_SECONDS=60
+#          KERNEL_FEATURES=MASK (path-tracing kernels with only these features, src/integrator/kernel.h)
 CXX ?= g++
 OPENMP ?= 1
 SIMD ?= auto
 DEBUG ?= 0
 SANITIZE ?=
 MPI ?= 0
+KERNEL_FEATURES ?=
 
 BUILD := build
 SCENE ?= cornell
@@ -56,6 +58,9 @@ ifeq ($(origin SIMD_FLAGS_$(SIMD)),undefined)
   $(error SIMD=$(SIMD) is not one of auto, scalar, sse4, avx2, avx512, neon)
 endif
 CXXFLAGS += $(SIMD_FLAGS_$(SIMD))
+ifneq ($(KERNEL_FEATURES),)
+  CXXFLAGS += -DRT_KERNEL_FEATURES=$(KERNEL_FEATURES)
+endif
 
 # OpenMP when asked for and the compiler supports it; otherwise std::thread.
 ifeq ($(OPENMP),1)

@@ -71,7 +71,7 @@ TEST_CASE("features: every built-in scene, and the kernel chosen for it") {
         CHECK(kernelName(kernelNeeds(f)) == e.kernel);
         IntegratorSettings generic;
         generic.forceGeneric = true;
-        CHECK(pathKernel(f, generic) == kGenericKernel);
+        CHECK(pathKernel(f, generic) == kCompiledKernelFeatures);
         CHECK(pathKernel(f, IntegratorSettings{}) == kernelNeeds(f));
     }
     CHECK(kernelName(kGenericKernel) == "generic");

@@ -161,6 +161,9 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     const SceneView view{scene, *accel, lights};
     platform::setThreadCount(o.threads);  // before the integrator: radiosity solves in its constructor
     const std::unique_ptr<Integrator> integrator = makeIntegrator(o.integrator, view, o.integratorSettings);
+    if (!integrator && method)
+        throw InputError(o.integrator + ": this build's kernels leave out what the scene needs: " +
+                         missingKernelFeatures(kernelNeeds(detectFeatures(scene, lights))) + " (make KERNEL_FEATURES)");
     if (!integrator) throw InputError("unknown integrator '" + o.integrator + "' (see render --help)");
     const Features features = detectFeatures(scene, lights);
     std::vector<Omission> omitted = storageOmissions(features);
@@ -169,7 +172,7 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     if (!integrator->kernel().empty())
         for (const Omission& k : kernelOmissions(pathKernel(features, o.integratorSettings))) omitted.push_back(k);
     if (o.explain) {
-        std::fputs(explainText(features, o.integrator, integrator->kernel(), omitted).c_str(), stdout);
+        if (rendering.reports) std::fputs(explainText(features, o.integrator, integrator->kernel(), omitted).c_str(), stdout);
         return 0;
     }
 

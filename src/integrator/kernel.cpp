@@ -35,6 +35,13 @@ std::string kernelName(unsigned kernel) {
     return name.empty() ? "generic" : name;
 }
 
+std::string missingKernelFeatures(unsigned needs) {
+    std::string missing;
+    for (const FeatureText& t : kFeatureTexts)
+        if (needs & t.feature & ~kCompiledKernelFeatures) missing += (missing.empty() ? "" : "; ") + t.omission.what;
+    return missing;
+}
+
 std::vector<Omission> kernelOmissions(unsigned kernel) {
     std::vector<Omission> out;
     for (const FeatureText& t : kFeatureTexts)

@@ -18,11 +18,22 @@ enum KernelFeature : unsigned {
 };
 constexpr unsigned kGenericKernel = kKernelFullBsdf | kKernelDeltaOrBackground | kKernelLightChoice;
 
+// The features this build's kernels are compiled with: all of them, unless a build for a
+// small target leaves some out (make KERNEL_FEATURES=MASK, bench/README.md). Only the
+// kernels within it are instantiated; a scene that needs more is refused.
+#ifndef RT_KERNEL_FEATURES
+#define RT_KERNEL_FEATURES 7
+#endif
+constexpr unsigned kCompiledKernelFeatures = (RT_KERNEL_FEATURES) & kGenericKernel;
+
 // The features of features' scene that a path-tracing kernel must have.
 unsigned kernelNeeds(const Features& features);
 
 // "generic", or what the kernel leaves out joined by '+' ("diffuse+area-lights+one-light").
 std::string kernelName(unsigned kernel);
+
+// What of `needs` this build's kernels leave out, joined by "; " (empty when covered).
+std::string missingKernelFeatures(unsigned needs);
 
 // What a kernel leaves out, and why (the scene's reason), for render --explain.
 std::vector<Omission> kernelOmissions(unsigned kernel);

@@ -195,24 +195,35 @@ private:
 
 namespace {
 
+// Kernel is instantiated only where this build compiles its features.
+template <unsigned Kernel>
+void makeIfCompiled(unsigned kernel, LightStrategy strategy, const SceneView& view, const IntegratorSettings& settings,
+                    std::unique_ptr<Integrator>& made) {
+    if constexpr ((Kernel & ~kCompiledKernelFeatures) == 0)
+        if (kernel == Kernel) made = std::make_unique<PathIntegrator<Kernel>>(strategy, view, settings);
+}
+
 template <unsigned... Kernels>
 std::unique_ptr<Integrator> makeKernel(unsigned kernel, LightStrategy strategy, const SceneView& view,
                                        const IntegratorSettings& settings, std::integer_sequence<unsigned, Kernels...>) {
     std::unique_ptr<Integrator> made;
-    ((kernel == Kernels ? (made = std::make_unique<PathIntegrator<Kernels>>(strategy, view, settings), 0) : 0), ...);
+    (makeIfCompiled<Kernels>(kernel, strategy, view, settings, made), ...);
     return made;
 }
 
 }  // namespace
 
 unsigned pathKernel(const Features& features, const IntegratorSettings& settings) {
-    return settings.forceGeneric ? kGenericKernel : kernelNeeds(features);
+    return settings.forceGeneric ? kCompiledKernelFeatures : kernelNeeds(features);
 }
 
 std::unique_ptr<Integrator> makePathIntegrator(LightStrategy strategy, const SceneView& view,
                                                const IntegratorSettings& settings) {
-    // Every mask is instantiated, so the smallest kernel covering the scene is its own mask.
-    return makeKernel(pathKernel(detectFeatures(view.scene, view.lights), settings), strategy, view, settings,
+    // Every mask the build compiles is instantiated, so the smallest kernel covering the
+    // scene is its own mask; nullptr when the build leaves out what the scene needs.
+    const Features features = detectFeatures(view.scene, view.lights);
+    if (kernelNeeds(features) & ~kCompiledKernelFeatures) return nullptr;
+    return makeKernel(pathKernel(features, settings), strategy, view, settings,
                       std::make_integer_sequence<unsigned, kGenericKernel + 1>());
 }
 

@@ -19,7 +19,8 @@ enum class LightStrategy { BsdfOnly, LightOnly, Mis };
 constexpr int kMaxPathSegments = 1 << 16;
 
 // The kernel (integrator/kernel.h) makePathIntegrator runs for a scene of these
-// features: the generic one under settings.forceGeneric, else the smallest that covers them.
+// features: the generic one (the build's, kernel.h) under settings.forceGeneric, else the
+// smallest that covers them. makePathIntegrator returns nullptr when the build has no such kernel.
 unsigned pathKernel(const Features& features, const IntegratorSettings& settings);
 
 std::unique_ptr<Integrator> makePathIntegrator(LightStrategy strategy, const SceneView& view,
