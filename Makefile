@@ -135,19 +135,24 @@ bench-embree: $(BUILD)/librender.a
 	    -o $(BUILD)/bench/rays-embree
 	@echo "bench-embree: built $(BUILD)/bench/rays-embree; run it from the repository root: $(BUILD)/bench/rays-embree [SIZE [SCENE]]"
 
-# Convergence report (bench/converge): error against time of the path tracers with
-# both samplers on cornell and a glossy scene, into out/report/ (references cached in
-# .cache/references/). make test runs it end to end on a tiny budget.
+# Convergence report (bench/converge): error against time of every method (the path
+# tracers with both samplers) on cornell and a glossy scene, into out/report/
+# (references cached in .cache/references/). make test runs it end to end on a tiny
+# budget: the whole default workload on the exact furnace, then a cached reference.
 .PHONY: report report-test
 report: $(BUILD)/bench/converge
 	$(BUILD)/bench/converge --out out/report
 
 test: report-test
 report-test: $(BUILD)/bench/converge
-	$(BUILD)/bench/converge --scenes furnace,cornell --size 16 --budget 0.2 --reference-spp 32 \
-	    --out $(BUILD)/report-test --cache $(BUILD)/report-test/references > /dev/null
-	@test $$(grep -c '^cornell,pt-bsdf,sobol,' $(BUILD)/report-test/convergence.csv) -ge 3
-	@grep -q '^| pt-mis | independent |' $(BUILD)/report-test/convergence.md
+	$(BUILD)/bench/converge --scenes furnace --size 16 --budget 0.1 --out $(BUILD)/report-test/all > /dev/null
+	@test $$(grep -c '^furnace,radiosity-stochastic,independent,' $(BUILD)/report-test/all/convergence.csv) -ge 5
+	@grep -q '^| pt-uniform | sobol |' $(BUILD)/report-test/all/convergence.md
+	@grep -q '^- whitted independent: relMSE' $(BUILD)/report-test/all/convergence.md
+	$(BUILD)/bench/converge --scenes cornell --methods pt-mis,pt-bsdf --size 16 --budget 0.1 --reference-spp 32 \
+	    --out $(BUILD)/report-test/cornell --cache $(BUILD)/report-test/references > /dev/null
+	@test $$(grep -c '^cornell,pt-bsdf,sobol,' $(BUILD)/report-test/cornell/convergence.csv) -ge 5
+	@grep -q '^| pt-mis | independent |' $(BUILD)/report-test/cornell/convergence.md
 	@echo "report-test: passed"
 
 $(BUILD)/bench/converge: $(wildcard bench/converge_*.h)

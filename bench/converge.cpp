@@ -35,11 +35,16 @@
 namespace rt::bench {
 namespace {
 
+// The unbiased methods: the default workload runs them with every sampler.
+const char* const kPathTracers[] = {"pt-mis", "pt-nee", "pt-bsdf", "pt-uniform"};
+// The default workload gives the other (biased) methods this share of the budget.
+constexpr double kBaselineBudgetShare = 0.5;
+
 struct Config {
     std::vector<std::string> scenes = {"cornell", "cornell-mirror-area"};
-    std::vector<std::string> methods = {"pt-mis", "pt-nee", "pt-bsdf"};
+    std::vector<std::string> methods;  // empty: the default workload (see workload)
     std::vector<SamplerKind> samplers = {SamplerKind::Independent, SamplerKind::Sobol};
-    double budget = 4.0;  // seconds per method and sampler, about (see measure)
+    double budget = 4.0;  // rendering seconds per run, about (see measure)
     int spp = 0;          // > 0: checkpoints up to this spp instead of a budget
     int size = 128;       // image width and height
     ReferenceRequest reference;
@@ -50,6 +55,36 @@ struct Config {
 };
 
 constexpr int kMaxSpp = 1 << 20;
+// A budgeted run goes on at least to this spp, so the slope (fitted from
+// kFitFromSpp on) rests on three checkpoints even on a slow machine.
+constexpr int kMinSpp = 4 * kFitFromSpp;
+
+struct Run {
+    std::string method;
+    SamplerKind sampler;
+    double budget;  // seconds of rendering, setup not counted
+};
+
+// With --methods, each of them with every sampler and the whole budget. Otherwise
+// every method of render --help: the path tracers with every sampler, the biased
+// baselines with the first one and a share of the budget, because their error is
+// mostly bias, which neither another sampler nor more time removes, and the slope
+// fit needs only a few checkpoints to see it level off.
+std::vector<Run> workload(const Config& c) {
+    std::vector<Run> runs;
+    if (!c.methods.empty()) {
+        for (const std::string& method : c.methods)
+            for (SamplerKind sampler : c.samplers) runs.push_back({method, sampler, c.budget});
+        return runs;
+    }
+    for (const char* method : kPathTracers)
+        for (SamplerKind sampler : c.samplers) runs.push_back({method, sampler, c.budget});
+    for (const IntegratorInfo& info : integrators())
+        if (std::find(std::begin(kPathTracers), std::end(kPathTracers), std::string(info.name)) ==
+            std::end(kPathTracers))
+            runs.push_back({info.name, c.samplers.front(), kBaselineBudgetShare * c.budget});
+    return runs;
+}
 
 // The white furnace (lecture sec. 4): the camera inside a closed sphere, diffuse of
 // albedo rho and emitting Le on its inside, sees Le / (1 - rho) in every pixel.
@@ -100,7 +135,10 @@ Config parseArguments(int argc, char** argv) {
             return argv[++i];
         };
         if (arg == "--scenes") c.scenes = splitList(value());
-        else if (arg == "--methods") c.methods = splitList(value());
+        else if (arg == "--methods") {
+            c.methods = splitList(value());
+            if (c.methods.empty()) throw InputError("--methods needs at least one name");
+        }
         else if (arg == "--samplers") {
             c.samplers.clear();
             for (const std::string& name : splitList(value())) {
@@ -121,34 +159,36 @@ Config parseArguments(int argc, char** argv) {
         else if (arg == "--cache") c.reference.cacheDir = value();
         else throw InputError("unknown argument '" + arg + "' (see the top of bench/converge.cpp)");
     }
-    if (c.scenes.empty() || c.methods.empty() || c.samplers.empty())
-        throw InputError("--scenes, --methods and --samplers need at least one name each");
+    if (c.scenes.empty() || c.samplers.empty()) throw InputError("--scenes and --samplers need at least one name each");
     return c;
 }
 
-// One method with one sampler, progressively: a checkpoint at every power of two,
-// stopped when the next one (twice the work) would overrun the budget, or at --spp.
-Curve measure(const SceneView& view, const std::string& method, SamplerKind sampler, const Config& config,
-              const Reference& reference) {
+// One run, progressively: the method's setup (makeIntegrator: a radiosity solve),
+// then a checkpoint at every power of two, up to --spp or, with a budget, until the
+// next one (twice the rendering) would overrun it, but not before kMinSpp. Every
+// checkpoint's seconds include the setup: a method's cost before its first pixel.
+Curve measure(const SceneView& view, const Run& run, const Config& config, const Reference& reference) {
     platform::Timer setup;
-    const std::unique_ptr<Integrator> integrator = makeIntegrator(method, view, IntegratorSettings{});
-    if (!integrator) throw InputError("unknown method '" + method + "' (see render --help)");
-    double seconds = setup.seconds();
+    const std::unique_ptr<Integrator> integrator = makeIntegrator(run.method, view, IntegratorSettings{});
+    if (!integrator) throw InputError("unknown method '" + run.method + "' (see render --help)");
+    Curve curve{run.method, run.sampler, {}, setup.seconds()};
     Film film(view.scene.camera.width, view.scene.camera.height);
     RenderSettings settings;
     settings.seed = config.seed;
-    settings.sampler = sampler;
-    Curve curve{method, sampler, {}};
+    settings.sampler = run.sampler;
+    double rendering = 0.0;
     for (int spp = 1; spp <= kMaxSpp; spp *= 2) {
         settings.spp = spp;
-        seconds += render(view, *integrator, settings, film, nullptr).seconds;
+        rendering += render(view, *integrator, settings, film, nullptr).seconds;
         settings.firstSample = spp;
-        curve.points.push_back({spp, seconds, imageErrors(film.resolve(), reference.rgb, reference.variance)});
-        if (config.spp > 0 ? 2 * spp > config.spp : 2.0 * seconds > config.budget) break;
+        curve.points.push_back(
+            {spp, curve.setupSeconds + rendering, imageErrors(film.resolve(), reference.rgb, reference.variance)});
+        if (config.spp > 0 ? 2 * spp > config.spp : spp >= kMinSpp && 2.0 * rendering > run.budget) break;
     }
     const Checkpoint& last = curve.points.back();
-    std::fprintf(stderr, "converge: %s %s %s: %d spp in %.2f s, relMSE %.4g\n", view.scene.name.c_str(),
-                 method.c_str(), samplerName(sampler), last.spp, last.seconds, last.errors.relMse);
+    std::fprintf(stderr, "converge: %s %s %s: setup %.2f s, %d spp in %.2f s, relMSE %.4g\n",
+                 view.scene.name.c_str(), run.method.c_str(), samplerName(run.sampler), curve.setupSeconds, last.spp,
+                 last.seconds, last.errors.relMse);
     return curve;
 }
 
@@ -163,8 +203,7 @@ SceneResult measureScene(const std::string& name, const Config& config) {
         name == "furnace" ? exactReference(config.size, config.size, double(kFurnaceLe) / (1.0 - double(kFurnaceAlbedo)))
                           : renderedReference(scene, view, config.reference);
     SceneResult result{scene.name, config.size, config.size, reference.description, reference.spp, {}};
-    for (const std::string& method : config.methods)
-        for (SamplerKind sampler : config.samplers) result.curves.push_back(measure(view, method, sampler, config, reference));
+    for (const Run& run : workload(config)) result.curves.push_back(measure(view, run, config, reference));
     return result;
 }
 
@@ -179,15 +218,17 @@ std::string header(int argc, char** argv) {
     char text[2048];
     std::snprintf(text, sizeof text,
                   "# Convergence report\n\n`%s` on %s, %d threads (%s), SIMD %s.\n\n"
-                  "Checkpoints at spp 1, 2, 4, ...; seconds = the method's setup plus its rendering, wall clock. "
+                  "Checkpoints at spp 1, 2, 4, ...; seconds = the method's setup (in brackets when it shows: a "
+                  "radiosity solve) plus its rendering, wall clock. "
                   "relMSE = mean over pixels and channels of ((x - r)^2 - var r) / (r^2 + eps), eps = %g, "
                   "where var r, the reference's own variance (estimated from its two independent halves), is "
                   "subtracted so a finite reference does not put a floor under the curves (exact references: "
                   "var r = 0). Bias of the mean: mean of x - r. Efficiency: 1 / (relMSE x seconds) at the last "
-                  "checkpoint. Slope: least-squares fit of log relMSE against log seconds from spp %d on; "
-                  "unbiased Monte Carlo gives -1, a slope above %.1f flags a biased method.\n\n",
+                  "checkpoint. Slope: least-squares fit of log relMSE against log rendering seconds (setup left out) "
+                  "over the last %zu checkpoints from spp %d on; unbiased Monte Carlo gives -1, a slope above %.1f "
+                  "flags a biased method.\n\n",
                   command.c_str(), platform::cpuName().c_str(), platform::threadCount(),
-                  platform::threadBackendName(), platform::simdLevel().c_str(), kRelMseEpsilon, kFitFromSpp,
+                  platform::threadBackendName(), platform::simdLevel().c_str(), kRelMseEpsilon, kFitPoints, kFitFromSpp,
                   kBiasedSlope);
     return text;
 }

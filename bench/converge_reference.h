@@ -44,7 +44,7 @@ inline Reference exactReference(int width, int height, double value) {
 
 struct ReferenceRequest {
     std::string cacheDir = ".cache/references";
-    int spp = 1024;           // split into two halves of spp / 2
+    int spp = 4096;           // split into two halves of spp / 2
     bool regenerate = false;  // render even when the cache is valid
 };
 

@@ -11,6 +11,7 @@
 
 #include "bench/converge_metrics.h"
 #include "core/sampler.h"
+#include "integrator/integrator.h"
 
 namespace rt::bench {
 
@@ -24,6 +25,7 @@ struct Curve {
     std::string method;
     SamplerKind sampler = SamplerKind::Independent;
     std::vector<Checkpoint> points;  // spp 1, 2, 4, ...
+    double setupSeconds = 0.0;       // before the first sample (a radiosity solve), in every point's seconds
 };
 
 struct SceneResult {
@@ -34,9 +36,12 @@ struct SceneResult {
     std::vector<Curve> curves;
 };
 
-// The slope is fitted over checkpoints from this spp on: the first few are dominated
-// by fixed costs (thread start, the first pass), not by sampling.
+// The slope is fitted over the last kFitPoints checkpoints from kFitFromSpp on,
+// against the rendering seconds (setup left out): the first few are dominated by
+// fixed costs (thread start, the first pass), a setup would squeeze the time axis, and
+// a bias shows only at the end, once the noise has fallen below it.
 constexpr int kFitFromSpp = 4;
+constexpr size_t kFitPoints = 4;
 // A relMSE slope above this means the error stops falling: a biased method.
 constexpr double kBiasedSlope = -0.5;
 // A rendered reference should have this many times the samples of any checkpoint: its
@@ -56,10 +61,13 @@ inline CurveSummary summarize(const Curve& c, double targetRelMse) {
         seconds.push_back(p.seconds);
         relMse.push_back(p.errors.relMse);
         if (p.spp >= kFitFromSpp) {
-            fitSeconds.push_back(p.seconds);
+            fitSeconds.push_back(p.seconds - c.setupSeconds);
             fitRelMse.push_back(p.errors.relMse);
         }
     }
+    const size_t skip = fitSeconds.size() > kFitPoints ? fitSeconds.size() - kFitPoints : 0;
+    fitSeconds.erase(fitSeconds.begin(), fitSeconds.begin() + skip);
+    fitRelMse.erase(fitRelMse.begin(), fitRelMse.begin() + skip);
     const Checkpoint& last = c.points.back();
     CurveSummary s;
     s.slope = logLogSlope(fitSeconds, fitRelMse);
@@ -67,8 +75,10 @@ inline CurveSummary summarize(const Curve& c, double targetRelMse) {
     s.efficiency = efficiency(last.errors.relMse, last.seconds);
     s.timeToTarget = timeToReach(seconds, relMse, targetRelMse);
     if (std::isnan(s.timeToTarget) && s.slope <= kBiasedSlope && last.errors.relMse > 0.0) {
-        // relMSE = relMSE_last (t / t_last)^slope, solved for relMSE = target.
-        s.timeToTarget = last.seconds * std::pow(targetRelMse / last.errors.relMse, 1.0 / s.slope);
+        // relMSE = relMSE_last (t / t_last)^slope in rendering seconds t, solved for
+        // relMSE = target; the setup comes once on top.
+        s.timeToTarget = c.setupSeconds + (last.seconds - c.setupSeconds) *
+                                              std::pow(targetRelMse / last.errors.relMse, 1.0 / s.slope);
         s.extrapolated = true;
     }
     return s;
@@ -119,6 +129,17 @@ inline std::string fixedOr(double v, const char* format, const char* otherwise) 
     return text;
 }
 
+// One line in words for a run the slope flags: where its error levels off, and what
+// its method leaves out (render --help's description) when it is a known method.
+inline std::string biasedNote(const Curve& c) {
+    const Checkpoint& last = c.points.back();
+    char text[256];
+    std::snprintf(text, sizeof text, "- %s %s: relMSE %.3g at %d spp, bias of the mean %.3g", c.method.c_str(),
+                  samplerName(c.sampler), last.errors.relMse, last.spp, last.errors.bias);
+    const IntegratorInfo* info = findIntegrator(c.method);
+    return text + (info ? std::string(". ") + info->description : std::string()) + ".\n";
+}
+
 // targetRelMse <= 0: automaticTarget. plotFile: "" when there is no plot.
 inline std::string markdownSection(const SceneResult& r, double targetRelMse, const std::string& plotFile) {
     const bool automatic = !(targetRelMse > 0.0);
@@ -127,8 +148,11 @@ inline std::string markdownSection(const SceneResult& r, double targetRelMse, co
     std::snprintf(text, sizeof text, "## %s (%dx%d)\n\nReference: %s.\n\n", r.scene.c_str(), r.width, r.height,
                   r.reference.c_str());
     std::string out = text;
+    // Only the unbiased runs' errors can fall to the reference's noise; the biased ones
+    // level off far above it, however many samples they take.
     int mostSpp = 0;
-    for (const Curve& c : r.curves) mostSpp = std::max(mostSpp, c.points.back().spp);
+    for (const Curve& c : r.curves)
+        if (!summarize(c, targetRelMse).biased) mostSpp = std::max(mostSpp, c.points.back().spp);
     if (r.referenceSpp > 0 && mostSpp * kReferenceSppFactor > r.referenceSpp) {
         std::snprintf(text, sizeof text,
                       "**Warning:** the reference has fewer than %d times the samples of the last checkpoints "
@@ -138,12 +162,13 @@ inline std::string markdownSection(const SceneResult& r, double targetRelMse, co
     }
     std::snprintf(text, sizeof text,
                   "Target relMSE %.3g%s.\n\n"
-                  "| method | sampler | spp | seconds | relMSE | bias of the mean | time to relMSE %.3g | "
+                  "| method | sampler | spp | seconds (setup) | relMSE | bias of the mean | time to relMSE %.3g | "
                   "efficiency 1/(relMSE x s) | slope |\n|---|---|---:|---:|---:|---:|---:|---:|---|\n",
                   targetRelMse,
                   automatic ? " (the 1-2-5 step at or above the median final relMSE of the unbiased runs)" : "",
                   targetRelMse);
     out += text;
+    std::string biasedNotes;
     for (const Curve& c : r.curves) {
         const CurveSummary s = summarize(c, targetRelMse);
         const Checkpoint& last = c.points.back();
@@ -151,11 +176,16 @@ inline std::string markdownSection(const SceneResult& r, double targetRelMse, co
             fixedOr(s.slope, "%.2f", "n/a") + (s.biased ? " **biased? the error stops falling**" : "");
         const std::string time =
             fixedOr(s.timeToTarget, s.extrapolated ? "~%.3g s (extrapolated)" : "%.2f s", "not reached");
-        std::snprintf(text, sizeof text, "| %s | %s | %d | %.2f | %.4g | %.3g | %s | %.4g | %s |\n", c.method.c_str(),
-                      samplerName(c.sampler), last.spp, last.seconds, last.errors.relMse, last.errors.bias,
-                      time.c_str(), s.efficiency, slope.c_str());
+        const std::string setup = c.setupSeconds >= 0.005 ? fixedOr(c.setupSeconds, " (%.2f)", "") : "";
+        std::snprintf(text, sizeof text, "| %s | %s | %d | %.2f%s | %.4g | %.3g | %s | %.4g | %s |\n",
+                      c.method.c_str(), samplerName(c.sampler), last.spp, last.seconds, setup.c_str(),
+                      last.errors.relMse, last.errors.bias, time.c_str(), s.efficiency, slope.c_str());
         out += text;
+        if (s.biased) biasedNotes += biasedNote(c);
     }
+    if (!biasedNotes.empty())
+        out += "\nFlagged by the slope: more time no longer lowers the error, so these runs converge to a different "
+               "image than the reference (their relMSE levels off at the squared bias):\n\n" + biasedNotes;
     // The samplers side by side for every method run with both: the efficiency ratio
     // (timing noise included) and the relMSE ratio at equal spp (the samplers alone).
     std::string ratios;
@@ -178,11 +208,15 @@ inline std::string markdownSection(const SceneResult& r, double targetRelMse, co
 }
 
 // A gnuplot script drawing sqrt(relMSE) against seconds, log-log, one curve per
-// method and sampler, with a c / sqrt(t) guide through the first curve's end.
+// method and sampler (a colour and point per method, solid for independent and dashed
+// for sobol), with a c / sqrt(t) guide through the first curve's end.
 inline std::string gnuplotScript(const SceneResult& r, const std::string& pngPath) {
-    std::string out = "set terminal pngcairo size 900,600\nset output '" + pngPath +
-                      "'\nset logscale xy\nset grid\nset key outside right\n"
-                      "set xlabel 'seconds'\nset ylabel 'relative RMSE = sqrt(relMSE)'\nset title '" +
+    // Ten colours that stay apart on white (matplotlib's tab10).
+    static const char* const kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                           "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+    std::string out = "set terminal pngcairo size 760,620 font ',10'\nset output '" + pngPath +
+                      "'\nset logscale xy\nset grid\nset key below maxcols 3 samplen 3\n"
+                      "set xlabel 'seconds (setup included)'\nset ylabel 'relative RMSE = sqrt(relMSE)'\nset title '" +
                       r.scene + "'\n";
     char line[256];
     const Checkpoint& anchor = r.curves.front().points.back();
@@ -198,13 +232,18 @@ inline std::string gnuplotScript(const SceneResult& r, const std::string& pngPat
         }
         out += "EOD\n";
     }
+    std::vector<std::string> methods;  // in order of first appearance: the colour index
     out += "plot ";
     for (size_t i = 0; i < r.curves.size(); ++i) {
         const Curve& c = r.curves[i];
-        out += "$curve" + std::to_string(i) + " using 1:2 with linespoints title '" + c.method + " " +
-               samplerName(c.sampler) + "', ";
+        const size_t m = size_t(std::find(methods.begin(), methods.end(), c.method) - methods.begin());
+        if (m == methods.size()) methods.push_back(c.method);
+        std::snprintf(line, sizeof line, "$curve%zu using 1:2 with linespoints lc rgb '%s' pt %zu dt %d title '%s %s', ",
+                      i, kColours[m % 10], 1 + m % 13, c.sampler == SamplerKind::Sobol ? 2 : 1, c.method.c_str(),
+                      samplerName(c.sampler));
+        out += line;
     }
-    return out + "guide(x) with lines dashtype 2 lc 'black' title '1/sqrt(t)'\n";
+    return out + "guide(x) with lines dashtype 3 lc 'black' title '1/sqrt(t)'\n";
 }
 
 }  // namespace rt::bench

@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "bench/converge_report.h"
@@ -91,4 +92,97 @@ TEST_CASE("convergence: the automatic target is the 1-2-5 step at or above the m
     CHECK(automaticTarget({curve(0.03), curve(0.031), curve(0.02), curve(1.2)}) == doctest::Approx(0.05));
     CHECK(automaticTarget({curve(0.2)}) == doctest::Approx(0.2));  // exactly a step
     CHECK(automaticTarget({curve(0.21)}) == doctest::Approx(0.5));
+}
+
+TEST_CASE("convergence: the noise floor can take the error below zero, the RMSE stays at 0") {
+    // Squared difference 0.01, the reference's variance 0.04: at the noise floor.
+    const ImageErrors e = imageErrors({1.1f}, {1.0f}, {0.04});
+    CHECK(e.rmse == 0.0);
+    CHECK(e.relMse == doctest::Approx((0.01 - 0.04) / (1.0 + kRelMseEpsilon)));
+    CHECK(e.mae == doctest::Approx(0.1));
+}
+
+namespace {
+// relMSE = noise / n + floor at spp n = 1, 2, ..., 512, with seconds = setup + 0.01 n.
+Curve syntheticCurve(const char* method, double noise, double floor, double setup) {
+    Curve c;
+    c.method = method;
+    c.setupSeconds = setup;
+    for (int spp = 1; spp <= 512; spp *= 2) c.points.push_back({spp, setup + 0.01 * spp, {0, noise / spp + floor, 0, 0}});
+    return c;
+}
+}  // namespace
+
+TEST_CASE("convergence: the slope is fitted on the tail, against rendering seconds") {
+    // A setup of 10 s before 0.01 s per sample: against total seconds the curve would look
+    // almost vertical; against rendering seconds it is the 1/n it is.
+    const Curve slow = syntheticCurve("radiosity", 1.0, 0.0, 10.0);
+    const CurveSummary s = summarize(slow, 1.0 / 2048);
+    CHECK(s.slope == doctest::Approx(-1.0));
+    CHECK_FALSE(s.biased);
+    // The target is 4x below the last relMSE: 4x the rendering, the setup once.
+    CHECK(s.extrapolated);
+    CHECK(s.timeToTarget == doctest::Approx(10.0 + 4 * 5.12));
+    CHECK(s.efficiency == doctest::Approx(512 / (10.0 + 5.12)));
+
+    // Falling like 1/n at first, then level at a bias^2 of 0.003 (what radiosity does):
+    // over all checkpoints from spp 4 the slope would be about -0.6 and pass as unbiased;
+    // the last kFitPoints see the floor.
+    const Curve floored = syntheticCurve("radiosity", 0.3, 0.003, 0.0);
+    std::vector<double> seconds, relMse;
+    for (const Checkpoint& p : floored.points)
+        if (p.spp >= kFitFromSpp) {
+            seconds.push_back(p.seconds);
+            relMse.push_back(p.errors.relMse);
+        }
+    CHECK(logLogSlope(seconds, relMse) < kBiasedSlope);
+    const CurveSummary f = summarize(floored, 0.001);
+    CHECK(f.biased);
+    CHECK(std::isnan(f.timeToTarget));  // below the floor: never, and no extrapolation
+    CHECK(summarize(floored, 0.01).timeToTarget < 5.12);  // above it: reached within the budget
+}
+
+TEST_CASE("convergence: the table says in words which runs converge elsewhere") {
+    SceneResult r;
+    r.scene = "cornell";
+    r.width = r.height = 8;
+    r.reference = "test";
+    r.referenceSpp = 1 << 16;
+    r.curves = {syntheticCurve("pt-mis", 1.0, 0.0, 0.0), syntheticCurve("whitted", 0.1, 0.2, 0.0),
+                syntheticCurve("radiosity", 0.1, 0.003, 0.25)};
+    const std::string md = markdownSection(r, 0.01, "");
+    CHECK(md.find("| pt-mis | independent | 512 | 5.12 | ") != std::string::npos);
+    CHECK(md.find("| radiosity | independent | 512 | 5.37 (0.25) | ") != std::string::npos);  // setup shown
+    CHECK(md.find("- pt-mis") == std::string::npos);
+    CHECK(md.find("- whitted independent: relMSE 0.2") != std::string::npos);
+    CHECK(md.find(findIntegrator("whitted")->description) != std::string::npos);
+    CHECK(md.find("- radiosity independent: relMSE 0.0032") != std::string::npos);
+    CHECK(md.find("Warning") == std::string::npos);  // 512 spp against 65536
+
+    // The reference warning counts only the unbiased runs: they alone reach its noise.
+    r.referenceSpp = 1024;
+    CHECK(markdownSection(r, 0.01, "").find("Warning") != std::string::npos);  // pt-mis at 512
+    r.curves.erase(r.curves.begin());
+    CHECK(markdownSection(r, 0.01, "").find("Warning") == std::string::npos);
+}
+
+TEST_CASE("convergence: CSV rows and plot styles") {
+    SceneResult r;
+    r.scene = "s";
+    Curve c;
+    c.method = "pt-nee";
+    c.sampler = SamplerKind::Sobol;
+    c.points = {{4, 0.5, {0.25, 0.125, 0.2, -0.01}}};
+    r.curves = {c, syntheticCurve("pt-mis", 1.0, 0.0, 0.0), c};
+    r.curves[2].sampler = SamplerKind::Independent;
+    const std::string csv = csvRows(r);
+    CHECK(csv.substr(0, csv.find('\n') + 1) == "s,pt-nee,sobol,4,0.500000,0.25,0.125,0.2,-0.01\n");
+    // One colour per method, whatever the sampler; sobol dashed.
+    const std::string gp = gnuplotScript(r, "s.png");
+    CHECK(gp.find("$curve0 using 1:2 with linespoints lc rgb '#1f77b4' pt 1 dt 2 title 'pt-nee sobol'") !=
+          std::string::npos);
+    CHECK(gp.find("$curve1 using 1:2 with linespoints lc rgb '#ff7f0e' pt 2 dt 1 title 'pt-mis independent'") !=
+          std::string::npos);
+    CHECK(gp.find("$curve2 using 1:2 with linespoints lc rgb '#1f77b4' pt 1 dt 1 title 'pt-nee independent'") !=
+          std::string::npos);
 }
