@@ -66,7 +66,7 @@ const std::map<std::string, std::string> kExpected = {
     {"mtl-nan.obj", "mtl-nan.mtl:2: non-finite number 'nan'"},
     {"mtl-negative.obj", "mtl-negative.mtl:3: negative Ks"},
     {"mtl-two-numbers.obj", "mtl-two-numbers.mtl:3: Kd needs 3 numbers (R G B) or 1 (grey)"},
-    {"mtl-dissolve.obj", "mtl-dissolve.mtl:3: d must be in [0, 1]"},
+    {"mtl-missing-number.obj", "mtl-missing-number.mtl:2: missing number"},
     {"mtl-illum.obj", "mtl-illum.mtl:2: bad integer '1.5'"},
     {"mtl-spectral.obj", "mtl-spectral.mtl:2: Kd spectral is not supported"},
     {"mtl-huge.obj", "mtl-huge.mtl:3: number '1e39' overflows float"},

@@ -12,6 +12,7 @@
 #include "scene/obj_loader.h"
 #include "scene/scene_file.h"
 #include "scene/tokens.h"
+#include "render_harness.h"
 #include "scratch_dir.h"
 
 namespace rt {
@@ -176,6 +177,95 @@ TEST_CASE("OBJ: a mirroring transform keeps each triangle's front side") {
     checkColor(s.normals[0], Vec3(0, 0, 1));
 }
 
+TEST_CASE("OBJ: vertex normals decide the front side; the winding is turned to follow them") {
+    ScratchDir dir;
+    // Wound to face +z, with normals toward -z, the one direction in which the triangles
+    // of the second face agree with their normals.
+    Scene s;
+    std::vector<std::string> warnings;
+    loadObj(dir.write("against.obj",
+                      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvn 0 0 -1\nvn 0 0 1\n"
+                      "f 1//1 2//1 3//1 4//1\n"     // against its normals: turned
+                      "f 1//2 2//2 3//2\n"          // with them: kept
+                      "f 1 2 4\n"),                 // no normals: the winding decides
+            s, warnings);
+    REQUIRE(s.triangles.size() == 4);
+    for (int i = 0; i < 2; ++i) {
+        checkColor(geometricNormal(s, s.triangles[size_t(i)]), Vec3(0, 0, -1));
+        for (const uint32_t n : s.normalIndices(uint32_t(i))) checkColor(s.normals[n], Vec3(0, 0, -1));
+    }
+    CHECK(s.triangles[2].v == std::array<uint32_t, 3>{0, 1, 2});
+    checkColor(geometricNormal(s, s.triangles[3]), Vec3(0, 0, 1));
+    CHECK(warnings.size() == 1);
+    CHECK(anyWarningHas(warnings, "against.obj: 2 triangles wound against their vertex normals"));
+}
+
+TEST_CASE("OBJ: a lamp wound away from the camera, normals toward it, is seen lit") {
+    ScratchDir dir;
+    dir.write("lamp.mtl", "newmtl lamp\nKd 0 0 0\nKe 2 2 2\n");
+    // Wound to face +z; a bare OBJ is framed from -z, where its normals point.
+    const std::string obj = dir.write("lamp.obj",
+                                      "mtllib lamp.mtl\nusemtl lamp\n"
+                                      "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvn 0 0 -1\n"
+                                      "f 1//1 2//1 3//1 4//1\n");
+    std::vector<std::string> warnings;
+    Scene s = loadScene(obj, warnings);
+    REQUIRE(s.camera.eye.z < 0.0f);
+    s.camera.width = s.camera.height = 8;
+    test::RenderJob job;
+    job.spp = 4;
+    const test::Rendered r = test::renderScene(s, job);
+    // Every camera ray in the middle hits the lamp's front: radiance exactly Ke.
+    for (int c = 0; c < 3; ++c) CHECK(test::regionMean(r.film, c, 3, 3, 5, 5).mean == doctest::Approx(2.0));
+}
+
+TEST_CASE("OBJ: a glass sphere wound inward with outward normals loads as the outward-wound one") {
+    ScratchDir dir;
+    dir.write("glass.mtl", "newmtl glass\nillum 7\nNi 1.5\n");
+    // A UV sphere of triangles, vertex normals outward; inward swaps each face's last two corners.
+    const int rings = 6, segments = 8;
+    std::string vertices = "mtllib glass.mtl\nusemtl glass\n", outward, inward;
+    for (int i = 0; i <= rings; ++i)
+        for (int j = 0; j < segments; ++j) {
+            const double theta = kPi * i / rings, phi = 2.0 * kPi * j / segments;
+            const std::string p = std::to_string(std::sin(theta) * std::cos(phi)) + " " +
+                                  std::to_string(std::cos(theta)) + " " +
+                                  std::to_string(std::sin(theta) * std::sin(phi)) + "\n";
+            vertices += "v " + p + "vn " + p;
+        }
+    const auto corner = [&](int i, int j) {
+        const std::string k = std::to_string(i * segments + (j % segments) + 1);
+        return " " + k + "//" + k;
+    };
+    for (int i = 0; i < rings; ++i)
+        for (int j = 0; j < segments; ++j) {
+            // Counter-clockwise seen from outside: (i, j), (i + 1, j + 1), (i + 1, j) ...
+            const std::string a = corner(i, j), b = corner(i + 1, j + 1), c = corner(i + 1, j), d = corner(i, j + 1);
+            outward += "f" + a + b + c + "\nf" + a + d + b + "\n";
+            inward += "f" + a + c + b + "\nf" + a + b + d + "\n";
+        }
+    Scene out, in;
+    std::vector<std::string> outWarnings, inWarnings;
+    loadObj(dir.write("outward.obj", vertices + outward), out, outWarnings);
+    loadObj(dir.write("inward.obj", vertices + inward), in, inWarnings);
+    CHECK(outWarnings.empty());
+    REQUIRE(in.triangles.size() == out.triangles.size());
+    CHECK(in.triangles.size() + in.degenerateSkipped == size_t(2 * rings * segments));
+    CHECK(anyWarningHas(inWarnings, std::to_string(in.triangles.size()) + " triangles wound against"));
+    for (size_t t = 0; t < out.triangles.size(); ++t) {
+        CAPTURE(t);
+        CHECK(in.triangles[t].v == out.triangles[t].v);
+        CHECK(in.normalIndices(uint32_t(t)) == out.normalIndices(uint32_t(t)));
+        // Front outside: the side glass is entered from.
+        const Triangle& tri = out.triangles[t];
+        CHECK(glm::dot(geometricNormal(out, tri), out.positions[tri.v[0]] + out.positions[tri.v[1]] +
+                                                       out.positions[tri.v[2]]) > 0.0f);
+    }
+    CHECK(in.positions == out.positions);
+    CHECK(in.normals == out.normals);
+    CHECK(materialNamed(in, "glass").ior == doctest::Approx(1.5f));
+}
+
 TEST_CASE("OBJ: several meshes append to one scene") {
     ScratchDir dir;
     dir.write("a.mtl", "newmtl red\nKd 0.8 0 0\n");
@@ -257,17 +347,17 @@ TEST_CASE("MTL: every mapping onto kd, Phong ks/ns, mirror km, glass ior, emissi
               "newmtl emitter\nKd 0 0 0\nKe 10 9 8\n"
               "newmtl mirror\nillum 5\nKd 0 0 0\nKs 0.9 0.8 0.7\n"
               "newmtl mirror-plain\nillum 5\nKd 0 0 0\nKs 0 0 0\n"
-              "newmtl glass\nillum 7\nKd 0 0 0\nKs 1 1 1\nNi 1.6\nTf 0.9 0.9 1\n"
-              "newmtl glass-default\nillum 7\nKd 0 0 0\n"
-              "newmtl water\nKd 0 0 0\nNi 1.33\nd 0.5\n"
-              "newmtl tr-glass\nKd 0 0 0\nNi 1.5\nTr 0.3\n"
+              "newmtl glass\nillum 7\nKd 0 0 0\nKs 1 1 1\nNi 1.6\nTf 1 1 1\n"
+              "newmtl glass-default\nillum 4\nKd 0 0 0\n"
+              "newmtl cutout\nKd 0.5 0.5 0.5\nNi 1.45\nd 0.5\n"  // as Blender writes it: not glass
+              "newmtl tr-cutout\nKd 0 0 0\nNi 1.5\nTr 0.3\n"
               "newmtl opaque-tf\nillum 2\nKd 0.5 0.5 0.5\nNi 1.5\nTf 1 1 1\n"
               "newmtl bright\nKd 0.8 0.4 0.2\nKs 0.5 0.5 0.5\n"
               "newmtl alpha\nKd 0.5 0.5 0.5\nd 0.5\n"
               "newmtl textured\nKd 0.5 0.5 0.5\nmap_Kd wood.png\n");
     std::string text = "mtllib all.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n";
     for (const char* m : {"diffuse", "grey", "phong", "emitter", "mirror", "mirror-plain", "glass",
-                          "glass-default", "water", "tr-glass", "opaque-tf", "bright", "alpha", "textured"})
+                          "glass-default", "cutout", "tr-cutout", "opaque-tf", "bright", "alpha", "textured"})
         text += std::string("usemtl ") + m + "\nf 1 2 3\n";
     Scene s;
     std::vector<std::string> warnings;
@@ -291,12 +381,17 @@ TEST_CASE("MTL: every mapping onto kd, Phong ks/ns, mirror km, glass ior, emissi
 
     const Material& glass = materialNamed(s, "glass");
     CHECK(glass.ior == doctest::Approx(1.6f));
-    checkColor(glass.km, Vec3(0.9f, 0.9f, 1.0f));
+    checkColor(glass.km, Vec3(1.0f));
     checkColor(glass.ks, Vec3(0.0f));  // Ks is the reflection colour in illum 7
     CHECK(materialNamed(s, "glass-default").ior == doctest::Approx(1.5f));
     checkColor(materialNamed(s, "glass-default").km, Vec3(1.0f));
-    CHECK(materialNamed(s, "water").ior == doctest::Approx(1.33f));
-    CHECK(materialNamed(s, "tr-glass").ior == doctest::Approx(1.5f));
+    // Ni with d < 1 (or Tr > 0) is no glass without a transparent illum model.
+    for (const char* name : {"cutout", "tr-cutout"}) {
+        CAPTURE(name);
+        CHECK(materialNamed(s, name).ior < 0.0f);
+        checkColor(materialNamed(s, name).km, Vec3(0.0f));
+    }
+    checkColor(materialNamed(s, "cutout").kd, Vec3(0.5f));
     // Tf 1 1 1 on an opaque material, as some exporters write it, is not glass.
     CHECK(materialNamed(s, "opaque-tf").ior < 0.0f);
     checkColor(materialNamed(s, "opaque-tf").km, Vec3(0.0f));
@@ -307,9 +402,131 @@ TEST_CASE("MTL: every mapping onto kd, Phong ks/ns, mirror km, glass ior, emissi
     checkColor(bright.ks, Vec3(0.5f) / 1.3f);
     CHECK(maxComponent(bright.kd + bright.ks + bright.km) == doctest::Approx(1.0f));
     CHECK(anyWarningHas(warnings, "material 'bright': kd+ks+km reaches 1.3 > 1"));
-    CHECK(anyWarningHas(warnings, "material 'alpha': partial opacity"));
+    for (const char* name : {"alpha", "cutout", "tr-cutout"})
+        CHECK(anyWarningHas(warnings, "material '" + std::string(name) + "': partial opacity"));
     CHECK(anyWarningHas(warnings, "all.mtl: texture maps are not supported"));
-    CHECK(warnings.size() == 3);
+    CHECK(warnings.size() == 5);
+}
+
+namespace {
+
+// Loads one triangle per material that the MTL text defines (each "newmtl NAME\n").
+Scene loadMaterials(ScratchDir& dir, const std::string& mtl, std::vector<std::string>& warnings) {
+    dir.write("m.mtl", mtl);
+    std::string text = "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    for (size_t at = mtl.find("newmtl "); at != std::string::npos; at = mtl.find("newmtl ", at + 1)) {
+        const size_t name = at + 7;
+        text += "usemtl " + mtl.substr(name, mtl.find('\n', name) - name) + "\nf 1 2 3\n";
+    }
+    Scene s;
+    loadObj(dir.write("m.obj", text), s, warnings);
+    return s;
+}
+
+}  // namespace
+
+TEST_CASE("MTL: glass (illum 4, 6, 7, 9) is clear glass: Kd and Tf dropped with a warning") {
+    ScratchDir dir;
+    std::vector<std::string> warnings;
+    // McGuire's CornellBox-Sphere rightSphere, and glass of the other three models.
+    const Scene s = loadMaterials(dir,
+                                  "newmtl rightSphere\nKa 0 0 0\nKd 0.01 0.01 0.01\nKs 0 0 0\nTf 0.1 0.1 0.1\n"
+                                  "Ni 2.5\nillum 7\n"
+                                  "newmtl g4\nillum 4\nNi 1.4\n"
+                                  "newmtl g6\nillum 6\nNi 1.4\nTf 1 1 1\n"
+                                  "newmtl g9\nillum 9\nNi 1.4\nKs 1 1 1\n",
+                                  warnings);
+    const Material& sphere = materialNamed(s, "rightSphere");
+    CHECK(sphere.ior == doctest::Approx(2.5f));
+    checkColor(sphere.km, Vec3(1.0f));
+    checkColor(sphere.kd, Vec3(0.0f));
+    checkColor(sphere.ks, Vec3(0.0f));
+    for (const char* name : {"g4", "g6", "g9"}) {
+        CAPTURE(name);
+        const Material& m = materialNamed(s, name);
+        CHECK(m.ior == doctest::Approx(1.4f));
+        checkColor(m.km, Vec3(1.0f));
+        checkColor(m.kd + m.ks, Vec3(0.0f));
+    }
+    REQUIRE(warnings.size() == 2);  // white or absent Tf and black Kd are fine
+    CHECK(anyWarningHas(warnings, "material 'rightSphere': Kd on glass (illum 7) is dropped"));
+    CHECK(anyWarningHas(warnings, "material 'rightSphere': Tf is ignored"));
+}
+
+TEST_CASE("MTL: Ks follows the illum model: none under 0 and 1, Phong under 2, mirror under 3") {
+    ScratchDir dir;
+    std::vector<std::string> warnings;
+    const Scene s = loadMaterials(dir,
+                                  "newmtl constant\nillum 0\nKd 0.4 0.4 0.4\n"
+                                  "newmtl matte\nillum 1\nKd 0.5 0.5 0.5\nKs 0.3 0.3 0.3\nNs 10\n"
+                                  "newmtl phong\nillum 2\nKd 0.5 0.5 0.5\nKs 0.3 0.3 0.3\nNs 10\n"
+                                  "newmtl no-illum\nKd 0.5 0.5 0.5\nKs 0.3 0.3 0.3\nNs 10\n"
+                                  "newmtl reflective\nillum 3\nKd 0.3 0.2 0.1\nKs 0.5 0.5 0.5\n"
+                                  "newmtl bright-reflective\nillum 3\nKd 0.8 0.8 0.8\nKs 0.8 0.8 0.8\n",
+                                  warnings);
+    checkColor(materialNamed(s, "constant").kd, Vec3(0.4f));
+    const Material& matte = materialNamed(s, "matte");
+    checkColor(matte.kd, Vec3(0.5f));
+    checkColor(matte.ks, Vec3(0.0f));
+    // Without an illum line a material is illum 2, not tinyobjloader's 0.
+    for (const char* name : {"phong", "no-illum"}) {
+        CAPTURE(name);
+        checkColor(materialNamed(s, name).ks, Vec3(0.3f));
+        CHECK(materialNamed(s, name).ns == 10.0f);
+    }
+    const Material& reflective = materialNamed(s, "reflective");
+    checkColor(reflective.kd, Vec3(0.3f, 0.2f, 0.1f));
+    checkColor(reflective.km, Vec3(0.5f));
+    checkColor(reflective.ks, Vec3(0.0f));
+    CHECK(reflective.ior < 0.0f);
+    const Material& bright = materialNamed(s, "bright-reflective");  // 1.6: scaled to 1
+    checkColor(bright.kd, Vec3(0.5f));
+    checkColor(bright.km, Vec3(0.5f));
+    REQUIRE(warnings.size() == 2);
+    CHECK(anyWarningHas(warnings, "material 'matte': Ks is ignored under illum 1"));
+    CHECK(anyWarningHas(warnings, "material 'bright-reflective': kd+ks+km reaches 1.6 > 1"));
+}
+
+TEST_CASE("MTL: harmless out-of-range values are warnings naming the line, and the value used") {
+    ScratchDir dir;
+    std::vector<std::string> warnings;
+    const Scene s = loadMaterials(dir,
+                                  "newmtl zero-ni\nillum 7\nNi 0\n"              // lines 1-3
+                                  "newmtl negative-ni\nKd 0.5 0.5 0.5\nNi -1\n"  // 4-6
+                                  "newmtl illum-12\nillum 12\nKs 0.3 0.3 0.3\n"  // 7-9
+                                  "newmtl illum-minus\nillum -1\nKs 0.3 0.3 0.3\n"
+                                  "newmtl negative-ns\nKs 0.3 0.3 0.3\nNs -5\n"  // 13-15
+                                  "newmtl d-2\nKd 0.5 0.5 0.5\nd 2\n"            // 16-18
+                                  "newmtl d-minus\nKd 0.5 0.5 0.5\nd -0.5\n"
+                                  "newmtl tr-2\nKd 0.5 0.5 0.5\nTr 2\n",         // 22-24
+                                  warnings);
+    CHECK(materialNamed(s, "zero-ni").ior == doctest::Approx(1.5f));
+    checkColor(materialNamed(s, "zero-ni").km, Vec3(1.0f));
+    CHECK(materialNamed(s, "negative-ni").ior < 0.0f);
+    checkColor(materialNamed(s, "negative-ni").kd, Vec3(0.5f));
+    // Out-of-range illum is 2: Phong, Ks kept.
+    for (const char* name : {"illum-12", "illum-minus"}) {
+        CAPTURE(name);
+        checkColor(materialNamed(s, name).ks, Vec3(0.3f));
+        CHECK(materialNamed(s, name).ior < 0.0f);
+    }
+    CHECK(materialNamed(s, "negative-ns").ns == 0.0f);
+    for (const char* name : {"d-2", "d-minus", "tr-2"}) checkColor(materialNamed(s, name).kd, Vec3(0.5f));
+    const std::string expected[] = {
+        "m.mtl:3: Ni 0 is not above 0; ignored",
+        "m.mtl:6: Ni -1 is not above 0; ignored",
+        "m.mtl:8: illum 12 is not a model (0 to 10); using 2",
+        "m.mtl:11: illum -1 is not a model (0 to 10); using 2",
+        "m.mtl:15: Ns -5 is negative; using 0",
+        "m.mtl:18: d 2 is outside [0, 1]; using 1",
+        "m.mtl:21: d -0.5 is outside [0, 1]; using 0",
+        "m.mtl:24: Tr 2 is outside [0, 1]; using 1",
+        // d 2 is clamped to opaque; d -0.5 to 0 and Tr 2 to 1 (d 0): fully transparent.
+        "material 'd-minus': partial opacity",
+        "material 'tr-2': partial opacity",
+    };
+    for (const std::string& e : expected) CHECK_MESSAGE(anyWarningHas(warnings, e), e);
+    CHECK(warnings.size() == std::size(expected));
 }
 
 TEST_CASE("MTL: a missing library gives a warning and grey diffuse") {

@@ -25,62 +25,99 @@ float singleNumber(WordCursor& in) {
     return x;
 }
 
-// Checks one statement we map (tinyobjloader reads a bad number as 0 and "Kd 0.5" as
-// red). Returns the line to hand on in its place, or an empty string for as is.
-std::string checkStatement(WordCursor& in, const std::vector<std::string_view>& words, bool& texturesSeen) {
-    const std::string_view key = words[0];
-    if (key == "newmtl") {
-        in.word("material name after newmtl");
-    } else if (isColorKey(key)) {
+// Checks each statement we map, line by line, before tinyobjloader reads the text (it
+// reads a bad number as 0 and "Kd 0.5" as red). Unreadable values are errors; harmless
+// out-of-range ones (exporters write them) are warnings, and the line handed on then
+// carries the value used.
+class MtlChecker {
+public:
+    MtlChecker(const std::string& path, std::vector<std::string>& warnings) : path_(path), warnings_(warnings) {}
+
+    // The line to hand on in place of line, or an empty string for as is.
+    std::string statement(WordCursor& in, const std::vector<std::string_view>& words, std::string_view line) {
+        const std::string_view key = words[0];
+        if (key == "newmtl") {
+            in.word("material name after newmtl");
+            // A material without illum is illum 2 (highlights on), not tinyobjloader's 0,
+            // which has no Ks. An illum line later in the material overrides this one.
+            return std::string(line) + "\nillum 2";
+        }
+        if (isColorKey(key)) return color(in, words);
+        if (key == "Ns") {
+            const float x = singleNumber(in);
+            if (x < 0.0f) return replaced(in, "Ns " + formatNumber(x) + " is negative; using 0", "Ns 0");
+        } else if (key == "Ni") {
+            const float x = singleNumber(in);
+            // Commented out, so tinyobjloader keeps its default (1), and glass uses 1.5.
+            if (x <= 0.0f) return replaced(in, "Ni " + formatNumber(x) + " is not above 0; ignored", "#");
+        } else if (key == "d" || key == "Tr") {
+            const float x = singleNumber(in);
+            if (x < 0.0f || x > 1.0f) {
+                const std::string used = x < 0.0f ? "0" : "1";
+                return replaced(in, std::string(key) + " " + formatNumber(x) + " is outside [0, 1]; using " + used,
+                                std::string(key) + " " + used);
+            }
+        } else if (key == "illum") {
+            const long long model = in.integer();
+            in.expectEnd();
+            if (model < 0 || model > 10)
+                return replaced(in, "illum " + std::to_string(model) + " is not a model (0 to 10); using 2",
+                                "illum 2");
+        } else if (isTextureKey(key)) {
+            texturesSeen_ = true;
+        }
+        return {};
+    }
+
+    bool texturesSeen() const { return texturesSeen_; }
+
+private:
+    std::string color(WordCursor& in, const std::vector<std::string_view>& words) {
+        const std::string_view key = words[0];
         if (in.peek() == "spectral" || in.peek() == "xyz")
             in.fail(std::string(key) + " " + std::string(in.peek()) + " is not supported, only R G B");
         const size_t count = in.remaining();
         if (count != 1 && count != 3) in.fail(std::string(key) + " needs 3 numbers (R G B) or 1 (grey)");
         const Spectrum c = in.color();
         if (c.x < 0.0f || c.y < 0.0f || c.z < 0.0f) in.fail("negative " + std::string(key));
-        if (count == 1) {
-            // The MTL spec's grey, spelled out for tinyobjloader.
-            std::string grey(key);
-            for (int i = 0; i < 3; ++i) grey.append(" ").append(words[1]);
-            return grey;
-        }
-    } else if (key == "Ns") {
-        if (singleNumber(in) < 0.0f) in.fail("Ns must be >= 0");
-    } else if (key == "Ni") {
-        if (!(singleNumber(in) > 0.0f)) in.fail("Ni must be > 0");
-    } else if (key == "d" || key == "Tr") {
-        const float x = singleNumber(in);
-        if (x < 0.0f || x > 1.0f) in.fail(std::string(key) + " must be in [0, 1]");
-    } else if (key == "illum") {
-        const long long model = in.integer();
-        in.expectEnd();
-        if (model < 0 || model > 10) in.fail("illum must be 0 to 10");
-    } else if (isTextureKey(key)) {
-        texturesSeen = true;
+        if (count != 1) return {};
+        // The MTL spec's grey, spelled out for tinyobjloader.
+        std::string grey(key);
+        for (int i = 0; i < 3; ++i) grey.append(" ").append(words[1]);
+        return grey;
     }
-    return {};
-}
 
-// The MTL text with every statement checked, for tinyobjloader to parse. Line
-// numbers are kept.
+    std::string replaced(const WordCursor& in, const std::string& warning, std::string replacement) {
+        warnings_.push_back(path_ + ":" + std::to_string(in.line()) + ": " + warning);
+        return replacement;
+    }
+
+    const std::string& path_;
+    std::vector<std::string>& warnings_;
+    bool texturesSeen_ = false;
+};
+
+// The MTL text with every statement checked, for tinyobjloader to parse. (Its line
+// numbers do not match the file's: a line is added after each newmtl. Every message
+// with a line comes from our checks.)
 std::string checkedMtlText(const TextFile& file, std::vector<std::string>& warnings) {
     std::string out;
     out.reserve(file.text.size());
     std::vector<std::string_view> words;
     LineSplitter lines(file.text);
     std::string_view line;
-    bool texturesSeen = false;
+    MtlChecker checker(file.path, warnings);
     while (lines.next(line)) {
         splitWords(line, words);
         std::string replacement;
         if (!words.empty() && words[0][0] != '#') {
             WordCursor in(file.path, lines.lineNumber(), words, 1);
-            replacement = checkStatement(in, words, texturesSeen);
+            replacement = checker.statement(in, words, line);
         }
         out += replacement.empty() ? line : std::string_view(replacement);
         out += '\n';
     }
-    if (texturesSeen) warnings.push_back(file.path + ": texture maps are not supported; ignored");
+    if (checker.texturesSeen()) warnings.push_back(file.path + ": texture maps are not supported; ignored");
     return out;
 }
 
@@ -124,23 +161,40 @@ Material toMaterial(const tinyobj::material_t& mtl, const std::string& objPath,
     m.ke = rgb(mtl.emission);
     const bool transparent = mtl.dissolve < 1.0f;  // tinyobjloader folds Tr into dissolve
     const int model = mtl.illum;
-    // The MTL spec's transparent models; Tf alone decides nothing, as exporters write
-    // "Tf 1 1 1" on opaque materials too.
-    const bool glass = model == 4 || model == 6 || model == 7 || model == 9 || (mtl.ior > 1.0f && transparent);
-    if (glass) {
+    // Only the MTL spec's transparent models are glass: Blender writes Ni 1.45 on every
+    // material, so Ni with d < 1 would make any cut-out material glass, and exporters
+    // write "Tf 1 1 1" on opaque materials too.
+    if (model == 4 || model == 6 || model == 7 || model == 9) {
+        // Clear glass, as Mitsuba's importer makes it. In these models Ks is the
+        // reflection colour and our glass reflects by Fresnel; Kd on glass would make it
+        // milky; and km = Tf would weight the Fresnel reflection as well as the
+        // transmission, so Tf 0.1 would render nearly black.
+        if (!isBlack(m.kd)) warn("Kd on glass (illum " + std::to_string(model) + ") is dropped; clear glass");
         const Spectrum tf = rgb(mtl.transmittance);
-        m.km = isBlack(tf) ? Spectrum(1.0f) : tf;
-        // In illum 4-9 Ks is the reflection colour; our glass reflects by Fresnel on km.
+        // Black is tinyobjloader's value when Tf is not given.
+        if (!isBlack(tf) && tf != Spectrum(1.0f))
+            warn("Tf is ignored: glass has no transmission tint; clear glass");
+        m.kd = Spectrum(0.0f);
         m.ks = Spectrum(0.0f);
+        m.km = Spectrum(1.0f);
         // Ni defaults to 1 in tinyobjloader, where glass would be invisible.
         if (mtl.ior < 1.0f) warn("Ni " + formatNumber(mtl.ior) + " below 1 on glass; using 1.5");
         m.ior = mtl.ior > 1.0f ? mtl.ior : 1.5f;
-    } else if (model == 5) {
+        return m;
+    }
+    if (model == 5) {
         m.km = isBlack(m.ks) ? Spectrum(1.0f) : m.ks;
         m.ks = Spectrum(0.0f);
-    } else if (transparent) {
-        warn("partial opacity (d < 1 or Tr > 0) is not supported; rendered opaque");
+    } else if (model == 3) {
+        // Ks is the ray-traced reflection colour here: a mirror on top of the diffuse.
+        m.km = m.ks;
+        m.ks = Spectrum(0.0f);
+    } else if (model <= 1 && !isBlack(m.ks)) {
+        // illum 0 and 1 have no specular term.
+        warn("Ks is ignored under illum " + std::to_string(model) + " (no highlights)");
+        m.ks = Spectrum(0.0f);
     }
+    if (transparent) warn("partial opacity (d < 1 or Tr > 0) is not supported; rendered opaque");
     // Uniform scaling keeps the hue while restoring kd + ks + km <= 1 per channel.
     const float sum = maxComponent(m.kd + m.ks + m.km);
     if (sum > 1.0f) {

@@ -13,8 +13,10 @@ namespace rt {
 
 // What tinyobjloader calls for each `mtllib` file. A missing library is not an error
 // (the OBJ still renders, grey); a library that exists but is not a readable text MTL
-// file, or holds a malformed or non-finite number, is. Since the call comes from
-// inside the library, such an error is kept and rethrown by rethrowError().
+// file, or holds a malformed or non-finite number, is; a harmless out-of-range value
+// (Ni <= 0, illum beyond 0 to 10, Ns < 0, d or Tr outside [0, 1]) is a warning. Since
+// the call comes from inside the library, such an error is kept and rethrown by
+// rethrowError().
 class MtlLibraryReader final : public tinyobj::MaterialReader {
 public:
     // baseDir: the OBJ's folder, which `mtllib` names are relative to.
@@ -38,9 +40,10 @@ private:
 };
 
 // Maps one MTL material onto kd/ks/km/ior/ke (see the table in scenes/README.md):
-// Kd -> kd; Ks, Ns -> Phong ks, ns; Ke -> ke; illum 5 -> mirror (km = Ks, or 1);
-// illum 4/6/7/9, or Ni > 1 with d < 1 -> glass (ior = Ni, or 1.5; km = Tf, or 1).
-// Components over 1 in sum are scaled down, with a warning naming objPath.
+// Kd -> kd; Ks, Ns -> Phong ks, ns (not under illum 0 and 1); Ke -> ke; illum 3 ->
+// km = Ks on top of kd; illum 5 -> mirror (km = Ks, or 1); illum 4/6/7/9 -> clear glass
+// (ior = Ni, or 1.5; km = 1; Kd and Tf dropped). Components over 1 in sum are scaled
+// down. Warnings name objPath.
 Material toMaterial(const tinyobj::material_t& mtl, const std::string& objPath,
                     std::vector<std::string>& warnings);
 

@@ -89,6 +89,15 @@ std::string untriangulable(size_t size) {
     return face + " is too tangled to triangulate";
 }
 
+// Whether the triangle's winding (its geometric normal) points against its vertex
+// normals. The normals then decide the front side, as in pbrt and Mitsuba: it is
+// the side emission leaves from and glass is entered from.
+bool windingAgainstNormals(const Scene& scene, const Triangle& tri, const NormalIndices& n) {
+    const Vec3& p0 = scene.positions[tri.v[0]];
+    const Vec3 ng = glm::cross(scene.positions[tri.v[1]] - p0, scene.positions[tri.v[2]] - p0);
+    return glm::dot(ng, scene.normals[n[0]] + scene.normals[n[1]] + scene.normals[n[2]]) < 0.0f;
+}
+
 [[noreturn]] void failDisagreement(const std::string& path) {
     throw InputError(path, 0, "tinyobjloader read other faces than the pre-scan found");
 }
@@ -120,6 +129,7 @@ void loadObj(const std::string& path, Scene& scene, std::vector<std::string>& wa
     appendVertices(attrib, options.transform, scene);
     MaterialTable materialOf(scene, mtl, path, warnings, options.material);
     const bool mirrored = det < 0.0f;
+    size_t turned = 0;  // triangles whose winding was turned to follow their normals
 
     // tinyobjloader keeps faces in file order but their sizes only modulo 256, so the
     // face boundaries come from the scan.
@@ -156,6 +166,11 @@ void loadObj(const std::string& path, Scene& scene, std::vector<std::string>& wa
                     std::swap(tri.v[1], tri.v[2]);
                     std::swap(n[1], n[2]);
                 }
+                if (haveNormals && windingAgainstNormals(scene, tri, n)) {
+                    std::swap(tri.v[1], tri.v[2]);
+                    std::swap(n[1], n[2]);
+                    ++turned;
+                }
                 scene.addTriangle(tri, n);
             }
             first += size;
@@ -164,6 +179,9 @@ void loadObj(const std::string& path, Scene& scene, std::vector<std::string>& wa
         if (first != mesh.indices.size()) failDisagreement(path);
     }
     if (face != scan.faceSizes.size()) failDisagreement(path);
+    if (turned > 0)
+        warnings.push_back(path + ": " + std::to_string(turned) +
+                           " triangles wound against their vertex normals; front sides follow the normals");
     // Normals no face refers to are not kept (a flat-shaded mesh stores none).
     if (!scene.smoothShaded()) {
         scene.normals.clear();
