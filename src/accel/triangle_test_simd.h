@@ -7,6 +7,14 @@
 #include "core/spawn.h"
 #include "platform/simd.h"
 
+// Forces the per-lane tests into the traversal loops: called out of line, their
+// vector arguments and results go through memory on every leaf.
+#if defined(__GNUC__)
+#define RT_ACCEL_INLINE inline __attribute__((always_inline))
+#else
+#define RT_ACCEL_INLINE inline
+#endif
+
 namespace rt {
 
 // The lanes of one test: t, the edge functions e1, e2 (barycentrics e / det) and det.
@@ -82,7 +90,7 @@ inline platform::vmask tIsCertain(platform::vmask hit, platform::vfloat t, const
 
 // a, b, c: the vertices minus the ray origin, in the ray's axis order (kx, ky, kz of
 // WatertightRay); sx, sy, sz: the ray's shear.
-inline TriangleLanes intersectTriangleLanes(const platform::vfloat a[3], const platform::vfloat b[3],
+RT_ACCEL_INLINE TriangleLanes intersectTriangleLanes(const platform::vfloat a[3], const platform::vfloat b[3],
                                             const platform::vfloat c[3], platform::vfloat sx, platform::vfloat sy,
                                             platform::vfloat sz, platform::vfloat tMax) {
     using platform::vfloat;

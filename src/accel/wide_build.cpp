@@ -14,11 +14,14 @@ public:
               WideTree& tree)
         : scene_(scene), prims_(prims), bvh_(bvh), maxLeaf_(static_cast<uint32_t>(config.maxLeafPrimitives)),
           tree_(tree), subtrees_(bvh.nodes.size()) {
+        const double triangleCost = prims.ids.size() <= config.smallScene ? config.triangleCost : 0.0;
         // Children come after their parent in bvh.nodes, so one backward pass sums
-        // the subtrees. A subtree's slots are contiguous (the builder partitions in place).
+        // the subtrees and makes the leaf decisions bottom up. A subtree's slots are
+        // contiguous (the builder partitions in place).
         for (size_t i = bvh.nodes.size(); i-- > 0;) {
             const BvhNode& node = bvh.nodes[i];
             Subtree& s = subtrees_[i];
+            double splitCost = 0.0;
             if (node.isLeaf()) {
                 s.first = node.first;
                 for (uint32_t slot = node.first; slot < node.first + node.count; ++slot) {
@@ -30,7 +33,15 @@ public:
                 s.first = std::min(left.first, right.first);
                 s.triangles = left.triangles + right.triangles;
                 s.spheres = left.spheres + right.spheres;
+                splitCost = config.innerCost * node.bounds.halfArea() + left.cost + right.cost;
             }
+            const bool fits = s.triangles <= maxLeaf_ && s.spheres <= maxLeaf_;
+            const double leafCost =
+                node.bounds.halfArea() * (config.blockCost * (s.triangles > 0) + triangleCost * s.triangles +
+                                          config.sphereCost * s.spheres);
+            // A binary leaf always fits (binary.maxLeafSize <= maxLeafPrimitives).
+            s.leaf = fits && (node.isLeaf() || leafCost <= splitCost);
+            s.cost = s.leaf ? leafCost : splitCost;
         }
     }
 
@@ -42,10 +53,12 @@ private:
     struct Subtree {
         uint32_t first = 0;  // slots [first, first + triangles + spheres) of primOrder
         uint32_t triangles = 0, spheres = 0;
+        bool leaf = false;  // becomes one wide leaf (or two: triangles and spheres apart)
+        double cost = 0.0;  // the subtree's wide SAH cost, area-weighted (not divided by any area)
     };
 
     bool isTriangle(uint32_t slot) const { return prims_.ids[bvh_.primOrder[slot]] < scene_.triangles.size(); }
-    bool isLeaf(uint32_t b) const { return subtrees_[b].triangles <= maxLeaf_ && subtrees_[b].spheres <= maxLeaf_; }
+    bool isLeaf(uint32_t b) const { return subtrees_[b].leaf; }
     // Child slots b takes in a wide node: a leaf one per primitive kind, an inner node one.
     int slotsOf(uint32_t b) const {
         return isLeaf(b) ? (subtrees_[b].triangles > 0) + (subtrees_[b].spheres > 0) : 1;
