@@ -8,7 +8,8 @@
 //                        [--target-relmse X] [--seed S] [--threads N] [--out DIR] [--cache DIR]
 //
 // Scenes: built-in names, .scene/.obj files, or `furnace` (analytic: exact reference).
-// Methods: any name of `render --help`'s list. Without arguments: the default report.
+// Methods: any name of `render --help`'s list, each run with every --samplers entry.
+// Without --methods: every method (see workload). Without arguments: the default report.
 // The errors are a function of the seed alone (whatever the thread count); with
 // --spp so are the checkpoints, and only the seconds vary from run to run.
 #include <algorithm>

@@ -185,7 +185,8 @@ inline std::string markdownSection(const SceneResult& r, double targetRelMse, co
     }
     if (!biasedNotes.empty())
         out += "\nFlagged by the slope: more time no longer lowers the error, so these runs converge to a different "
-               "image than the reference (their relMSE levels off at the squared bias):\n\n" + biasedNotes;
+               "image than the reference (their relMSE levels off at the per-pixel squared bias, however small the bias of "
+               "the image mean):\n\n" + biasedNotes;
     // The samplers side by side for every method run with both: the efficiency ratio
     // (timing noise included) and the relMSE ratio at equal spp (the samplers alone).
     std::string ratios;
