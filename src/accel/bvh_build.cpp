@@ -47,6 +47,7 @@ struct SahSplit {
     int axis = -1;
     int bin = 0;
     double cost = 0.0;  // traversal + intersection cost, times the node's half area
+    Aabb left, right;   // the two sides' boxes, unions of their bins' (so no pass over them)
     bool valid() const { return axis >= 0; }
 };
 
@@ -68,6 +69,8 @@ private:
         uint32_t node;
         uint32_t begin, end;  // slots of primOrder
         int level;            // root = 1
+        // Of the primitives in the slots: computed by the parent's split, not by a pass per node.
+        Aabb bounds, centroidBounds;
     };
     // What a (sub)tree adds to the Bvh's totals; summed in a fixed order.
     struct Totals {
@@ -86,6 +89,8 @@ private:
     SahSplit findSahSplit(const uint32_t* prims, uint32_t count,
                           const std::array<AxisBinning, 3>& binnings, double nodeArea) const;
     uint32_t* medianSplit(uint32_t* begin, uint32_t* end, const Aabb& centroidBounds) const;
+    // The boxes of the primitives and of their centroids in [begin, end).
+    void boundsOf(const uint32_t* begin, const uint32_t* end, Aabb& bounds, Aabb& centroidBounds) const;
 
     const std::vector<Aabb>& primBounds_;
     const std::vector<Vec3>& centroids_;
@@ -113,15 +118,15 @@ SahSplit Builder::findSahSplit(const uint32_t* prims, uint32_t count,
     for (int axis = 0; axis < 3; ++axis) {
         if (!binnings[axis].usable()) continue;
         const std::array<Bin, kMaxBins>& axisBins = bins[axis];
-        // rightArea[k], rightCount[k]: the union of bins k .. K-1.
-        std::array<double, kMaxBins> rightArea{};
+        // rightBox[k], rightCount[k]: the union of bins k .. K-1.
+        std::array<Aabb, kMaxBins> rightBox{};
         std::array<uint32_t, kMaxBins> rightCount{};
         Aabb right;
         uint32_t inRight = 0;
         for (int k = binCount - 1; k > 0; --k) {
             right.extend(axisBins[k].bounds);
             inRight += axisBins[k].count;
-            rightArea[k] = right.halfArea();
+            rightBox[k] = right;
             rightCount[k] = inRight;
         }
         Aabb left;
@@ -134,8 +139,8 @@ SahSplit Builder::findSahSplit(const uint32_t* prims, uint32_t count,
             if (inLeft == 0 || rightCount[k] == 0) continue;
             const double cost =
                 config_.traversalCost * nodeArea +
-                config_.intersectionCost * (inLeft * left.halfArea() + rightCount[k] * rightArea[k]);
-            if (!best.valid() || cost < best.cost) best = SahSplit{axis, k, cost};
+                config_.intersectionCost * (inLeft * left.halfArea() + rightCount[k] * rightBox[k].halfArea());
+            if (!best.valid() || cost < best.cost) best = SahSplit{axis, k, cost, left, rightBox[k]};
         }
     }
     return best;
@@ -154,6 +159,13 @@ uint32_t* Builder::medianSplit(uint32_t* begin, uint32_t* end, const Aabb& centr
         return ca < cb || (ca == cb && a < b);
     });
     return mid;
+}
+
+void Builder::boundsOf(const uint32_t* begin, const uint32_t* end, Aabb& bounds, Aabb& centroidBounds) const {
+    for (const uint32_t* p = begin; p != end; ++p) {
+        bounds.extend(primBounds_[*p]);
+        centroidBounds.extend(centroids_[*p]);
+    }
 }
 
 // The tree is the same whatever the thread count: the top levels are built first,
@@ -175,7 +187,9 @@ Bvh Builder::build() {
         primCount > 2 * uint32_t(config_.parallelGrain) ? std::max(uint32_t(config_.parallelGrain), primCount / 64) : 0;
     Totals totals;
     std::vector<Task> subtrees;
-    buildSubtree(Task{0, 0, primCount, 1}, bvh.primOrder, bvh.nodes, totals, grain, &subtrees);
+    Task root{0, 0, primCount, 1, {}, {}};
+    boundsOf(bvh.primOrder.data(), bvh.primOrder.data() + primCount, root.bounds, root.centroidBounds);
+    buildSubtree(root, bvh.primOrder, bvh.nodes, totals, grain, &subtrees);
 
     struct Subtree {
         std::vector<BvhNode> nodes;  // [0] is the subtree's root; child indices local
@@ -230,11 +244,8 @@ void Builder::buildSubtree(const Task& root, std::vector<uint32_t>& primOrder, s
             continue;
         }
 
-        Aabb bounds, centroidBounds;
-        for (uint32_t i = 0; i < count; ++i) {
-            bounds.extend(primBounds_[prims[i]]);
-            centroidBounds.extend(centroids_[prims[i]]);
-        }
+        const Aabb& bounds = task.bounds;
+        const Aabb& centroidBounds = task.centroidBounds;
         const double area = bounds.halfArea();
         nodes[task.node].bounds = bounds;
 
@@ -259,13 +270,23 @@ void Builder::buildSubtree(const Task& root, std::vector<uint32_t>& primOrder, s
         }
 
         uint32_t* mid;
+        Aabb leftBounds, rightBounds, leftCentroids, rightCentroids;
         if (split.valid()) {
             const AxisBinning& binning = binnings[split.axis];
+            // The predicate also gathers each side's centroid box: extending by the
+            // same point twice changes nothing, however often std::partition asks.
             mid = std::partition(prims, prims + count, [&](uint32_t p) {
-                return binning.binOf(centroids_[p][split.axis]) < split.bin;
+                const Vec3& c = centroids_[p];
+                const bool left = binning.binOf(c[split.axis]) < split.bin;
+                (left ? leftCentroids : rightCentroids).extend(c);
+                return left;
             });
+            leftBounds = split.left;
+            rightBounds = split.right;
         } else {
             mid = medianSplit(prims, prims + count, centroidBounds);
+            boundsOf(prims, mid, leftBounds, leftCentroids);
+            boundsOf(mid, prims + count, rightBounds, rightCentroids);
         }
         const uint32_t splitSlot = task.begin + static_cast<uint32_t>(mid - prims);
         assert(splitSlot > task.begin && splitSlot < task.end);
@@ -276,8 +297,8 @@ void Builder::buildSubtree(const Task& root, std::vector<uint32_t>& primOrder, s
         nodes[task.node].first = leftChild;
         totals.areaWeightedCost += config_.traversalCost * area;
         totals.unweightedCost += config_.traversalCost;
-        tasks.push_back(Task{leftChild + 1, splitSlot, task.end, task.level + 1});
-        tasks.push_back(Task{leftChild, task.begin, splitSlot, task.level + 1});
+        tasks.push_back(Task{leftChild + 1, splitSlot, task.end, task.level + 1, rightBounds, rightCentroids});
+        tasks.push_back(Task{leftChild, task.begin, splitSlot, task.level + 1, leftBounds, leftCentroids});
     }
 }
 
