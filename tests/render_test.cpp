@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "integrator/path.h"
+#include "image_ztest.h"
 #include "render_harness.h"
 
 namespace rt {
@@ -49,19 +50,27 @@ TEST_CASE("max depth N gives the partial Neumann sum L_N") {
 }
 
 // BSDF sampling only, light sampling only and their MIS combination are three
-// unbiased estimators of the same image: their means must agree, per quadrant.
+// unbiased estimators of the same image: their means must agree, per quadrant. Each
+// image is 16 batches of spp / 16 samples with seeds of its own, so that pt-nee and
+// pt-mis are also compared pixel by pixel (image_ztest.h). Not pt-bsdf: at this spp
+// most of a pixel's BSDF samples miss the small light, its batch means are far from
+// normal, and a pixel whose samples all missed looks like an outlier.
 void checkEstimatorsAgree(const char* sceneName, int spp) {
     const Scene scene = test::builtinScene(sceneName, 32);
-    std::vector<test::Rendered> images;
+    std::vector<std::vector<Film>> batches;
     for (const char* integrator : {"pt-mis", "pt-nee", "pt-bsdf"}) {
         test::RenderJob job;
         job.integrator = integrator;
-        job.spp = spp;
+        job.spp = spp / 16;
+        job.seed = 1 + 100 * batches.size();
         job.threads = 2;
-        images.push_back(test::renderScene(scene, job));
+        batches.push_back(test::renderBatches(scene, job, 16));
     }
-    test::checkQuadrantsAgree(images[0].film, images[1].film, std::string(sceneName) + ": pt-nee vs pt-mis");
-    test::checkQuadrantsAgree(images[0].film, images[2].film, std::string(sceneName) + ": pt-bsdf vs pt-mis");
+    const Film mis = test::mergedFilm(batches[0]);
+    test::checkQuadrantsAgree(mis, test::mergedFilm(batches[1]), std::string(sceneName) + ": pt-nee vs pt-mis");
+    test::checkQuadrantsAgree(mis, test::mergedFilm(batches[2]), std::string(sceneName) + ": pt-bsdf vs pt-mis");
+    test::checkImagesAgree(test::meanOfBatches(batches[1]), test::meanOfBatches(batches[0]),
+                           std::string(sceneName) + ": pt-nee vs pt-mis, per pixel");
 }
 
 TEST_CASE("estimator consistency: BSDF-only, light-only and MIS agree") {
