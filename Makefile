@@ -110,7 +110,7 @@ cli-test: $(BUILD)/render $(MPI_BIN)
 	bash tests/cli_test.sh $(BUILD)/render $(MPI_BIN)
 	bash tests/cli_corpus_test.sh $(BUILD)/render
 
-# Benchmark mode (render --bench; bench/README.md): a fixed workload of 30 to 60 s on 2
+# Benchmark mode (render --bench; bench/README.md): a fixed workload of about 25 s on 2 idle
 # cores, a table on stdout and JSON in bench/results/. BENCH_SCALE scales its work (and
 # with it the checksums). bench-tools builds the separate benches of bench/
 # (rays: the BVH layouts side by side); make report and make stability run their own.

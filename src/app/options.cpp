@@ -108,7 +108,7 @@ const char* usageText() {
            "                   `render merge` the N films: the same image as one render)\n"
            "  --quiet          no progress bar\n"
            "  --list-scenes    print the built-in scenes\n"
-           "  --bench          the benchmark: a fixed workload (30 to 60 s on 2 cores), a table on\n"
+           "  --bench          the benchmark: a fixed workload (about 25 s on 2 cores), a table on\n"
            "                   stdout, JSON in DIR (default bench/results); --bench-scale F scales\n"
            "                   its work, --threads N the \"all threads\" runs (bench/README.md)\n";
 }

@@ -80,7 +80,7 @@ struct Workload {
 };
 
 // scale > 0 multiplies the ray count (camera rays: size * sqrt(scale), at least 16) and
-// the samples per pixel (at least 1); scale 1 is sized for 30 to 60 s on 2 cores
+// the samples per pixel (at least 1); scale 1 takes about 25 s on 2 idle cores
 // (bench/README.md). The scenes, image sizes and seeds stay the same.
 Workload benchWorkload(double scale);
 
