@@ -1,31 +1,13 @@
 #include "integrator/direct_light.h"
 
 #include "core/spawn.h"
+#include "integrator/shadow_ray.h"
 
 namespace rt {
 
-namespace {
-
-// Shadow rays stop this fraction short of their target: both ends are already off
-// their surfaces, the margin absorbs the rounding of the distance (pbrt's ShadowEpsilon).
-constexpr float kShadowEpsilon = 1e-4f;
-
-}  // namespace
-
 bool unoccluded(const SceneView& view, const SurfacePoint& sp, const LightSample& ls, PathCounters& counters) {
-    Ray shadow;
-    shadow.org = offsetRayOrigin(sp.p, sp.pError, sp.ng, ls.wi);
-    if (ls.finite) {
-        const Vec3 d = ls.target - shadow.org;
-        const float dist = glm::length(d);
-        shadow.dir = d / dist;
-        shadow.tMax = dist * (1.0f - kShadowEpsilon);
-    } else {
-        shadow.dir = ls.wi;
-        shadow.tMax = kInfinity;
-    }
     ++counters.rays;
-    return !view.accel.occluded(shadow);
+    return !view.accel.occluded(shadowRay(sp, ls, ls.finite));
 }
 
 PointLights::PointLights(const Scene& scene, AreaLights areaLights) {

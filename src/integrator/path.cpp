@@ -7,6 +7,7 @@
 #include "core/spawn.h"
 #include "integrator/kernel.h"
 #include "integrator/mis.h"
+#include "integrator/shadow_ray.h"
 #include "material/bsdf.h"
 #include "material/diffuse_bsdf.h"
 #include "scene/surface.h"
@@ -14,11 +15,6 @@
 namespace rt {
 
 namespace {
-
-// Shadow rays stop this fraction short of their target: both ends are already off
-// their surfaces, the margin absorbs the rounding of the distance itself (pbrt's
-// ShadowEpsilon; relative, so scale-free).
-constexpr float kShadowEpsilon = 1e-4f;
 
 // Adds contribution c, made by a path with `bounces` scattering events, to the
 // sample's radiance and, when asked for, to its per-bounce split.
@@ -162,19 +158,9 @@ private:
         const Spectrum f = bsdf.eval(ls.wi, &pdfBsdfW);
         if (isBlack(f)) return Spectrum(0.0f);
 
-        Ray shadow;
-        shadow.org = offsetRayOrigin(sp.p, sp.pError, sp.ng, ls.wi);
-        if (!kDeltaOrBackground || ls.finite) {  // area lights are always finite
-            const Vec3 d = ls.target - shadow.org;
-            const float dist = glm::length(d);
-            shadow.dir = d / dist;
-            shadow.tMax = dist * (1.0f - kShadowEpsilon);
-        } else {
-            shadow.dir = ls.wi;
-            shadow.tMax = kInfinity;
-        }
         ++counters.rays;
-        if (view_.accel.occluded(shadow)) return Spectrum(0.0f);
+        // Area lights are always finite.
+        if (view_.accel.occluded(shadowRay(sp, ls, !kDeltaOrBackground || ls.finite))) return Spectrum(0.0f);
         float w = 1.0f;
         if (strategy_ == LightStrategy::Mis && (!kDeltaOrBackground || !ls.delta) && pdfBsdfW > 0.0f) {
             // The BSDF technique reaches this direction with density q * pdf
