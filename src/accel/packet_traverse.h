@@ -315,15 +315,7 @@ void traverseGroup(const WideBvhView<Node>& bvh, const PacketGroup& g, PacketSta
         for (uint32_t bits = candidates; bits != 0; bits &= bits - 1) {
             const int slot = platform::lowestBit(bits);
             if (childRays[slot] == 0) continue;
-            assert(size < kWideStackCapacity);
-            const Entry pushed{node.child[slot], childRays[slot], childEntry[slot]};
-            if constexpr (kAnyHit) {
-                stack[size++] = pushed;
-                continue;
-            }
-            int i = size++;
-            for (; i > base && stack[i - 1].tEntry < pushed.tEntry; --i) stack[i] = stack[i - 1];
-            stack[i] = pushed;
+            pushChild<kAnyHit>(stack, size, base, Entry{node.child[slot], childRays[slot], childEntry[slot]});
         }
     }
 }

@@ -36,6 +36,18 @@ constexpr int wideStackEntries(int depth) { return (kWideWidth - 1) * (depth - 1
 // Wide trees are never deeper than the binary tree plus the leaf level.
 constexpr int kWideStackCapacity = wideStackEntries(kBvhMaxDepth + 1);
 
+// Pushes `pushed` onto a traversal stack of `size` entries (plain push for any-hit
+// traversal); otherwise keeps the entries from `base` up sorted far to near, so the
+// nearest child ends on top.
+template <bool kAnyHit, typename Entry>
+inline void pushChild(Entry* stack, int& size, int base, const Entry& pushed) {
+    assert(size < kWideStackCapacity);
+    int i = size++;
+    if constexpr (!kAnyHit)
+        for (; i > base && stack[i - 1].tEntry < pushed.tEntry; --i) stack[i] = stack[i - 1];
+    stack[i] = pushed;
+}
+
 // The per-ray set-up of the slab test: broadcast origin and inverse direction, and
 // the near and far plane of each axis (by the sign of the inverse direction).
 struct WideBoxRay {
@@ -166,15 +178,7 @@ bool traverseWide(const WideBvhView<Node>& bvh, const Ray& ray, float tMax, Hit&
             const int base = size;
             for (; hits != 0; hits &= hits - 1) {
                 const int slot = platform::lowestBit(hits);
-                assert(size < kWideStackCapacity);
-                Entry pushed{node.child[slot], tEntry[slot]};
-                if constexpr (kAnyHit) {
-                    stack[size++] = pushed;
-                    continue;
-                }
-                int i = size++;
-                for (; i > base && stack[i - 1].tEntry < pushed.tEntry; --i) stack[i] = stack[i - 1];
-                stack[i] = pushed;
+                pushChild<kAnyHit>(stack, size, base, Entry{node.child[slot], tEntry[slot]});
             }
         } else if (entry.ref.isSpheres()) {
             if (intersectSpheres<kAnyHit>(bvh.spheres + entry.ref.index(), entry.ref.count(), wideRay.org, wideRay.dir,
