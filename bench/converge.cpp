@@ -30,6 +30,7 @@
 #include "platform/threads.h"
 #include "platform/timer.h"
 #include "render/renderer.h"
+#include "scene/furnace.h"
 #include "scene/input_error.h"
 #include "scene/load.h"
 
@@ -91,20 +92,11 @@ std::vector<Run> workload(const Config& c) {
 // albedo rho and emitting Le on its inside, sees Le / (1 - rho) in every pixel.
 constexpr float kFurnaceAlbedo = 0.8f, kFurnaceLe = 1.0f;
 
-Scene furnaceScene() {
-    Scene s;
-    s.name = "furnace";
+Scene furnaceScene(int size) {
     Material m;
     m.kd = Spectrum(kFurnaceAlbedo);
     m.ke = Spectrum(kFurnaceLe);
-    m.twoSidedEmission = true;
-    s.addMaterial(m);
-    s.spheres.push_back({Vec3(0.0f), 1.0f, 0});
-    s.camera.eye = Vec3(0.0f);
-    s.camera.forward = Vec3(0.0f, 0.0f, 1.0f);
-    s.camera.vfovDegrees = 90.0f;
-    s.cameraSet = true;
-    return s;
+    return furnaceSphere(m, size);
 }
 
 std::vector<std::string> splitList(const std::string& text) {
@@ -195,7 +187,7 @@ Curve measure(const SceneView& view, const Run& run, const Config& config, const
 
 SceneResult measureScene(const std::string& name, const Config& config) {
     std::vector<std::string> warnings;
-    Scene scene = name == "furnace" ? furnaceScene() : loadScene(name, warnings);
+    Scene scene = name == "furnace" ? furnaceScene(config.size) : loadScene(name, warnings);
     scene.camera.width = scene.camera.height = config.size;
     const std::unique_ptr<Accel> accel = buildAccel(scene);
     const LightSet lights(scene);

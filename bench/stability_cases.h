@@ -31,6 +31,7 @@
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "scene/builtin.h"
+#include "scene/furnace.h"
 #include "scene/recenter.h"
 
 namespace rt::stability {
@@ -255,12 +256,8 @@ inline Material furnaceMaterial(float kd, float ks, float ns, float Le) {
 // Camera at the centre of a closed sphere of radius 1 whose inside reflects (kd + Phong
 // ks) and emits Le on both sides. Every camera ray meets the sphere at normal incidence.
 inline Scene furnaceSphere(float kd, float ks, float ns, float Le, int size) {
-    Scene s;
+    Scene s = rt::furnaceSphere(furnaceMaterial(kd, ks, ns, Le), size);
     s.name = "furnace sphere";
-    s.addMaterial(furnaceMaterial(kd, ks, ns, Le));
-    s.spheres.push_back({Vec3(0.0f), 1.0f, 0});
-    s.camera = centreCamera(size);
-    s.cameraSet = true;
     return s;
 }
 

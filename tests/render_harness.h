@@ -13,6 +13,7 @@
 #include "light/light_set.h"
 #include "platform/threads.h"
 #include "render/renderer.h"
+#include "scene/furnace.h"
 #include "scene/builtin.h"
 
 namespace rt::test {
@@ -145,20 +146,10 @@ inline Scene builtinScene(const char* name, int size) {
 // albedo rho and emits Le: every ray sees L = Le / (1 - rho) (the Neumann series
 // of a constant, lecture sec. 4).
 inline Scene furnaceSphere(float rho, float Le) {
-    Scene s;
-    s.name = "furnace";
     Material m;
     m.kd = Spectrum(rho);
     m.ke = Spectrum(Le);
-    m.twoSidedEmission = true;
-    s.addMaterial(m);
-    s.spheres.push_back({Vec3(0.0f), 1.0f, 0});
-    s.camera.eye = Vec3(0.0f);
-    s.camera.forward = Vec3(0.0f, 0.0f, 1.0f);
-    s.camera.vfovDegrees = 90.0f;
-    s.camera.width = s.camera.height = 16;
-    s.cameraSet = true;
-    return s;
+    return rt::furnaceSphere(m, 16);
 }
 
 // The same furnace built of triangles: a closed cube around the camera.
