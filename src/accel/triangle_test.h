@@ -68,11 +68,11 @@ struct WatertightRay {
 // The arguments are the test's own intermediates (a, b, c: the vertices minus the ray
 // origin, in its axis order kx, ky, kz; sheared x, y; scaled z); max and products in
 // one order, as triangle_test_simd.h repeats it lane by lane.
-inline float maxAbs(float x, float y, float z) { return std::fmax(std::fmax(std::fabs(x), std::fabs(y)), std::fabs(z)); }
+inline float maxAbs(float x, float y, float z) { return maxOf(maxOf(std::fabs(x), std::fabs(y)), std::fabs(z)); }
 
 // The cheap sufficient case, tested first: the triangle is wholly in front.
 inline bool whollyInFront(float az, float bz, float cz) {
-    return std::fmin(std::fmin(az, bz), cz) > errorGamma(6) * maxAbs(az, bz, cz);
+    return minOf(minOf(az, bz), cz) > errorGamma(6) * maxAbs(az, bz, cz);
 }
 
 inline bool tIsCertain(float t, const Vec3& a, const Vec3& b, const Vec3& c, float sx, float sy, float ax,

@@ -4,6 +4,7 @@
 #include <glm/glm.hpp>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 namespace rt {
@@ -17,13 +18,30 @@ constexpr float kPi = 3.14159265358979323846f;
 constexpr float kInvPi = 1.0f / kPi;
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
-inline float maxComponent(const Vec3& v) { return std::fmax(v.x, std::fmax(v.y, v.z)); }
+// std::fmax's and std::fmin's results (a NaN operand is passed over; of two equal values,
+// b, as x86's maxss/minss and glibc give) without the library calls they are at -O2.
+inline float maxOf(float a, float b) { return a > b || b != b ? a : b; }
+inline float minOf(float a, float b) { return a < b || b != b ? a : b; }
+inline float maxComponent(const Vec3& v) { return maxOf(v.x, maxOf(v.y, v.z)); }
 inline float average(const Spectrum& s) { return (s.x + s.y + s.z) * (1.0f / 3.0f); }
 inline bool isBlack(const Spectrum& s) { return s.x == 0.0f && s.y == 0.0f && s.z == 0.0f; }
 inline bool isFinite(const Vec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 inline float sqr(float x) { return x * x; }
+
+// std::nextafter(x, +-infinity) without its library call (pbrt-v3 sec. 3.9.1): the
+// neighbouring float above or below x; infinities toward themselves stay.
+inline float nextFloatUp(float x) {
+    if (x == kInfinity) return x;
+    if (x == 0.0f) x = 0.0f;  // -0 steps up as +0
+    uint32_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    bits = x >= 0.0f ? bits + 1 : bits - 1;
+    std::memcpy(&x, &bits, sizeof bits);
+    return x;
+}
+inline float nextFloatDown(float x) { return -nextFloatUp(-x); }
 
 // Mirror reflection of w about n (both unit, w pointing away from the surface).
 inline Vec3 reflect(const Vec3& w, const Vec3& n) { return 2.0f * glm::dot(w, n) * n - w; }

@@ -20,8 +20,8 @@ inline Vec3 offsetRayOrigin(const Vec3& p, const Vec3& pError, const Vec3& n, co
     if (glm::dot(w, n) < 0.0f) offset = -offset;
     Vec3 po = p + offset;
     for (int i = 0; i < 3; ++i) {
-        if (offset[i] > 0.0f) po[i] = std::nextafter(po[i], kInfinity);
-        else if (offset[i] < 0.0f) po[i] = std::nextafter(po[i], -kInfinity);
+        if (offset[i] > 0.0f) po[i] = nextFloatUp(po[i]);
+        else if (offset[i] < 0.0f) po[i] = nextFloatDown(po[i]);
     }
     return po;
 }

@@ -18,20 +18,20 @@ Vec2 sampleConcentricDisk(Vec2 u) {
 
 Vec3 sampleCosineHemisphere(Vec2 u) {
     const Vec2 d = sampleConcentricDisk(u);
-    const float z = std::sqrt(std::fmax(0.0f, 1.0f - d.x * d.x - d.y * d.y));
+    const float z = std::sqrt(maxOf(0.0f, 1.0f - d.x * d.x - d.y * d.y));
     return Vec3(d.x, d.y, z);
 }
 
 Vec3 sampleUniformHemisphere(Vec2 u) {
     const float z = u.x;
-    const float r = std::sqrt(std::fmax(0.0f, 1.0f - z * z));
+    const float r = std::sqrt(maxOf(0.0f, 1.0f - z * z));
     const float phi = 2.0f * kPi * u.y;
     return Vec3(r * std::cos(phi), r * std::sin(phi), z);
 }
 
 Vec3 sampleUniformSphere(Vec2 u) {
     const float z = 1.0f - 2.0f * u.x;
-    const float r = std::sqrt(std::fmax(0.0f, 1.0f - z * z));
+    const float r = std::sqrt(maxOf(0.0f, 1.0f - z * z));
     const float phi = 2.0f * kPi * u.y;
     return Vec3(r * std::cos(phi), r * std::sin(phi), z);
 }
@@ -54,7 +54,7 @@ Vec3 samplePowerCosine(Vec2 u, float exponent) {
     const float logU = std::log1p(-u.x) / (exponent + 1.0f);
     const float cosAlpha = std::exp(logU);
     const float oneMinusCos = -std::expm1(logU);
-    const float sinAlpha = std::sqrt(std::fmax(0.0f, oneMinusCos * (1.0f + cosAlpha)));
+    const float sinAlpha = std::sqrt(maxOf(0.0f, oneMinusCos * (1.0f + cosAlpha)));
     const float phi = 2.0f * kPi * u.y;
     return Vec3(sinAlpha * std::cos(phi), sinAlpha * std::sin(phi), cosAlpha);
 }

@@ -31,7 +31,7 @@ int idealRays(const Material& m, const SurfacePoint& sp, const Vec3& wo, IdealRa
     const bool outside = glm::dot(wo, sp.ng) >= 0.0f;
     const Vec3 ng = outside ? sp.ng : -sp.ng;
     const Vec3 n = glm::dot(sp.ns, ng) < 0.0f ? -sp.ns : sp.ns;
-    const float cosO = std::fmax(0.0f, glm::dot(wo, n));
+    const float cosO = maxOf(0.0f, glm::dot(wo, n));
     int count = 0;
     const auto add = [&](const Vec3& wi, const Spectrum& weight, bool refracted) {
         const float cosGeometric = glm::dot(wi, ng);

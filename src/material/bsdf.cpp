@@ -24,20 +24,21 @@ Bsdf::Bsdf(const Material& material, const Vec3& geometricNormal, const Vec3& sh
     outside_ = side.outside;
     geometricNormal_ = side.geometricNormal;
     frame_ = side.frame;
-    mirrorDir_ = glm::normalize(reflect(wo, frame_.n));
 
     // Selection proportional to each lobe's largest reflectance (SmallVCM
     // GetComponentProbabilities without the Fresnel split, which sampleSpecular does).
     const bool glossyOn = std::fabs(cosGeometric) > kEpsCosine;
     float lobeWeight[kLobeCount];
-    lobeWeight[kDiffuse] = glossyOn ? std::fmax(0.0f, maxComponent(m_.kd)) : 0.0f;
-    lobeWeight[kPhong] = glossyOn ? std::fmax(0.0f, maxComponent(m_.ks)) : 0.0f;
-    lobeWeight[kSpecular] = std::fmax(0.0f, maxComponent(m_.km));
+    lobeWeight[kDiffuse] = glossyOn ? maxOf(0.0f, maxComponent(m_.kd)) : 0.0f;
+    lobeWeight[kPhong] = glossyOn ? maxOf(0.0f, maxComponent(m_.ks)) : 0.0f;
+    lobeWeight[kSpecular] = maxOf(0.0f, maxComponent(m_.km));
     totalWeight_ = lobeWeight[kDiffuse] + lobeWeight[kPhong] + lobeWeight[kSpecular];
     for (int l = 0; l < kLobeCount; ++l)
         lobeProb_[l] = totalWeight_ > 0.0f ? lobeWeight[l] / totalWeight_ : 0.0f;
 
-    continuation_ = std::fmin(1.0f, std::fmax(0.0f, maxComponent(m_.kd + m_.ks + m_.km)));
+    continuation_ = minOf(1.0f, maxOf(0.0f, maxComponent(m_.kd + m_.ks + m_.km)));
+    // Only the Phong lobe uses its axis.
+    if (lobeProb_[kPhong] > 0.0f) mirrorDir_ = glm::normalize(reflect(wo, frame_.n));
 }
 
 Spectrum Bsdf::evalNonDelta(const Vec3& wi, float (&lobePdfW)[kNonDeltaLobes]) const {
@@ -96,7 +97,7 @@ bool Bsdf::sample(float uLobe, Vec2 u, BsdfSample& out) const {
         if (uLobe < cdf) break;
     }
     if (lobe == kSpecular)
-        return sampleSpecular(std::fmin((uLobe - lobeStart) / lobeProb_[kSpecular], kOneMinusEpsilon), out);
+        return sampleSpecular(minOf((uLobe - lobeStart) / lobeProb_[kSpecular], kOneMinusEpsilon), out);
 
     const Vec3 wi = lobe == kDiffuse ? frame_.toWorld(sampleCosineHemisphere(u))
                                      : Frame(mirrorDir_).toWorld(samplePowerCosine(u, m_.ns));
@@ -117,7 +118,7 @@ bool Bsdf::sample(float uLobe, Vec2 u, BsdfSample& out) const {
 
 bool Bsdf::sampleSpecular(float uChoice, BsdfSample& out) const {
     const Vec3& n = frame_.n;
-    const float cosO = std::fmax(0.0f, glm::dot(wo_, n));
+    const float cosO = maxOf(0.0f, glm::dot(wo_, n));
     Spectrum weight = m_.km / lobeProb_[kSpecular];
     float choiceProb = 1.0f;
     bool refracted = false;

@@ -87,7 +87,7 @@ private:
     Vec3 wo_;
     Frame frame_;           // shading frame, normal flipped to the side of geometricNormal_
     Vec3 geometricNormal_;  // flipped to the side of wo
-    Vec3 mirrorDir_;        // R = reflect(wo, shading normal), the Phong lobe's axis
+    Vec3 mirrorDir_;        // R = reflect(wo, shading normal), the Phong lobe's axis (set only when it has one)
     bool outside_;          // wo on the front side of the un-flipped geometric normal
     float lobeProb_[kLobeCount];
     float totalWeight_;

@@ -16,9 +16,9 @@ public:
         : kd_(material.kd), side_(geometricNormal, shadingNormal, wo) {
         // Bsdf's lobe weight; the Phong and specular weights are zero, so the total is
         // this weight and the diffuse lobe's probability exactly 1.
-        const float rho = positivePart(maxComponent(kd_));
+        const float rho = maxOf(0.0f, maxComponent(kd_));
         weight_ = std::fabs(side_.cosGeometric) > kEpsCosine ? rho : 0.0f;
-        continuation_ = rho < 1.0f ? rho : 1.0f;
+        continuation_ = minOf(1.0f, rho);
     }
 
     Spectrum eval(const Vec3& wi, float* pdfW = nullptr) const {
@@ -53,10 +53,6 @@ public:
     float continuationProbability() const { return continuation_; }
 
 private:
-    // std::fmax(0, x) and std::fmin(1, x) up to the sign of a zero, which no caller can
-    // tell apart (both only compare), without the library call fmax is at -O2.
-    static float positivePart(float x) { return x > 0.0f ? x : 0.0f; }
-
     Spectrum kd_;
     SurfaceSide side_;
     float weight_;

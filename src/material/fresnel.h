@@ -12,8 +12,8 @@ namespace rt {
 // Stable at grazing incidence: cosThetaI = 0 gives rs = rp = -1, F = 1, with no 0/0, because
 // cosThetaT >= 2^-12 whenever there is a transmitted ray.
 inline float fresnelDielectric(float cosThetaI, float eta, float& cosThetaT) {
-    cosThetaI = std::fmin(1.0f, std::fmax(0.0f, cosThetaI));
-    const float sin2ThetaT = std::fmax(0.0f, 1.0f - cosThetaI * cosThetaI) / (eta * eta);  // Snell
+    cosThetaI = minOf(1.0f, maxOf(0.0f, cosThetaI));
+    const float sin2ThetaT = maxOf(0.0f, 1.0f - cosThetaI * cosThetaI) / (eta * eta);  // Snell
     if (sin2ThetaT >= 1.0f) {
         cosThetaT = 0.0f;
         return 1.0f;

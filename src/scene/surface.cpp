@@ -28,8 +28,10 @@ SurfacePoint triangleSurface(const Scene& scene, const Hit& hit) {
     // (accel/triangle_test.h, tIsCertain): no offset this tight covers their t's error.
     // The floor is far below the first term wherever the triangle is small next to its
     // distance from the origin.
-    const float longestEdge =
-        std::fmax(glm::length(p1 - p0), std::fmax(glm::length(p2 - p1), glm::length(p0 - p2)));
+    // One square root: sqrt is monotonic and correctly rounded, so this is the longest
+    // of the three lengths exactly.
+    const Vec3 e0 = p1 - p0, e1 = p2 - p1, e2 = p0 - p2;
+    const float longestEdge = std::sqrt(maxOf(glm::dot(e0, e0), maxOf(glm::dot(e1, e1), glm::dot(e2, e2))));
     sp.pError = errorGamma(7) * (glm::abs(b0 * p0) + glm::abs(hit.u * p1) + glm::abs(hit.v * p2)) +
                 Vec3(errorGamma(2) * longestEdge);
     sp.ng = glm::normalize(glm::cross(p1 - p0, p2 - p0));
