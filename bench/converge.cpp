@@ -8,7 +8,9 @@
 //                        [--target-relmse X] [--seed S] [--threads N] [--out DIR] [--cache DIR]
 //
 // Scenes: built-in names, .scene/.obj files, or `furnace` (analytic: exact reference).
-// Methods: any name of `render --help`'s list, each run with every --samplers entry.
+// Methods: any name of `render --help`'s list, each run with every --samplers entry, or
+// a name followed by render's options, a variant ("pt-mis --rr throughput --min-depth 3";
+// one that names --sampler runs with that sampler only).
 // Without --methods: every method (see workload). Without arguments: the default report.
 // The errors are a function of the seed alone (whatever the thread count); with
 // --spp so are the checkpoints, and only the seconds vary from run to run.
@@ -21,6 +23,7 @@
 #include <vector>
 
 #include "accel/accel.h"
+#include "app/options.h"
 #include "bench/converge_report.h"
 #include "bench/converge_reference.h"
 #include "integrator/integrator.h"
@@ -62,10 +65,32 @@ constexpr int kMaxSpp = 1 << 20;
 constexpr int kMinSpp = 4 * kFitFromSpp;
 
 struct Run {
-    std::string method;
+    std::string method;  // a name, or a name and render options (a variant)
     SamplerKind sampler;
     double budget;  // seconds of rendering, setup not counted
 };
+
+// A --methods entry read as the render command line "--integrator ENTRY...": the
+// method, its settings and, when the entry names one, its sampler.
+struct Variant {
+    Options options;
+    bool samplerGiven = false;
+};
+
+Variant parseVariant(const std::string& entry) {
+    std::vector<std::string> words = {"render", "--integrator"};
+    for (size_t start = 0; start < entry.size();) {
+        const size_t end = std::min(entry.find(' ', start), entry.size());
+        if (end > start) words.push_back(entry.substr(start, end - start));
+        start = end + 1;
+    }
+    std::vector<const char*> argv;
+    for (const std::string& w : words) argv.push_back(w.c_str());
+    Variant v;
+    v.options = parseOptions(int(argv.size()), argv.data());
+    v.samplerGiven = std::find(words.begin(), words.end(), "--sampler") != words.end();
+    return v;
+}
 
 // With --methods, each of them with every sampler and the whole budget. Otherwise
 // every method of render --help: the path tracers with every sampler, the biased
@@ -75,8 +100,12 @@ struct Run {
 std::vector<Run> workload(const Config& c) {
     std::vector<Run> runs;
     if (!c.methods.empty()) {
-        for (const std::string& method : c.methods)
-            for (SamplerKind sampler : c.samplers) runs.push_back({method, sampler, c.budget});
+        for (const std::string& method : c.methods) {
+            const Variant v = parseVariant(method);
+            if (v.samplerGiven) runs.push_back({method, v.options.sampler, c.budget});
+            else
+                for (SamplerKind sampler : c.samplers) runs.push_back({method, sampler, c.budget});
+        }
         return runs;
     }
     for (const char* method : kPathTracers)
@@ -161,9 +190,16 @@ Config parseArguments(int argc, char** argv) {
 // next one (twice the rendering) would overrun it, but not before kMinSpp. Every
 // checkpoint's seconds include the setup: a method's cost before its first pixel.
 Curve measure(const SceneView& view, const Run& run, const Config& config, const Reference& reference) {
+    const Options variant = parseVariant(run.method).options;
     platform::Timer setup;
-    const std::unique_ptr<Integrator> integrator = makeIntegrator(run.method, view, IntegratorSettings{});
-    if (!integrator) throw InputError("unknown method '" + run.method + "' (see render --help)");
+    // A variant's light selection needs its own light set (part of the setup).
+    const std::unique_ptr<LightSet> ownLights =
+        variant.lightSelection == view.lights.selection() ? nullptr
+                                                           : std::make_unique<LightSet>(view.scene, variant.lightSelection);
+    const SceneView runView{view.scene, view.accel, ownLights ? *ownLights : view.lights};
+    const std::unique_ptr<Integrator> integrator =
+        makeIntegrator(variant.integrator, runView, variant.integratorSettings);
+    if (!integrator) throw InputError("unknown method '" + variant.integrator + "' (see render --help)");
     Curve curve{run.method, run.sampler, {}, setup.seconds()};
     Film film(view.scene.camera.width, view.scene.camera.height);
     RenderSettings settings;
@@ -172,7 +208,7 @@ Curve measure(const SceneView& view, const Run& run, const Config& config, const
     double rendering = 0.0;
     for (int spp = 1; spp <= kMaxSpp; spp *= 2) {
         settings.spp = spp;
-        rendering += render(view, *integrator, settings, film, nullptr).seconds;
+        rendering += render(runView, *integrator, settings, film, nullptr).seconds;
         settings.firstSample = spp;
         curve.points.push_back(
             {spp, curve.setupSeconds + rendering, imageErrors(film.resolve(), reference.rgb, reference.variance)});
