@@ -1,19 +1,20 @@
 #include "core/warp.h"
 
+#include "core/trig.h"
+
 namespace rt {
 
 Vec2 sampleConcentricDisk(Vec2 u) {
     const Vec2 o = 2.0f * u - Vec2(1.0f);
     if (o.x == 0.0f && o.y == 0.0f) return Vec2(0.0f);
-    float r, theta;
+    // Shirley & Chiu 1997: the angle is (pi/4)(y/x), or pi/2 - (pi/4)(x/y), whose cosine
+    // and sine are the sine and cosine of (pi/4)(x/y).
     if (std::fabs(o.x) > std::fabs(o.y)) {
-        r = o.x;
-        theta = (kPi / 4.0f) * (o.y / o.x);
-    } else {
-        r = o.y;
-        theta = kPi / 2.0f - (kPi / 4.0f) * (o.x / o.y);
+        const SinCos a = sinCosQuarterPi((kPi / 4.0f) * (o.y / o.x));
+        return o.x * Vec2(a.cos, a.sin);
     }
-    return r * Vec2(std::cos(theta), std::sin(theta));
+    const SinCos a = sinCosQuarterPi((kPi / 4.0f) * (o.x / o.y));
+    return o.y * Vec2(a.sin, a.cos);
 }
 
 Vec3 sampleCosineHemisphere(Vec2 u) {
@@ -25,15 +26,15 @@ Vec3 sampleCosineHemisphere(Vec2 u) {
 Vec3 sampleUniformHemisphere(Vec2 u) {
     const float z = u.x;
     const float r = std::sqrt(maxOf(0.0f, 1.0f - z * z));
-    const float phi = 2.0f * kPi * u.y;
-    return Vec3(r * std::cos(phi), r * std::sin(phi), z);
+    const SinCos phi = sinCosTurns(u.y);
+    return Vec3(r * phi.cos, r * phi.sin, z);
 }
 
 Vec3 sampleUniformSphere(Vec2 u) {
     const float z = 1.0f - 2.0f * u.x;
     const float r = std::sqrt(maxOf(0.0f, 1.0f - z * z));
-    const float phi = 2.0f * kPi * u.y;
-    return Vec3(r * std::cos(phi), r * std::sin(phi), z);
+    const SinCos phi = sinCosTurns(u.y);
+    return Vec3(r * phi.cos, r * phi.sin, z);
 }
 
 Vec2 sampleUniformTriangle(Vec2 u) {
@@ -55,8 +56,8 @@ Vec3 samplePowerCosine(Vec2 u, float exponent) {
     const float cosAlpha = std::exp(logU);
     const float oneMinusCos = -std::expm1(logU);
     const float sinAlpha = std::sqrt(maxOf(0.0f, oneMinusCos * (1.0f + cosAlpha)));
-    const float phi = 2.0f * kPi * u.y;
-    return Vec3(sinAlpha * std::cos(phi), sinAlpha * std::sin(phi), cosAlpha);
+    const SinCos phi = sinCosTurns(u.y);
+    return Vec3(sinAlpha * phi.cos, sinAlpha * phi.sin, cosAlpha);
 }
 
 float powerCosinePdfW(float cosAlpha, float exponent) {
