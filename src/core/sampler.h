@@ -10,6 +10,7 @@
 //                 samples of a pixel stratify every pair at every power of two.
 #pragma once
 #include <iterator>
+#include <new>
 #include <string>
 
 #include "core/math.h"
@@ -39,9 +40,11 @@ inline bool parseSamplerKind(const std::string& name, SamplerKind& out) {
 
 class Sampler {
 public:
-    // Both streams are a few hashes to set up; only the chosen one is drawn from.
-    Sampler(SamplerKind kind, uint64_t seed, uint64_t pixel, uint64_t sample)
-        : kind_(kind), rng_(seed, pixel, sample), sobol_(seed, pixel, sample) {}
+    // Only the chosen stream is set up (a few hashes, once per sample).
+    Sampler(SamplerKind kind, uint64_t seed, uint64_t pixel, uint64_t sample) : kind_(kind) {
+        if (kind == SamplerKind::Sobol) new (&sobol_) SobolStream(seed, pixel, sample);
+        else new (&rng_) Rng(seed, pixel, sample);
+    }
 
     float next1D() { return kind_ == SamplerKind::Sobol ? sobol_.next1D() : rng_.next1D(); }
     Vec2 next2D() {
@@ -52,8 +55,10 @@ public:
 
 private:
     SamplerKind kind_;
-    Rng rng_;
-    SobolStream sobol_;
+    union {  // kind_ says which; both are trivially copyable and destructible
+        Rng rng_;
+        SobolStream sobol_;
+    };
 };
 
 }  // namespace rt
