@@ -77,8 +77,8 @@ if grep -q '"kernel": "area-lights"' a.json && grep -q '"peak_resident_bytes": [
 if cmp -s auto.pfm generic.pfm; then ok; else bad "--kernel generic changes the image"; fi
 expect_error "bad kernel" "--kernel: 'fast' is not auto or generic" cornell --kernel fast
 if grep -q '"spp": 2' a.json && grep -q '"nonfinite_dropped": 0' a.json; then ok; else bad "stats JSON"; fi
-"$render" cornell --spp 1 --width 8 --height 8 --sampler sobol --seed 7 -o s.png --stats s.json --quiet 2>/dev/null
-if grep -q '"sampler": "sobol"' s.json && grep -q '"seed": 7' s.json && grep -q '"sampler": "independent"' a.json
+"$render" cornell --spp 1 --width 8 --height 8 --sampler independent --seed 7 -o s.png --stats s.json --quiet 2>/dev/null
+if grep -q '"sampler": "independent"' s.json && grep -q '"seed": 7' s.json && grep -q '"sampler": "sobol"' a.json
 then ok; else bad "stats JSON: sampler and seed"; fi
 if [ -z "$(ls -A | grep -i tmp)" ]; then ok; else bad "temporary files left: $(ls -A)"; fi
 

@@ -38,8 +38,8 @@ TEST_CASE("roulette and light-selection variants agree with the default") {
         v.integratorSettings.roulette = RouletteMode::Sampled;
         checkVariantAgrees(scene, reference, v, "--rr sampled");
         v = job;
-        v.integratorSettings.minDepth = 3;
-        checkVariantAgrees(scene, reference, v, "--min-depth 3");
+        v.integratorSettings.minDepth = 0;
+        checkVariantAgrees(scene, reference, v, "--min-depth 0");
         v = job;
         v.integratorSettings.mis = MisHeuristic::Power;
         checkVariantAgrees(scene, reference, v, "--mis power");

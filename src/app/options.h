@@ -24,7 +24,7 @@ struct Options {
     int bounces = -1;  // >= 0: also write per-bounce images 0..bounces
     std::optional<int> width, height;
     uint64_t seed = 0;
-    SamplerKind sampler = SamplerKind::Independent;
+    SamplerKind sampler = SamplerKind::Sobol;
     int tile = 16;
     std::string statsPath;
     std::string checkpointPath;     // default: <first output>.checkpoint.film

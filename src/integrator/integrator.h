@@ -46,7 +46,10 @@ enum class FormFactorMethod { MonteCarlo, Hemicube };
 
 struct IntegratorSettings {
     int maxDepth = 0;  // path segments from the camera, 0 = no limit (roulette ends paths)
-    int minDepth = 0;  // segments before roulette may end a path
+    // Segments before roulette may end a path. 3 (roulette from the third hit on, as
+    // pbrt-v4 starts it) reached a given error soonest (bench/README.md, "Defaults");
+    // 0 is the lecture's roulette from the first hit.
+    int minDepth = 3;
     MisHeuristic mis = MisHeuristic::Balance;
     RouletteMode roulette = RouletteMode::Reflectance;
     bool shadows = false;  // local: shadow rays to its point lights (render --shadows)

@@ -20,7 +20,7 @@ struct RenderSettings {
     double timeSeconds = 0.0;  // > 0: passes of one sample until the time is spent
     int tileSize = 16;
     uint64_t seed = 0;
-    SamplerKind sampler = SamplerKind::Independent;  // render --sampler
+    SamplerKind sampler = SamplerKind::Sobol;  // render --sampler; the default by measurement (bench/README.md)
     // Optional: film k receives the light of paths with k bounces, the last one all
     // longer paths too, so the films sum to the image (successive approximations,
     // lecture sec. 4). At most kMaxBounceImages films, each of the image's size.
