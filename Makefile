@@ -1,4 +1,4 @@
-# Plain GNU make. Targets: all (build/render), render, test, bench, bench-tools, bench-embree,
+# Plain GNU make. Targets: all (build/render), render, test, bench, bench-tools, bench-embree, bench-smallvcm,
 # report, stability, fuzz, deps, clean.
 # Options: OPENMP=0|1  SIMD=auto|scalar|sse4|avx2|avx512  DEBUG=1
 #          SANITIZE=address,undefined  CXX=clang++  MPI=1 (also build/render-mpi)  FUZZ_SECONDS=60
@@ -134,6 +134,15 @@ bench-embree: $(BUILD)/librender.a
 	$(CXX) $(CXXFLAGS) -DRT_WITH_EMBREE bench/rays.cpp $(BUILD)/librender.a $(LDFLAGS) $(LDLIBS) -lembree3 \
 	    -o $(BUILD)/bench/rays-embree
 	@echo "bench-embree: built $(BUILD)/bench/rays-embree; run it from the repository root: $(BUILD)/bench/rays-embree [SIZE [SCENE]]"
+
+# SmallVCM side by side (bench/README.md): its path tracer against ours on its Cornell
+# scenes, Mpaths/s and time to equal error. SmallVCM is not part of this repository: pass
+# its binary, SMALLVCM=/path/to/smallvcm. Never a dependency of the renderer or of make test.
+.PHONY: bench-smallvcm
+bench-smallvcm: $(BUILD)/render $(BUILD)/bench/smallvcm_compare
+	@if [ -z "$(SMALLVCM)" ]; then \
+	  echo "bench-smallvcm: set SMALLVCM=/path/to/smallvcm (bench/README.md, \"SmallVCM side by side\")"; exit 2; fi
+	SMALLVCM="$(SMALLVCM)" RENDER=$(BUILD)/render COMPARE=$(BUILD)/bench/smallvcm_compare bash bench/smallvcm.sh
 
 # Convergence report (bench/converge): error against time of every method (the path
 # tracers with both samplers) on cornell and a glossy scene, into out/report/
