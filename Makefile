@@ -165,6 +165,7 @@ report-test: $(BUILD)/bench/converge
 	@echo "report-test: passed"
 
 $(BUILD)/bench/converge: $(wildcard bench/converge_*.h)
+$(BUILD)/bench/smallvcm_compare: bench/image_read.h bench/converge_metrics.h
 
 # Numerical stability table (bench/stability, issue 6): stiff and extreme cases against
 # analytic answers, references in double and exact twins; a few minutes. Exit 1 if any
