@@ -164,8 +164,6 @@ report-test: $(BUILD)/bench/converge
 	@grep -q '^| pt-mis | independent |' $(BUILD)/report-test/cornell/convergence.md
 	@echo "report-test: passed"
 
-$(BUILD)/bench/converge: $(wildcard bench/converge_*.h)
-$(BUILD)/bench/smallvcm_compare: bench/image_read.h bench/converge_metrics.h
 
 # Numerical stability table (bench/stability, issue 6): stiff and extreme cases against
 # analytic answers, references in double and exact twins; a few minutes. Exit 1 if any
@@ -174,7 +172,6 @@ $(BUILD)/bench/smallvcm_compare: bench/image_read.h bench/converge_metrics.h
 stability: $(BUILD)/bench/stability
 	$(BUILD)/bench/stability
 
-$(BUILD)/bench/stability: bench/stability_cases.h
 
 deps:
 ifeq ($(MISSING_HEADERS),)
@@ -250,4 +247,4 @@ fuzz-smoke:
 clean:
 	rm -rf $(BUILD) $(FUZZ_BUILD)
 
--include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)
+-include $(shell find $(BUILD)/obj $(BUILD)/bench -name '*.d' 2>/dev/null)
