@@ -164,14 +164,12 @@ report-test: $(BUILD)/bench/converge
 	@grep -q '^| pt-mis | independent |' $(BUILD)/report-test/cornell/convergence.md
 	@echo "report-test: passed"
 
-
 # Numerical stability table (bench/stability, issue 6): stiff and extreme cases against
 # analytic answers, references in double and exact twins; a few minutes. Exit 1 if any
 # case is outside its tolerance. The cheap versions run in make test (stability_test.cpp).
 .PHONY: stability
 stability: $(BUILD)/bench/stability
 	$(BUILD)/bench/stability
-
 
 deps:
 ifeq ($(MISSING_HEADERS),)
