@@ -35,7 +35,7 @@ public:
 
     uint32_t nextU32() {
         const uint64_t old = state_;
-        state_ = old * 6364136223846793005ull + inc_;
+        skip();
         const uint32_t xorshifted = static_cast<uint32_t>(((old >> 18u) ^ old) >> 27u);
         const uint32_t rot = static_cast<uint32_t>(old >> 59u);
         return (xorshifted >> rot) | (xorshifted << ((-rot) & 31u));
@@ -44,6 +44,8 @@ public:
     // Uniform in [0, 1): the top 24 bits, so the result is exactly representable
     // and never rounds up to 1.
     float next1D() { return static_cast<float>(nextU32() >> 8) * 0x1p-24f; }
+    // Steps past one number without computing it.
+    void skip() { state_ = state_ * 6364136223846793005ull + inc_; }
 
 private:
     uint64_t state_;

@@ -53,6 +53,21 @@ public:
         return Vec2(a, rng_.next1D());
     }
 
+    // Step past a draw whose value would go unused, at a fraction of its cost; the draws
+    // after it, and so the image, are the same as if it had been made.
+    void skip1D() {
+        if (kind_ == SamplerKind::Sobol) sobol_.skip();
+        else rng_.skip();
+    }
+    void skip2D() {
+        if (kind_ == SamplerKind::Sobol) {
+            sobol_.skip();
+        } else {
+            rng_.skip();
+            rng_.skip();
+        }
+    }
+
 private:
     SamplerKind kind_;
     union {  // kind_ says which; both are trivially copyable and destructible

@@ -113,6 +113,9 @@ public:
         return Vec2(sobol::toUnitFloat(x), sobol::toUnitFloat(y));
     }
 
+    // Steps past one draw (a next1D or a next2D) without computing it.
+    void skip() { ++pair_; }
+
 private:
     // 64 hashed bits for this draw's pair: the low half shuffles the index, the high
     // half scrambles dimension 0, and dimension 1's seed is hashed from both.

@@ -84,11 +84,15 @@ private:
                 addContribution(L, beta * directLight(sp, bsdf, survival, sampler, counters), segments, counters);
 
             BsdfSample bs;
-            const float uLobe = sampler.next1D();
+            float uLobe = 0.0f;  // a diffuse-only kernel has one lobe, nothing to choose
+            if constexpr (kFullBsdf) uLobe = sampler.next1D();
+            else sampler.skip1D();
             const Vec2 u = sampler.next2D();
             if (!bsdf.sample(uLobe, u, bs)) break;
             const float q = survival.probability(bs.weight);
-            if (!(sampler.next1D() < q)) break;
+            // Every u in [0, 1) is below q >= 1: no number needed (before min-depth).
+            const bool survives = q >= 1.0f ? (sampler.skip1D(), true) : sampler.next1D() < q;
+            if (!survives) break;
             beta *= bs.weight / q;
             if (isBlack(beta)) break;
             prevDelta = bs.delta;
@@ -136,9 +140,11 @@ private:
         const LightSet& lights = view_.lights;
         if (lights.selection() != LightSelection::All) {
             LightSample ls;
-            const float uSelect = sampler.next1D();
-            const Vec2 u = sampler.next2D();
             // One light: sample() would pick it and multiply by a probability of 1.
+            float uSelect = 0.0f;
+            if constexpr (kLightChoice) uSelect = sampler.next1D();
+            else sampler.skip1D();
+            const Vec2 u = sampler.next2D();
             if (!(kLightChoice ? lights.sample(sp.p, uSelect, u, ls) : lights.sampleLight(0, sp.p, u, ls)))
                 return Spectrum(0.0f);
             return shadowedContribution(sp, bsdf, survival, ls, counters);

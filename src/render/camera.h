@@ -14,6 +14,8 @@ public:
     // Ray through raster point (x, y); lensU picks the point on the lens (ignored
     // for a pinhole). The direction is unit length.
     Ray generate(float x, float y, Vec2 lensU) const;
+    // Whether generate uses lensU (a thin lens, not a pinhole).
+    bool hasLens() const { return lensRadius_ > 0.0f; }
 
     const Vec3& right() const { return right_; }
     const Vec3& up() const { return up_; }

@@ -41,7 +41,9 @@ struct PixelSample {
           key(hashKey(settings.seed, uint64_t(y) * width + x, uint64_t(s))) {
         // Box filter: the pixel's own square, uniformly.
         const Vec2 jitter = sampler.next2D();
-        const Vec2 lens = sampler.next2D();
+        Vec2 lens(0.0f);
+        if (camera.hasLens()) lens = sampler.next2D();
+        else sampler.skip2D();  // the same draws after it either way
         ray = camera.generate(float(x) + jitter.x, float(y) + jitter.y, lens);
     }
 };
