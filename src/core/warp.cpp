@@ -1,5 +1,6 @@
 #include "core/warp.h"
 
+#include "core/exp_log.h"
 #include "core/trig.h"
 
 namespace rt {
@@ -51,10 +52,11 @@ Vec2 sampleUniformTriangle(Vec2 u) {
 }
 
 Vec3 samplePowerCosine(Vec2 u, float exponent) {
-    // cos = (1-u)^(1/(n+1)); 1-u lies in (0,1] so the log is finite.
-    const float logU = std::log1p(-u.x) / (exponent + 1.0f);
-    const float cosAlpha = std::exp(logU);
-    const float oneMinusCos = -std::expm1(logU);
+    // cos = (1-u)^(1/(n+1)); 1-u lies in (0,1] so the log is finite, and it is exact for
+    // the samplers' values (multiples of 2^-24), so ln(1 - u) keeps log1p's accuracy.
+    const float logU = flog(1.0f - u.x) / (exponent + 1.0f);
+    const float cosAlpha = fexp(logU);
+    const float oneMinusCos = -fexpm1(logU);
     const float sinAlpha = std::sqrt(maxOf(0.0f, oneMinusCos * (1.0f + cosAlpha)));
     const SinCos phi = sinCosTurns(u.y);
     return Vec3(sinAlpha * phi.cos, sinAlpha * phi.sin, cosAlpha);
@@ -62,7 +64,7 @@ Vec3 samplePowerCosine(Vec2 u, float exponent) {
 
 float powerCosinePdfW(float cosAlpha, float exponent) {
     if (cosAlpha <= 0.0f) return 0.0f;
-    return (exponent + 1.0f) * (0.5f * kInvPi) * std::pow(cosAlpha, exponent);
+    return (exponent + 1.0f) * (0.5f * kInvPi) * fpow(cosAlpha, exponent);
 }
 
 }  // namespace rt
