@@ -50,6 +50,8 @@ const Expected kBuiltins[] = {
     {"cornell-background", "diffuse, glossy, mirror, dielectric", "background", 1, true, "one-light"},
     {"cornell-area-diffuse", "diffuse", "area triangles", 2, false, "diffuse+area-lights"},
     {"cornell-area-spheres", "diffuse, glossy, mirror, dielectric", "area triangles", 2, true, "area-lights"},
+    {"many-lights", "diffuse", "area triangles", 2688, false, "diffuse+area-lights"},
+    {"cornell-tessellated", "diffuse", "area triangles", 8192, false, "diffuse+area-lights"},
 };
 
 }  // namespace
@@ -67,7 +69,9 @@ TEST_CASE("features: every built-in scene, and the kernel chosen for it") {
         CHECK(f.triangles == s.triangles.size());
         CHECK(!f.smoothNormals);
         CHECK(!f.thinLens);
-        CHECK(f.lightTable == (e.lightCount > 1));
+        CHECK(f.lightTable == (e.lightCount > 1 && e.lightCount < kLightTreeMinLights));
+        CHECK(std::string(f.lightSelection) == (e.lightCount < kLightTreeMinLights ? "power" : "tree"));
+        CHECK((f.lightTreeNodes > 0) == (e.lightCount >= kLightTreeMinLights));
         CHECK(kernelName(kernelNeeds(f)) == e.kernel);
         IntegratorSettings generic;
         generic.forceGeneric = true;
@@ -145,6 +149,12 @@ TEST_CASE("explain: names what cornell and cornell-sun leave out") {
     CHECK(text.find("per-vertex normals") != std::string::npos);
     // Two lights chosen by power: the table and the choice stay.
     CHECK(text.find("light-selection table") == std::string::npos);
+    CHECK(text.find("light selection: power\n") != std::string::npos);
+    // Thousands of lights: the light tree.
+    const Features hall = featuresOf(builtin("many-lights"));
+    const std::string hallText = explainText(hall, "pt-mis", kernelName(kernelNeeds(hall)), storageOmissions(hall));
+    CHECK(hallText.find("light selection: tree (light tree of ") != std::string::npos);
+    CHECK(hallText.find("lights are chosen by the light tree") != std::string::npos);
     CHECK(text.find("light selection per shadow ray") == std::string::npos);
 
     const Features sun = featuresOf(builtin("cornell-sun"));

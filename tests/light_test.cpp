@@ -40,8 +40,8 @@ TEST_CASE("lights are picked in proportion to their power") {
     REQUIRE(lights.size() == 2);
     const double p0 = areaLightPower(s.materials[0], primitiveArea(s, 0));
     const double p1 = areaLightPower(s.materials[1], primitiveArea(s, 1));
-    CHECK(lights.selectionProbability(0) == doctest::Approx(p0 / (p0 + p1)));
-    CHECK(lights.selectionProbability(1) == doctest::Approx(p1 / (p0 + p1)));
+    CHECK(lights.selectionProbability(0, Vec3(0.0f)) == doctest::Approx(p0 / (p0 + p1)));
+    CHECK(lights.selectionProbability(1, Vec3(0.0f)) == doctest::Approx(p1 / (p0 + p1)));
     CHECK(areaLightPower(s.materials[0], 2.0f) == doctest::Approx(kPi * 2.0));
 }
 

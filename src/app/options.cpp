@@ -57,7 +57,7 @@ Vec3 parseVec3(const std::string& flag, const std::string& text) {
 const char* usageText() {
     return "usage: render [SCENE] [-o FILE]... [--spp N | --time S] [--threads N]\n"
            "              [--integrator NAME] [--max-depth N] [--min-depth N] [--mis balance|power]\n"
-           "              [--rr reflectance|throughput|sampled] [--lights power|uniform|all] [--bounces K]\n"
+           "              [--rr reflectance|throughput|sampled] [--lights auto|tree|power|uniform|all] [--bounces K]\n"
            "              [--width W] [--height H] [--seed S] [--tile N] [--stats FILE.json]\n"
            "              [--exposure E] [--eye x,y,z] [--target x,y,z] [--up x,y,z] [--fov DEG]\n"
            "              [--checkpoint FILE] [--checkpoint-every S] [--resume FILE] [--shard K/N]\n"
@@ -79,8 +79,10 @@ const char* usageText() {
            "  --mis H          MIS heuristic: balance (default) or power\n"
            "  --rr R           roulette survival: reflectance (default, the lecture's), throughput,\n"
            "                   or sampled (sample first, survive with min(1, fr cos / p))\n"
-           "  --lights L       light selection for NEE: power (default), uniform, or all (a shadow\n"
-           "                   ray to every light)\n"
+           "  --lights L       light selection for NEE: auto (default: tree from 16 finite lights,\n"
+           "                   else power), tree (a light BVH: power, distance and orientation\n"
+           "                   seen from the point), power, uniform, or all (a shadow ray to\n"
+           "                   every light)\n"
            "  --bounces K      also write <out>.bounce<k>.pfm for k = 0..K (K: K and more bounces);\n"
            "                   they sum to the image (successive approximations)\n"
            "  --width, --height  image size (default: the scene's)\n"
@@ -142,7 +144,9 @@ Options parseOptions(int argc, const char* const* argv) {
             if (l == "power") o.lightSelection = LightSelection::Power;
             else if (l == "uniform") o.lightSelection = LightSelection::Uniform;
             else if (l == "all") o.lightSelection = LightSelection::All;
-            else usageError("--lights: '" + l + "' is not power, uniform or all");
+            else if (l == "tree") o.lightSelection = LightSelection::Tree;
+            else if (l == "auto") o.lightSelection = LightSelection::Auto;
+            else usageError("--lights: '" + l + "' is not auto, tree, power, uniform or all");
         }
         else if (arg == "--mis") {
             const std::string h = value();

@@ -20,7 +20,7 @@ struct Options {
     int threads = 0;  // 0: all hardware threads
     std::string integrator = "pt-mis";
     IntegratorSettings integratorSettings;
-    LightSelection lightSelection = LightSelection::Power;
+    LightSelection lightSelection = LightSelection::Auto;
     int bounces = -1;  // >= 0: also write per-bounce images 0..bounces
     std::optional<int> width, height;
     uint64_t seed = 0;

@@ -36,12 +36,13 @@ std::string featuresJson(const RunFacts& f) {
     char buf[1024];
     const SceneBytes& b = f.sceneBytes;
     std::snprintf(buf, sizeof buf,
-                  "  \"features\": {\"bsdfs\": %s, \"lights\": %s, \"smooth_normals\": %s, \"thin_lens\": %s},\n"
+                  "  \"features\": {\"bsdfs\": %s, \"lights\": %s, \"light_selection\": %s, \"light_tree_nodes\": %zu, "
+                  "\"smooth_normals\": %s, \"thin_lens\": %s},\n"
                   "  \"kernel\": %s,\n"
                   "  \"memory\": {\"peak_resident_bytes\": %zu, \"geometry\": %zu, \"normals\": %zu, \"uvs\": 0, "
                   "\"materials\": %zu, \"bvh\": %zu, \"light_tables\": %zu, \"film\": %zu},\n",
                   jsonString(bsdfKindsText(f.features)).c_str(), jsonString(lightKindsText(f.features)).c_str(),
-                  f.features.smoothNormals ? "true" : "false", f.features.thinLens ? "true" : "false",
+                  jsonString(f.features.lightSelection).c_str(), f.features.lightTreeNodes, f.features.smoothNormals ? "true" : "false", f.features.thinLens ? "true" : "false",
                   f.kernel.empty() ? "null" : jsonString(f.kernel).c_str(), f.peakResidentBytes, b.geometry,
                   b.normals, b.materials, f.accel.bytes, f.lightTableBytes, f.filmBytes);
     return buf + ("  \"left_out\": [\n" + omitted + "\n  ]\n");
@@ -97,6 +98,8 @@ std::string explainText(const Features& features, const std::string& integrator,
                        " spheres; BSDFs: " + bsdfKindsText(f) + "; lights (" + std::to_string(f.lightCount) +
                        "): " + lightKindsText(f) + "; shading: " + (f.smoothNormals ? "smooth" : "flat") +
                        "; camera: " + (f.thinLens ? "thin lens" : "pinhole") + "\n";
+    text += std::string("light selection: ") + f.lightSelection +
+            (f.lightTreeNodes ? " (light tree of " + std::to_string(f.lightTreeNodes) + " nodes)" : std::string()) + "\n";
     text += "integrator: " + integrator + ", kernel: " + (kernel.empty() ? "its only one" : kernel) + "\n";
     text += "left out:\n";
     for (const Omission& o : omitted) text += "  " + o.what + ": " + o.why + "\n";

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
-#include <set>
+#include <map>
 
 #include "core/spawn.h"
 #include "core/warp.h"
@@ -133,6 +133,17 @@ bool coplanarSameSide(const std::array<DVec3, 3>& p, const std::array<DVec3, 3>&
 
 }  // namespace
 
+const char* lightSelectionName(LightSelection selection) {
+    switch (selection) {
+    case LightSelection::Power: return "power";
+    case LightSelection::Uniform: return "uniform";
+    case LightSelection::All: return "all";
+    case LightSelection::Tree: return "tree";
+    case LightSelection::Auto: return "auto";
+    }
+    return "?";
+}
+
 double areaLightPower(const Material& m, float area) {
     return kPi * double(average(m.ke)) * area * (m.twoSidedEmission ? 2.0 : 1.0);
 }
@@ -147,18 +158,23 @@ LightSet::LightSet(const Scene& scene, LightSelection selection) : scene_(scene)
     // bright under pt-mis, right under pt-bsdf). A hit on either copy gets the same
     // density: selectionProbability recomputes it from the primitive's own power, which
     // the copies share.
-    std::set<GeometryKey> emitters;
+    std::map<GeometryKey, uint32_t> emitters;  // -> its light
     const uint32_t primCount = static_cast<uint32_t>(scene.primitiveCount());
     for (uint32_t prim = 0; prim < primCount; ++prim) {
         const uint32_t mat = prim < scene.triangles.size()
                                  ? scene.triangles[prim].material
                                  : scene.spheres[prim - scene.triangles.size()].material;
         const double phi = areaLightPower(scene.materials[mat], primitiveArea(scene, prim));
-        if (phi > 0.0 && emitters.insert(geometryKey(scene, prim)).second) {
+        if (!(phi > 0.0)) continue;
+        const auto [it, added] = emitters.emplace(geometryKey(scene, prim), uint32_t(lights_.size()));
+        if (added) {
             lights_.push_back({Kind::Area, prim});
             power.push_back(phi);
+        } else {
+            duplicateOf_[prim] = it->second;
         }
     }
+    areaLights_ = lights_.size();
     for (uint32_t i = 0; i < scene.pointLights.size(); ++i) {
         const double phi = 4.0 * kPi * average(scene.pointLights[i].intensity);
         if (phi > 0.0) {
@@ -166,6 +182,7 @@ LightSet::LightSet(const Scene& scene, LightSelection selection) : scene_(scene)
             power.push_back(phi);
         }
     }
+    treeLights_ = lights_.size();
     const float r = sceneRadius(scene);
     for (uint32_t i = 0; i < scene.directionalLights.size(); ++i) {
         const double phi = kPi * double(r) * r * average(scene.directionalLights[i].irradiance);
@@ -180,7 +197,10 @@ LightSet::LightSet(const Scene& scene, LightSelection selection) : scene_(scene)
     }
     findCoplanarOverlaps();
     for (double phi : power) totalPower_ += phi;
+    if (selection_ == LightSelection::Auto)
+        selection_ = treeLights_ >= kLightTreeMinLights ? LightSelection::Tree : LightSelection::Power;
     if (lights_.size() > 1 && selection_ == LightSelection::Power) select_ = Distribution1D(power);
+    if (selection_ == LightSelection::Tree) buildTree(power);
     for (size_t i = 0; i < lights_.size(); ++i)
         if (lights_[i].kind == Kind::Background) backgroundPdf_ = pickProbability(i) * uniformSpherePdfW();
 }
@@ -229,6 +249,50 @@ void LightSet::findCoplanarOverlaps() {
     for (auto& entry : coveredBy_) std::sort(entry.second.begin(), entry.second.end());
 }
 
+void LightSet::buildTree(const std::vector<double>& power) {
+    std::vector<LightBounds> bounds(treeLights_);
+    double treePower = 0.0;
+    for (size_t i = 0; i < treeLights_; ++i) {
+        LightBounds& b = bounds[i];
+        b.power = float(power[i]);
+        treePower += power[i];
+        const Light& light = lights_[i];
+        if (light.kind == Kind::Point) {
+            b.lo = b.hi = scene_.pointLights[light.index].position;
+            b.cone = LightCone::around(Vec3(0, 0, 1), kPi);
+        } else if (light.index < scene_.triangles.size()) {
+            const Triangle& tri = scene_.triangles[light.index];
+            const Vec3 &p0 = scene_.positions[tri.v[0]], &p1 = scene_.positions[tri.v[1]], &p2 = scene_.positions[tri.v[2]];
+            b.lo = glm::min(p0, glm::min(p1, p2));
+            b.hi = glm::max(p0, glm::max(p1, p2));
+            // The emitting front, as sampleArea and emittedRadiance take it.
+            b.cone = LightCone::around(glm::normalize(glm::cross(p1 - p0, p2 - p0)), 0.0f);
+            b.twoSided = scene_.materials[tri.material].twoSidedEmission;
+        } else {
+            const Sphere& s = scene_.spheres[light.index - scene_.triangles.size()];
+            b.lo = s.center - Vec3(s.radius);
+            b.hi = s.center + Vec3(s.radius);
+            b.cone = LightCone::around(Vec3(0, 0, 1), kPi);  // its outside faces every way
+        }
+    }
+    tree_ = LightTree(bounds);
+    // The lights at infinity are no point of the tree: the tree as one item, then each
+    // of them, by power (the balance of the power selection between the two groups).
+    if (lights_.size() > treeLights_) {
+        std::vector<double> outer{treePower};
+        outer.insert(outer.end(), power.begin() + treeLights_, power.end());
+        select_ = Distribution1D(outer);
+    }
+}
+
+uint32_t LightSet::lightOf(uint32_t prim) const {
+    const auto end = lights_.begin() + areaLights_;
+    const auto it = std::lower_bound(lights_.begin(), end, prim, [](const Light& l, uint32_t p) { return l.index < p; });
+    if (it != end && it->index == prim) return uint32_t(it - lights_.begin());
+    const auto dup = duplicateOf_.find(prim);
+    return dup != duplicateOf_.end() ? dup->second : 0;
+}
+
 uint32_t LightSet::ownerAt(uint32_t prim, const Vec3& q) const {
     if (coveredBy_.empty()) return prim;
     const auto it = coveredBy_.find(prim);
@@ -241,12 +305,18 @@ uint32_t LightSet::ownerAt(uint32_t prim, const Vec3& q) const {
 float LightSet::pickProbability(size_t i) const {
     if (lights_.size() == 1 || selection_ == LightSelection::All) return 1.0f;
     if (selection_ == LightSelection::Uniform) return 1.0f / float(lights_.size());
+    if (selection_ == LightSelection::Tree)  // a light at infinity (a finite one's depends on the point)
+        return select_.size() ? select_.pmf(i < treeLights_ ? 0 : 1 + i - treeLights_) : 1.0f;
     return select_.pmf(i);
 }
 
-float LightSet::selectionProbability(uint32_t prim) const {
+float LightSet::selectionProbability(uint32_t prim, const Vec3& from) const {
     if (lights_.size() == 1 || selection_ == LightSelection::All) return 1.0f;
     if (selection_ == LightSelection::Uniform) return 1.0f / float(lights_.size());
+    if (selection_ == LightSelection::Tree) {
+        const float tree = tree_.pmf(from, lightOf(prim));
+        return select_.size() ? select_.pmf(0) * tree : tree;
+    }
     const uint32_t mat = prim < scene_.triangles.size()
                              ? scene_.triangles[prim].material
                              : scene_.spheres[prim - scene_.triangles.size()].material;
@@ -255,8 +325,28 @@ float LightSet::selectionProbability(uint32_t prim) const {
     return static_cast<float>(areaLightPower(scene_.materials[mat], primitiveArea(scene_, prim)) / totalPower_);
 }
 
+bool LightSet::sampleTree(const Vec3& p, float uSelect, Vec2 u, LightSample& out) const {
+    float pOuter = 1.0f;
+    if (select_.size()) {
+        const size_t k = select_.sample(uSelect);
+        pOuter = select_.pmf(k);
+        if (k > 0) {
+            if (!sampleLight(treeLights_ + k - 1, p, u, out)) return false;
+            out.pdf *= pOuter;
+            return true;
+        }
+        uSelect = std::min(uSelect / pOuter, 0x1.fffffep-1f);  // the tree's share of [0, 1), stretched
+    }
+    uint32_t light;
+    float pTree;
+    if (!tree_.sample(p, uSelect, light, pTree) || !sampleLight(light, p, u, out)) return false;
+    out.pdf *= select_.size() ? pOuter * pTree : pTree;
+    return true;
+}
+
 bool LightSet::sample(const Vec3& p, float uSelect, Vec2 u, LightSample& out) const {
     if (lights_.empty()) return false;
+    if (selection_ == LightSelection::Tree) return sampleTree(p, uSelect, u, out);
     size_t pick = 0;
     if (lights_.size() > 1) {
         pick = selection_ == LightSelection::Power
@@ -350,7 +440,7 @@ float LightSet::pdfArea(uint32_t hitPrim, const Vec3& from, const Vec3& pLight, 
     const float dist2 = glm::dot(d, d);
     const float cosLight = std::fabs(glm::dot(nLight, d)) / std::sqrt(dist2);
     if (!(cosLight > 0.0f)) return 0.0f;
-    return selectionProbability(prim) * dist2 / (cosLight * primitiveArea(scene_, prim));
+    return selectionProbability(prim, from) * dist2 / (cosLight * primitiveArea(scene_, prim));
 }
 
 }  // namespace rt

@@ -10,6 +10,7 @@
 
 #include "core/distribution.h"
 #include "core/math.h"
+#include "light/light_tree.h"
 #include "scene/scene.h"
 
 namespace rt {
@@ -24,21 +25,35 @@ struct LightSample {
 };
 
 // How next-event estimation chooses lights (lecture sec. 6): one light picked with
-// probability proportional to its power (option 2, the default), one picked
-// uniformly, or every light with a shadow ray each (option 1).
-enum class LightSelection { Power, Uniform, All };
+// probability proportional to its power (option 2), one picked uniformly, every light
+// with a shadow ray each (option 1), or one picked by a light tree (light/light_tree.h)
+// by power, distance and orientation as seen from the shading point. Auto (the default)
+// is the tree from kLightTreeMinLights finite lights on, power below.
+enum class LightSelection { Power, Uniform, All, Tree, Auto };
+
+// The fewest finite (area and point) lights for which Auto builds a light tree
+// (measured: bench/README.md, Light selection).
+constexpr size_t kLightTreeMinLights = 16;
+
+// "power", "uniform", "all", "tree" or "auto".
+const char* lightSelectionName(LightSelection selection);
 
 class LightSet {
 public:
-    explicit LightSet(const Scene& scene, LightSelection selection = LightSelection::Power);
+    explicit LightSet(const Scene& scene, LightSelection selection = LightSelection::Auto);
 
     bool empty() const { return lights_.empty(); }
     size_t size() const { return lights_.size(); }
     // Bytes of the light list and the selection table (render --stats).
-    size_t bytes() const { return lights_.capacity() * sizeof(Light) + select_.size() * (sizeof(float) + sizeof(double)); }
+    size_t bytes() const {
+        return lights_.capacity() * sizeof(Light) + select_.size() * (sizeof(float) + sizeof(double)) + tree_.bytes();
+    }
+    // The selection in use: never Auto (resolved by the constructor).
     LightSelection selection() const { return selection_; }
+    // Nodes of the light tree (0 unless the selection is Tree).
+    size_t treeNodes() const { return tree_.nodeCount(); }
 
-    // Picks one light (by power or uniformly) and a point on it, as seen from p.
+    // Picks one light (by power, uniformly or by the tree from p) and a point on it, as seen from p.
     // False when the chosen light cannot light p (back side, zero distance).
     // With LightSelection::All, use sampleLight for each light instead.
     bool sample(const Vec3& p, float uSelect, Vec2 u, LightSample& out) const;
@@ -53,8 +68,9 @@ public:
     // Density with which sample() produces a given background direction.
     float pdfBackground() const { return backgroundPdf_; }
 
-    // Selection probability of emitting primitive prim (which must be a light).
-    float selectionProbability(uint32_t prim) const;
+    // Selection probability of emitting primitive prim (which must be a light) by
+    // sample() from `from` (only the tree's depends on it).
+    float selectionProbability(uint32_t prim, const Vec3& from) const;
 
 private:
     enum class Kind : uint8_t { Area, Point, Directional, Background };
@@ -65,6 +81,12 @@ private:
 
     bool sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample& out) const;
     float pickProbability(size_t i) const;
+    // Under LightSelection::Tree: the tree's pick among the finite lights, or the choice
+    // by power between the tree (its lights' total power) and each light at infinity.
+    bool sampleTree(const Vec3& p, float uSelect, Vec2 u, LightSample& out) const;
+    void buildTree(const std::vector<double>& power);
+    // The light of emitting primitive prim (an exact duplicate's: the copy listed).
+    uint32_t lightOf(uint32_t prim) const;
     void findCoplanarOverlaps();
     // The emitting triangle whose emission at point q of emitting primitive prim counts:
     // prim itself, unless it overlaps lower-numbered emitters coplanar there.
@@ -74,6 +96,11 @@ private:
     LightSelection selection_;
     std::vector<Light> lights_;
     Distribution1D select_;   // by power; empty when there is one light or no choice by power
+                              // (under Tree: the tree, then each light at infinity; empty if none)
+    LightTree tree_;          // under Tree: over the finite lights, lights_[0, treeLights_)
+    size_t treeLights_ = 0;
+    size_t areaLights_ = 0;   // lights_[0, areaLights_) are the area lights, by primitive id
+    std::unordered_map<uint32_t, uint32_t> duplicateOf_;  // exact duplicate emitter -> its light
     double totalPower_ = 0.0;
     float backgroundPdf_ = 0.0f;
     // Emitting triangles that overlap others coplanar, emitting to the same side(s):

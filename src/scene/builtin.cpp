@@ -6,7 +6,8 @@ namespace rt {
 namespace {
 
 // The families in listing order; the first scene of the first family is the default.
-const builtin::Family* const kFamilies[] = {&builtin::kCornellFamily, &builtin::kSmallCornellFamily};
+const builtin::Family* const kFamilies[] = {&builtin::kCornellFamily, &builtin::kSmallCornellFamily,
+                                             &builtin::kManyLightsFamily};
 
 }  // namespace
 

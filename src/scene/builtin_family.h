@@ -19,6 +19,7 @@ struct Family {
 
 extern const Family kCornellFamily;       // builtin_cornell.cpp
 extern const Family kSmallCornellFamily;  // builtin_small_cornell.cpp
+extern const Family kManyLightsFamily;    // builtin_many_lights.cpp
 
 // Appends the points to scene.positions; returns the index of the first.
 inline uint32_t addPoints(Scene& scene, const Vec3* points, size_t count) {

@@ -51,6 +51,8 @@ Features detectFeatures(const Scene& scene, const LightSet& lights) {
     f.background = average(scene.background) > 0.0f;
     f.lightCount = lights.size();
     f.lightTable = lights.size() > 1 && lights.selection() == LightSelection::Power;
+    f.lightSelection = lightSelectionName(lights.selection());
+    f.lightTreeNodes = lights.treeNodes();
     return f;
 }
 
@@ -63,8 +65,10 @@ std::vector<Omission> storageOmissions(const Features& f) {
     if (f.spheres == 0) out.push_back({"sphere arrays (scene and BVH)", "the scene has no spheres"});
     if (f.triangles == 0) out.push_back({"triangle arrays (scene and BVH)", "the scene has no triangles"});
     if (!f.lightTable)
-        out.push_back({"light-selection table (CDF)", f.lightCount <= 1 ? "the scene has at most one light"
-                                                                        : "lights are not chosen by power"});
+        out.push_back({"light-selection table (CDF)",
+                       f.lightCount <= 1                              ? "the scene has at most one light"
+                       : std::string(f.lightSelection) == "tree" ? "lights are chosen by the light tree"
+                                                                      : "lights are not chosen by power"});
     return out;
 }
 

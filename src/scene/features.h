@@ -27,6 +27,8 @@ struct Features {
     bool background = false;
     size_t lightCount = 0;
     bool lightTable = false;  // the light set keeps a selection CDF (several lights, chosen by power)
+    const char* lightSelection = "power";  // the light set's selection (lightSelectionName)
+    size_t lightTreeNodes = 0;             // nodes of its light tree, if it has one
     // Geometry and camera.
     size_t triangles = 0;
     size_t spheres = 0;

@@ -1,0 +1,206 @@
+#include "light/light_tree.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rt {
+
+namespace {
+
+constexpr int kBuckets = 12;
+// Below this depth a node is split by the orientation-aware cost; from it on at the
+// median, so that no root-to-leaf path outgrows the 64 bits of a light's trail.
+constexpr int kCostSplitDepth = 32;
+constexpr float kOneBelow = 0x1.fffffep-1f;  // the largest float below 1
+
+float surfaceArea(const LightBounds& b) {
+    const Vec3 e = glm::max(b.hi - b.lo, Vec3(0.0f));
+    return 2.0f * (e.x * e.y + e.y * e.z + e.z * e.x);
+}
+
+// The paper's surface area orientation heuristic (eq. 4) for one side of a split, without
+// the aspect factor K_r, which the caller applies per axis.
+float splitCost(const LightBounds& b) { return b.power * orientationMeasure(b.cone) * surfaceArea(b); }
+
+}  // namespace
+
+LightTree::LightTree(const std::vector<LightBounds>& lights) {
+    if (lights.empty()) return;
+    std::vector<Item> items(lights.size());
+    double total = 0.0;
+    for (uint32_t i = 0; i < lights.size(); ++i) {
+        items[i] = {lights[i], i};
+        total += lights[i].power;
+    }
+    // Normalised powers: a node's importance is at most its power over a squared distance
+    // clamped by its radius, far from float's range even for tiny boxes.
+    for (Item& item : items) item.bounds.power = float(item.bounds.power / total);
+    trails_.assign(lights.size(), 0);
+    nodes_.reserve(2 * lights.size() - 1);
+    nodes_.push_back({});
+    build(items, 0, items.size(), 0, 0, 0);
+}
+
+void LightTree::build(std::vector<Item>& items, size_t begin, size_t end, uint32_t node, uint64_t trail, int depth) {
+    LightBounds all;
+    Vec3 cLo(kInfinity), cHi(-kInfinity);
+    for (size_t i = begin; i < end; ++i) {
+        all = unite(all, items[i].bounds);
+        cLo = glm::min(cLo, items[i].bounds.centroid());
+        cHi = glm::max(cHi, items[i].bounds.centroid());
+    }
+    {
+        Node& n = nodes_[node];
+        n.lo = all.lo;
+        n.hi = all.hi;
+        n.axis = all.cone.axis;
+        // theta_o = pi gives -1 exactly; rounding of cos only matters at the edge of the cone.
+        n.cosTheta = all.cone.theta >= kPi ? -1.0f : std::cos(all.cone.theta);
+        n.power = all.power;
+        n.word = all.twoSided ? Node::kTwoSided : 0u;
+    }
+    if (end - begin == 1) {
+        nodes_[node].word |= Node::kLeaf | items[begin].light;
+        trails_[items[begin].light] = trail;
+        return;
+    }
+
+    // Bucketed split by the orientation-aware cost over the three axes (sec. 4.4).
+    size_t mid = begin + (end - begin) / 2;
+    const Vec3 extent = all.hi - all.lo;
+    const float maxExtent = std::max({extent.x, extent.y, extent.z});
+    float bestCost = kInfinity;
+    int bestAxis = -1, bestSplit = 0;
+    for (int axis = 0; axis < 3 && depth < kCostSplitDepth; ++axis) {
+        const float span = cHi[axis] - cLo[axis];
+        if (!(span > 0.0f)) continue;
+        LightBounds bucket[kBuckets];
+        for (size_t i = begin; i < end; ++i) {
+            const int b = std::min(int(kBuckets * ((items[i].bounds.centroid()[axis] - cLo[axis]) / span)), kBuckets - 1);
+            bucket[b] = unite(bucket[b], items[i].bounds);
+        }
+        // K_r: splits across a thin box's short side cost more.
+        const float aspect = extent[axis] > 0.0f ? maxExtent / extent[axis] : 1.0f;
+        LightBounds below[kBuckets];
+        for (int b = 0; b < kBuckets; ++b) below[b] = b ? unite(below[b - 1], bucket[b]) : bucket[b];
+        LightBounds above;
+        for (int split = kBuckets - 2; split >= 0; --split) {
+            above = unite(above, bucket[split + 1]);
+            if (below[split].power <= 0.0f || above.power <= 0.0f) continue;
+            const float cost = aspect * (splitCost(below[split]) + splitCost(above));
+            if (cost < bestCost) {
+                bestCost = cost;
+                bestAxis = axis;
+                bestSplit = split;
+            }
+        }
+    }
+    if (bestAxis >= 0) {
+        const float span = cHi[bestAxis] - cLo[bestAxis];
+        const auto it = std::partition(items.begin() + begin, items.begin() + end, [&](const Item& item) {
+            const float c = item.bounds.centroid()[bestAxis];
+            return std::min(int(kBuckets * ((c - cLo[bestAxis]) / span)), kBuckets - 1) <= bestSplit;
+        });
+        mid = size_t(it - items.begin());
+    }
+    if (bestAxis < 0 || mid == begin || mid == end) {
+        mid = begin + (end - begin) / 2;
+        // Coincident centroids, or deep: halves by count along the widest centroid axis.
+        const Vec3 cExtent = cHi - cLo;
+        const int axis = cExtent.x > cExtent.y ? (cExtent.x > cExtent.z ? 0 : 2) : (cExtent.y > cExtent.z ? 1 : 2);
+        std::nth_element(items.begin() + begin, items.begin() + mid, items.begin() + end,
+                         [axis](const Item& a, const Item& b) {
+                             return a.bounds.centroid()[axis] < b.bounds.centroid()[axis] ||
+                                    (a.bounds.centroid()[axis] == b.bounds.centroid()[axis] && a.light < b.light);
+                         });
+    }
+    const auto first = static_cast<uint32_t>(nodes_.size());
+    nodes_.push_back({});
+    nodes_.push_back({});
+    nodes_[node].word |= first;
+    build(items, begin, mid, first, trail, depth + 1);
+    build(items, mid, end, first + 1, trail | (uint64_t(1) << depth), depth + 1);
+}
+
+float LightTree::importance(const Node& n, const Vec3& p) {
+    const Vec3 d = p - 0.5f * (n.lo + n.hi);
+    const Vec3 diag = n.hi - n.lo;
+    const float d2 = glm::dot(d, d), r2 = 0.25f * glm::dot(diag, diag);
+    // Within the bounding sphere any direction is possible; the distance is clamped to its
+    // radius (a point light's, 0, to a tiny length: the power is at most 1).
+    if (d2 <= r2) return n.power / std::max(r2, 1e-30f);
+    const float dist = std::sqrt(d2);
+    float cosTheta = glm::dot(n.axis, d) / dist;  // angle from the cone's axis to p
+    if (n.twoSided()) cosTheta = std::fabs(cosTheta);
+    // cos theta' with theta' = max(0, theta - theta_o - theta_u) (eq. 3), where theta_u
+    // is the half-angle of the bounding sphere seen from p: by angle-difference
+    // identities, no inverse trigonometry.
+    float cosBound = 1.0f;
+    if (cosTheta < n.cosTheta) {
+        const float sinTheta = std::sqrt(std::max(0.0f, 1.0f - cosTheta * cosTheta));
+        const float sinO = std::sqrt(std::max(0.0f, 1.0f - n.cosTheta * n.cosTheta));
+        const float cosX = cosTheta * n.cosTheta + sinTheta * sinO;  // theta - theta_o
+        const float sinX = sinTheta * n.cosTheta - cosTheta * sinO;
+        const float sin2U = r2 / d2;
+        const float cosU = std::sqrt(1.0f - sin2U), sinU = std::sqrt(sin2U);
+        if (cosX < cosU) cosBound = cosX * cosU + sinX * sinU;
+    }
+    // theta_e = pi/2 for every emitter: nothing is emitted past it.
+    if (!(cosBound > 0.0f)) return 0.0f;
+    return n.power * cosBound / d2;
+}
+
+float LightTree::firstChildProbability(uint32_t c, const Vec3& p) const {
+    const float i0 = importance(nodes_[c], p), i1 = importance(nodes_[c + 1], p);
+    if (i0 + i1 > 0.0f) return i0 / (i0 + i1);
+    // Neither child can reach p though their parent's looser bound could: by power, so
+    // that the probabilities of all lights still sum to 1 (the light picked will not
+    // light p, as it would not under any choice here).
+    return nodes_[c].power / (nodes_[c].power + nodes_[c + 1].power);
+}
+
+bool LightTree::sample(const Vec3& p, float u, uint32_t& light, float& pmf) const {
+    if (nodes_.empty()) return false;
+    uint32_t i = 0;
+    float prob = 1.0f;
+    while (!nodes_[i].leaf()) {
+        const uint32_t c = nodes_[i].index();
+        const float p0 = firstChildProbability(c, p);
+        // u is rescaled into the chosen child's interval and used again below.
+        if (u < p0) {
+            u = std::min(u / p0, kOneBelow);
+            prob *= p0;
+            i = c;
+        } else {
+            u = std::min((u - p0) / (1.0f - p0), kOneBelow);
+            prob *= 1.0f - p0;
+            i = c + 1;
+        }
+    }
+    light = nodes_[i].index();
+    pmf = prob;
+    return prob > 0.0f;
+}
+
+float LightTree::pmf(const Vec3& p, uint32_t light) const {
+    if (nodes_.empty()) return 0.0f;
+    uint64_t trail = trails_[light];
+    uint32_t i = 0;
+    float prob = 1.0f;
+    // The same arithmetic as sample(), along the light's own path.
+    while (!nodes_[i].leaf()) {
+        const uint32_t c = nodes_[i].index();
+        const float p0 = firstChildProbability(c, p);
+        if (trail & 1) {
+            prob *= 1.0f - p0;
+            i = c + 1;
+        } else {
+            prob *= p0;
+            i = c;
+        }
+        trail >>= 1;
+    }
+    return prob;
+}
+
+}  // namespace rt

@@ -1,0 +1,67 @@
+// A light BVH for picking one of many lights from a shading point (Conty Estevez and
+// Kulla 2018, "Importance sampling of many lights with adaptive tree splitting"; the
+// single-sample traversal, without the paper's splitting). Built once per scene over the
+// finite lights; every node bounds its emitters by box, power and normal cone
+// (light/light_bounds.h). From a point, the traversal descends from the root choosing
+// each child with probability proportional to its importance (the paper's eq. 3: power
+// times the bound on the emitted cosine over the squared distance), so near lights facing
+// the point are chosen often and lights behind it never. The probability of a given light
+// is the product of the choices on its root-to-leaf path, recomputed by pmf() with the
+// same arithmetic as sample(), so the two agree bit for bit (MIS needs them to).
+#pragma once
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "light/light_bounds.h"
+
+namespace rt {
+
+class LightTree {
+public:
+    LightTree() = default;
+    // Light i of the caller is lights[i]; every one must have power > 0.
+    explicit LightTree(const std::vector<LightBounds>& lights);
+
+    bool empty() const { return nodes_.empty(); }
+    size_t nodeCount() const { return nodes_.size(); }
+    size_t bytes() const { return nodes_.capacity() * sizeof(Node) + trails_.capacity() * sizeof(uint64_t); }
+
+    // Picks a light as seen from p with u in [0, 1): its index and probability (false only
+    // when the tree is empty). The probabilities of all lights sum to 1 from every point.
+    bool sample(const Vec3& p, float u, uint32_t& light, float& pmf) const;
+    // The probability with which sample() picks light from p (0 if it never does).
+    float pmf(const Vec3& p, uint32_t light) const;
+
+    // A node, 48 bytes: the box, the normal cone (axis and cos theta_o), the power
+    // (divided by the total, so importances stay far from overflow) and one word: leaf
+    // flag, two-sided flag and the light's index or the first of the two adjacent children.
+    struct Node {
+        Vec3 lo, hi;
+        Vec3 axis;
+        float cosTheta;
+        float power;
+        uint32_t word;
+
+        static constexpr uint32_t kLeaf = 1u << 31, kTwoSided = 1u << 30, kIndex = kTwoSided - 1;
+        bool leaf() const { return word & kLeaf; }
+        bool twoSided() const { return word & kTwoSided; }
+        uint32_t index() const { return word & kIndex; }
+    };
+    // Importance of node n's lights at p (the paper's eq. 3, without the receiver's normal).
+    static float importance(const Node& n, const Vec3& p);
+
+private:
+    struct Item {
+        LightBounds bounds;
+        uint32_t light;
+    };
+    // The probability of taking child c rather than c + 1 from p, for sample() and pmf().
+    float firstChildProbability(uint32_t c, const Vec3& p) const;
+    void build(std::vector<Item>& items, size_t begin, size_t end, uint32_t node, uint64_t trail, int depth);
+
+    std::vector<Node> nodes_;      // root first; a node's children adjacent
+    std::vector<uint64_t> trails_;  // per light: bit k is the child taken at depth k
+};
+
+}  // namespace rt
