@@ -6,6 +6,7 @@
 //   build/bench/converge [--scenes A,B,...] [--methods M,...] [--samplers S,...]
 //                        [--budget SECONDS | --spp N] [--size N] [--reference-spp N] [--regenerate]
 //                        [--target-relmse X] [--seed S] [--threads N] [--out DIR] [--cache DIR]
+//                        [--lights auto|tree|power|uniform|all]
 //
 // Scenes: built-in names, .scene/.obj files, or `furnace` (analytic: exact reference).
 // Methods: any name of `render --help`'s list, each run with every --samplers entry.
@@ -53,6 +54,7 @@ struct Config {
     double targetRelMse = 0.0;  // 0: automaticTarget (bench/converge_report.h)
     uint64_t seed = 1;          // of the measured renders (the references use their own)
     int threads = 0;            // 0: all
+    LightSelection lights = LightSelection::Auto;  // of the measured runs (the reference: auto)
     std::string outDir = "out/report";
 };
 
@@ -150,6 +152,17 @@ Config parseArguments(int argc, char** argv) {
         else if (arg == "--threads") c.threads = int(parseNumber(arg, value(), 1, 4096));
         else if (arg == "--out") c.outDir = value();
         else if (arg == "--cache") c.reference.cacheDir = value();
+        else if (arg == "--lights") {
+            const std::string l = value();
+            bool known = false;
+            for (LightSelection s : {LightSelection::Auto, LightSelection::Tree, LightSelection::Power,
+                                     LightSelection::Uniform, LightSelection::All})
+                if (l == lightSelectionName(s)) {
+                    c.lights = s;
+                    known = true;
+                }
+            if (!known) throw InputError("--lights: '" + l + "' is not auto, tree, power, uniform or all");
+        }
         else throw InputError("unknown argument '" + arg + "' (see the top of bench/converge.cpp)");
     }
     if (c.scenes.empty() || c.samplers.empty()) throw InputError("--scenes and --samplers need at least one name each");
@@ -179,9 +192,10 @@ Curve measure(const SceneView& view, const Run& run, const Config& config, const
         if (config.spp > 0 ? 2 * spp > config.spp : spp >= kMinSpp && 2.0 * rendering > run.budget) break;
     }
     const Checkpoint& last = curve.points.back();
-    std::fprintf(stderr, "converge: %s %s %s: setup %.2f s, %d spp in %.2f s, relMSE %.4g\n",
-                 view.scene.name.c_str(), run.method.c_str(), samplerName(run.sampler), curve.setupSeconds, last.spp,
-                 last.seconds, last.errors.relMse);
+    std::fprintf(stderr, "converge: %s %s %s (lights %s): setup %.2f s, %d spp in %.2f s, relMSE %.4g\n",
+                 view.scene.name.c_str(), run.method.c_str(), samplerName(run.sampler),
+                 lightSelectionName(view.lights.selection()), curve.setupSeconds, last.spp, last.seconds,
+                 last.errors.relMse);
     return curve;
 }
 
@@ -190,13 +204,15 @@ SceneResult measureScene(const std::string& name, const Config& config) {
     Scene scene = name == "furnace" ? furnaceScene(config.size) : loadScene(name, warnings);
     scene.camera.width = scene.camera.height = config.size;
     const std::unique_ptr<Accel> accel = buildAccel(scene);
-    const LightSet lights(scene);
+    const LightSet lights(scene);  // the reference's: the default selection, whatever --lights says
     const SceneView view{scene, *accel, lights};
     const Reference reference =
         name == "furnace" ? exactReference(config.size, config.size, double(kFurnaceLe) / (1.0 - double(kFurnaceAlbedo)))
                           : renderedReference(scene, view, config.reference);
+    const LightSet runLights(scene, config.lights);
+    const SceneView runView{scene, *accel, runLights};
     SceneResult result{scene.name, config.size, config.size, reference.description, reference.spp, {}};
-    for (const Run& run : workload(config)) result.curves.push_back(measure(view, run, config, reference));
+    for (const Run& run : workload(config)) result.curves.push_back(measure(runView, run, config, reference));
     return result;
 }
 

@@ -67,6 +67,15 @@ if [ "$(head -c 3 a.pfm | od -An -c | tr -d ' ')" = 'PF\n' ]; then ok; else bad 
 if [ $? -eq 0 ] && [ ! -e explained.png ] && grep -q "kernel: diffuse+area-lights" explain.txt &&
     grep -q "Phong, mirror and glass lobes" explain.txt && grep -q "sphere arrays" explain.txt &&
     ! grep -q "light-selection table" explain.txt; then ok; else bad "--explain cornell: $(cat explain.txt stderr.txt)"; fi
+# The light selection: power on cornell (two triangles), the tree by default on many
+# lights and on request anywhere; the stats JSON names it.
+"$render" many-lights --explain >explain.txt 2>&1
+if grep -q "light selection: tree (light tree of" explain.txt; then ok; else bad "--explain many-lights: $(cat explain.txt)"; fi
+"$render" cornell --explain >explain.txt 2>&1
+if grep -q "light selection: power" explain.txt; then ok; else bad "--explain cornell selection: $(cat explain.txt)"; fi
+"$render" cornell --lights tree --spp 1 --width 8 --height 8 -o tree.png --stats tree.json --quiet 2>/dev/null
+if grep -q '"light_selection": "tree", "light_tree_nodes": 3' tree.json; then ok; else bad "--lights tree stats: $(cat tree.json)"; fi
+expect_error "--lights nearest" "--lights: 'nearest' is not auto, tree, power, uniform or all" cornell --lights nearest
 "$render" cornell-sun --explain >explain.txt 2>&1
 if grep -q "kernel: one-light" explain.txt && grep -q "light-selection table" explain.txt &&
     ! grep -q "sphere arrays" explain.txt && ! grep -q "Phong" explain.txt; then ok; else bad "--explain cornell-sun: $(cat explain.txt)"; fi

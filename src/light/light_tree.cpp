@@ -51,11 +51,14 @@ void LightTree::build(std::vector<Item>& items, size_t begin, size_t end, uint32
     }
     {
         Node& n = nodes_[node];
-        n.lo = all.lo;
-        n.hi = all.hi;
+        n.center = all.centroid();
+        const Vec3 diag = all.hi - all.lo;
+        // Padded for the rounding of the centre and the length, so the sphere holds the box.
+        n.radius = 0.5f * glm::length(diag) * (1.0f + 1e-5f) + 1e-6f * maxComponent(glm::abs(n.center));
         n.axis = all.cone.axis;
         // theta_o = pi gives -1 exactly; rounding of cos only matters at the edge of the cone.
         n.cosTheta = all.cone.theta >= kPi ? -1.0f : std::cos(all.cone.theta);
+        n.sinTheta = all.cone.theta >= kPi ? 0.0f : std::sin(all.cone.theta);
         n.power = all.power;
         n.word = all.twoSided ? Node::kTwoSided : 0u;
     }
@@ -123,14 +126,13 @@ void LightTree::build(std::vector<Item>& items, size_t begin, size_t end, uint32
 }
 
 float LightTree::importance(const Node& n, const Vec3& p) {
-    const Vec3 d = p - 0.5f * (n.lo + n.hi);
-    const Vec3 diag = n.hi - n.lo;
-    const float d2 = glm::dot(d, d), r2 = 0.25f * glm::dot(diag, diag);
+    const Vec3 d = p - n.center;
+    const float d2 = glm::dot(d, d);
     // Within the bounding sphere any direction is possible; the distance is clamped to its
     // radius (a point light's, 0, to a tiny length: the power is at most 1).
-    if (d2 <= r2) return n.power / std::max(r2, 1e-30f);
-    const float dist = std::sqrt(d2);
-    float cosTheta = glm::dot(n.axis, d) / dist;  // angle from the cone's axis to p
+    if (d2 <= n.radius * n.radius) return n.power / std::max(n.radius * n.radius, 1e-30f);
+    const float invDist = 1.0f / std::sqrt(d2);
+    float cosTheta = glm::dot(n.axis, d) * invDist;  // angle from the cone's axis to p
     if (n.twoSided()) cosTheta = std::fabs(cosTheta);
     // cos theta' with theta' = max(0, theta - theta_o - theta_u) (eq. 3), where theta_u
     // is the half-angle of the bounding sphere seen from p: by angle-difference
@@ -138,16 +140,14 @@ float LightTree::importance(const Node& n, const Vec3& p) {
     float cosBound = 1.0f;
     if (cosTheta < n.cosTheta) {
         const float sinTheta = std::sqrt(std::max(0.0f, 1.0f - cosTheta * cosTheta));
-        const float sinO = std::sqrt(std::max(0.0f, 1.0f - n.cosTheta * n.cosTheta));
-        const float cosX = cosTheta * n.cosTheta + sinTheta * sinO;  // theta - theta_o
-        const float sinX = sinTheta * n.cosTheta - cosTheta * sinO;
-        const float sin2U = r2 / d2;
-        const float cosU = std::sqrt(1.0f - sin2U), sinU = std::sqrt(sin2U);
+        const float cosX = cosTheta * n.cosTheta + sinTheta * n.sinTheta;  // theta - theta_o
+        const float sinX = sinTheta * n.cosTheta - cosTheta * n.sinTheta;
+        const float sinU = n.radius * invDist, cosU = std::sqrt(std::max(0.0f, 1.0f - sinU * sinU));
         if (cosX < cosU) cosBound = cosX * cosU + sinX * sinU;
     }
     // theta_e = pi/2 for every emitter: nothing is emitted past it.
     if (!(cosBound > 0.0f)) return 0.0f;
-    return n.power * cosBound / d2;
+    return n.power * cosBound * (invDist * invDist);
 }
 
 float LightTree::firstChildProbability(uint32_t c, const Vec3& p) const {

@@ -33,13 +33,15 @@ public:
     // The probability with which sample() picks light from p (0 if it never does).
     float pmf(const Vec3& p, uint32_t light) const;
 
-    // A node, 48 bytes: the box, the normal cone (axis and cos theta_o), the power
-    // (divided by the total, so importances stay far from overflow) and one word: leaf
-    // flag, two-sided flag and the light's index or the first of the two adjacent children.
+    // A node, 44 bytes: the bounding sphere of its box (centre and radius), the
+    // normal cone (axis, cos and sin theta_o), the power (divided by the total, so
+    // importances stay far from overflow) and one word: leaf flag, two-sided flag and the
+    // light's index or the first of the two adjacent children.
     struct Node {
-        Vec3 lo, hi;
+        Vec3 center;
+        float radius;
         Vec3 axis;
-        float cosTheta;
+        float cosTheta, sinTheta;
         float power;
         uint32_t word;
 
@@ -48,6 +50,7 @@ public:
         bool twoSided() const { return word & kTwoSided; }
         uint32_t index() const { return word & kIndex; }
     };
+    static_assert(sizeof(Node) == 44, "the node layout the comment describes");
     // Importance of node n's lights at p (the paper's eq. 3, without the receiver's normal).
     static float importance(const Node& n, const Vec3& p);
 
