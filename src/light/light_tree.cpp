@@ -125,38 +125,51 @@ void LightTree::build(std::vector<Item>& items, size_t begin, size_t end, uint32
     build(items, mid, end, first + 1, trail | (uint64_t(1) << depth), depth + 1);
 }
 
-float LightTree::importance(const Node& n, const Vec3& p) {
+namespace {
+
+// Inlined where used: both children's evaluations then overlap in the pipeline.
+#define RT_LIGHT_TREE_INLINE inline __attribute__((always_inline))
+
+RT_LIGHT_TREE_INLINE float nodeImportance(const LightTree::Node& n, const Vec3& p) {
+    // cos theta' with theta' = max(0, theta - theta_o - theta_u) (eq. 3): theta from the
+    // cone's axis to p, theta_u the half-angle of the bounding sphere seen from p. By
+    // angle-difference identities on lengths scaled by |d| (no inverse trigonometry, and
+    // two square roots and one division: the divider is what a level of the descent
+    // waits for). Branch-free (selects, not jumps): the two children of a node are
+    // evaluated side by side, and which case applies is not predictable.
     const Vec3 d = p - n.center;
-    const float d2 = glm::dot(d, d);
-    // Within the bounding sphere any direction is possible; the distance is clamped to its
-    // radius (a point light's, 0, to a tiny length: the power is at most 1).
-    if (d2 <= n.radius * n.radius) return n.power / std::max(n.radius * n.radius, 1e-30f);
-    const float invDist = 1.0f / std::sqrt(d2);
-    float cosTheta = glm::dot(n.axis, d) * invDist;  // angle from the cone's axis to p
-    if (n.twoSided()) cosTheta = std::fabs(cosTheta);
-    // cos theta' with theta' = max(0, theta - theta_o - theta_u) (eq. 3), where theta_u
-    // is the half-angle of the bounding sphere seen from p: by angle-difference
-    // identities, no inverse trigonometry.
-    float cosBound = 1.0f;
-    if (cosTheta < n.cosTheta) {
-        const float sinTheta = std::sqrt(std::max(0.0f, 1.0f - cosTheta * cosTheta));
-        const float cosX = cosTheta * n.cosTheta + sinTheta * n.sinTheta;  // theta - theta_o
-        const float sinX = sinTheta * n.cosTheta - cosTheta * n.sinTheta;
-        const float sinU = n.radius * invDist, cosU = std::sqrt(std::max(0.0f, 1.0f - sinU * sinU));
-        if (cosX < cosU) cosBound = cosX * cosU + sinX * sinU;
-    }
+    const float d2 = glm::dot(d, d), r2 = n.radius * n.radius;
+    const float cosDir = glm::dot(n.axis, d);                          // cos theta |d|
+    const float c = n.twoSided() ? std::fabs(cosDir) : cosDir;
+    const float s = std::sqrt(std::max(0.0f, d2 - c * c));             // sin theta |d|
+    const float cX = c * n.cosTheta + s * n.sinTheta;                  // cos(theta - theta_o) |d|
+    const float sX = s * n.cosTheta - c * n.sinTheta;                  // sin(theta - theta_o) |d|
+    const float t = std::sqrt(std::max(0.0f, d2 - r2));                // cos theta_u |d| (sin: radius)
+    // theta' = 0 where theta <= theta_o (sin(theta - theta_o) <= 0) or theta - theta_o <= theta_u.
+    const bool within = sX <= 0.0f || cX >= t;
+    const float cosBoundD2 = within ? d2 : cX * t + sX * n.radius;     // cos theta' |d|^2
+    // Within the bounding sphere any direction is possible and the distance is clamped to
+    // its radius (a point light's, 0, to a tiny length: the power is at most 1).
+    const bool inside = d2 <= r2;
+    const float inv = 1.0f / (inside ? std::max(r2, 1e-30f) : d2);
     // theta_e = pi/2 for every emitter: nothing is emitted past it.
-    if (!(cosBound > 0.0f)) return 0.0f;
-    return n.power * cosBound * (invDist * invDist);
+    const float outside = cosBoundD2 > 0.0f ? n.power * cosBoundD2 * inv * inv : 0.0f;
+    return inside ? n.power * inv : outside;
 }
 
-float LightTree::firstChildProbability(uint32_t c, const Vec3& p) const {
-    const float i0 = importance(nodes_[c], p), i1 = importance(nodes_[c + 1], p);
-    if (i0 + i1 > 0.0f) return i0 / (i0 + i1);
+}  // namespace
+
+float LightTree::importance(const Node& n, const Vec3& p) { return nodeImportance(n, p); }
+
+RT_LIGHT_TREE_INLINE void LightTree::childWeights(uint32_t c, const Vec3& p, float& w0, float& w1) const {
+    w0 = nodeImportance(nodes_[c], p);
+    w1 = nodeImportance(nodes_[c + 1], p);
+    if (w0 + w1 > 0.0f) return;
     // Neither child can reach p though their parent's looser bound could: by power, so
     // that the probabilities of all lights still sum to 1 (the light picked will not
     // light p, as it would not under any choice here).
-    return nodes_[c].power / (nodes_[c].power + nodes_[c + 1].power);
+    w0 = nodes_[c].power;
+    w1 = nodes_[c + 1].power;
 }
 
 bool LightTree::sample(const Vec3& p, float u, uint32_t& light, float& pmf) const {
@@ -165,14 +178,19 @@ bool LightTree::sample(const Vec3& p, float u, uint32_t& light, float& pmf) cons
     float prob = 1.0f;
     while (!nodes_[i].leaf()) {
         const uint32_t c = nodes_[i].index();
-        const float p0 = firstChildProbability(c, p);
-        // u is rescaled into the chosen child's interval and used again below.
-        if (u < p0) {
-            u = std::min(u / p0, kOneBelow);
+        float w0, w1;
+        childWeights(c, p, w0, w1);
+        // The first child with probability w0 / (w0 + w1): u (w0 + w1) < w0, without
+        // waiting for the division, which only the probability needs; u is rescaled into
+        // the chosen child's interval and used again below.
+        const float p0 = w0 / (w0 + w1);
+        const float x = u * (w0 + w1);
+        if (x < w0) {
+            u = std::min(x / w0, kOneBelow);
             prob *= p0;
             i = c;
         } else {
-            u = std::min((u - p0) / (1.0f - p0), kOneBelow);
+            u = std::min((x - w0) / w1, kOneBelow);
             prob *= 1.0f - p0;
             i = c + 1;
         }
@@ -190,7 +208,9 @@ float LightTree::pmf(const Vec3& p, uint32_t light) const {
     // The same arithmetic as sample(), along the light's own path.
     while (!nodes_[i].leaf()) {
         const uint32_t c = nodes_[i].index();
-        const float p0 = firstChildProbability(c, p);
+        float w0, w1;
+        childWeights(c, p, w0, w1);
+        const float p0 = w0 / (w0 + w1);
         if (trail & 1) {
             prob *= 1.0f - p0;
             i = c + 1;

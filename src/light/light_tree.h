@@ -59,8 +59,8 @@ private:
         LightBounds bounds;
         uint32_t light;
     };
-    // The probability of taking child c rather than c + 1 from p, for sample() and pmf().
-    float firstChildProbability(uint32_t c, const Vec3& p) const;
+    // Children c and c + 1 are taken from p in proportion to w0 and w1 (sample() and pmf()).
+    void childWeights(uint32_t c, const Vec3& p, float& w0, float& w1) const;
     void build(std::vector<Item>& items, size_t begin, size_t end, uint32_t node, uint64_t trail, int depth);
 
     std::vector<Node> nodes_;      // root first; a node's children adjacent
