@@ -141,49 +141,78 @@ TEST_CASE("light tree: a pick's probability is pmf() of the picked light, bit fo
     CHECK(checked > 2000);
 }
 
+// Chi-square of n picks from p against tree.pmf over its `lights` lights.
+void checkPicks(const LightTree& tree, size_t lights, const Vec3& p, Rng& rng) {
+    const int n = 400000;
+    std::vector<double> expected(lights);
+    for (uint32_t i = 0; i < expected.size(); ++i) expected[i] = double(n) * tree.pmf(p, i);
+    std::vector<int> counts(expected.size(), 0);
+    int failed = 0;
+    for (int k = 0; k < n; ++k) {
+        uint32_t light;
+        float pmf;
+        if (tree.sample(p, rng.next1D(), light, pmf)) {
+            ++counts[light];
+            CHECK(pmf == tree.pmf(p, light));
+        } else {
+            ++failed;
+        }
+    }
+    CHECK(failed == 0);
+    // Bins of expected count >= 20; the rest pooled into one.
+    double chi2 = 0.0, pooledE = 0.0, pooledO = 0.0;
+    int bins = 0;
+    for (size_t i = 0; i < expected.size(); ++i) {
+        if (expected[i] == 0.0) {
+            CHECK(counts[i] == 0);  // a light the tree never picks from p
+            continue;
+        }
+        if (expected[i] < 20.0) {
+            pooledE += expected[i];
+            pooledO += counts[i];
+            continue;
+        }
+        chi2 += (counts[i] - expected[i]) * (counts[i] - expected[i]) / expected[i];
+        ++bins;
+    }
+    if (pooledE > 0.0) {
+        chi2 += (pooledO - pooledE) * (pooledO - pooledE) / pooledE;
+        ++bins;
+    }
+    const double dof = bins - 1;
+    // Wilson-Hilferty: the chi-square quantile 1 - 1e-4 is about dof (1 - 2/(9 dof) + 3.72 sqrt(2/(9 dof)))^3.
+    const double limit = dof * std::pow(1.0 - 2.0 / (9.0 * dof) + 3.72 * std::sqrt(2.0 / (9.0 * dof)), 3.0);
+    INFO("chi2 " << chi2 << " over " << dof << " degrees of freedom, limit " << limit);
+    CHECK(bins > 20);
+    CHECK(chi2 < limit);
+}
+
 TEST_CASE("light tree: picks follow the probabilities (chi-square)") {
     const Scene s = scatteredLights(60, 17);
     const LightTree tree(boundsOf(s));
     Rng rng(19, 0, 0);
-    for (const Vec3& p : {Vec3(0.0f), Vec3(4.0f, -4.0f, 2.0f), Vec3(-7.0f, 1.0f, 0.5f)}) {
-        const int n = 400000;
-        std::vector<double> expected(s.triangles.size());
-        for (uint32_t i = 0; i < expected.size(); ++i) expected[i] = double(n) * tree.pmf(p, i);
-        std::vector<int> counts(expected.size(), 0);
-        int failed = 0;
-        for (int k = 0; k < n; ++k) {
-            uint32_t light;
-            float pmf;
-            if (tree.sample(p, rng.next1D(), light, pmf)) ++counts[light];
-            else ++failed;
-        }
-        CHECK(failed == 0);
-        // Bins of expected count >= 20; the rest pooled into one.
-        double chi2 = 0.0, pooledE = 0.0, pooledO = 0.0;
-        int bins = 0;
-        for (size_t i = 0; i < expected.size(); ++i) {
-            if (expected[i] == 0.0) {
-                CHECK(counts[i] == 0);  // a light the tree never picks from p
-                continue;
+    for (const Vec3& p : {Vec3(0.0f), Vec3(4.0f, -4.0f, 2.0f), Vec3(-7.0f, 1.0f, 0.5f)}) checkPicks(tree, s.triangles.size(), p, rng);
+    // A flat panel of 8 x 8 squares of varied power, facing -z: the tree's leaves are
+    // clusters chosen among by power (a cluster radius of 2 holds a quarter of the panel).
+    std::vector<LightBounds> panel;
+    for (int i = 0; i < 8; ++i)
+        for (int j = 0; j < 8; ++j)
+            for (int half = 0; half < 2; ++half) {
+                LightBounds b;
+                b.lo = Vec3(0.5f * i, 0.5f * j, 1.0f);
+                b.hi = b.lo + Vec3(0.5f, 0.5f, 0.0f);
+                b.cone = LightCone::around(Vec3(0, 0, -1), 0.0f);
+                b.area = 0.125f;
+                b.power = 1.0f + float((i * 8 + j + half) % 5);
+                panel.push_back(b);
             }
-            if (expected[i] < 20.0) {
-                pooledE += expected[i];
-                pooledO += counts[i];
-                continue;
-            }
-            chi2 += (counts[i] - expected[i]) * (counts[i] - expected[i]) / expected[i];
-            ++bins;
-        }
-        if (pooledE > 0.0) {
-            chi2 += (pooledO - pooledE) * (pooledO - pooledE) / pooledE;
-            ++bins;
-        }
-        const double dof = bins - 1;
-        // Wilson-Hilferty: the chi-square quantile 1 - 1e-4 is about dof (1 - 2/(9 dof) + 3.72 sqrt(2/(9 dof)))^3.
-        const double limit = dof * std::pow(1.0 - 2.0 / (9.0 * dof) + 3.72 * std::sqrt(2.0 / (9.0 * dof)), 3.0);
-        INFO("chi2 " << chi2 << " over " << dof << " degrees of freedom, limit " << limit);
-        CHECK(bins > 20);
-        CHECK(chi2 < limit);
+    const LightTree clustered(panel, 2.0f);
+    CHECK(clustered.nodeCount() < panel.size());
+    for (const Vec3& p : {Vec3(2.0f, 2.0f, 0.0f), Vec3(0.1f, 0.2f, 0.9f), Vec3(-3.0f, 1.0f, -2.0f)}) {
+        double sum = 0.0;
+        for (uint32_t i = 0; i < panel.size(); ++i) sum += clustered.pmf(p, i);
+        CHECK(sum == doctest::Approx(1.0).epsilon(1e-5));
+        checkPicks(clustered, panel.size(), p, rng);
     }
 }
 

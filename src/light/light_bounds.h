@@ -47,6 +47,7 @@ struct LightBounds {
     float power = 0.0f;
     LightCone cone;
     bool twoSided = false;  // some emitter emits to both sides of its normal
+    float area = 0.0f;      // of the flat emitters (triangles): how much of the box they fill
 
     Vec3 centroid() const { return 0.5f * (lo + hi); }
 };
@@ -58,6 +59,7 @@ inline LightBounds unite(const LightBounds& a, const LightBounds& b) {
     u.power = a.power + b.power;
     u.cone = unite(a.cone, b.cone);
     u.twoSided = a.twoSided || b.twoSided;
+    u.area = a.area + b.area;
     return u;
 }
 

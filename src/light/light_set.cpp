@@ -268,6 +268,7 @@ void LightSet::buildTree(const std::vector<double>& power) {
             // The emitting front, as sampleArea and emittedRadiance take it.
             b.cone = LightCone::around(glm::normalize(glm::cross(p1 - p0, p2 - p0)), 0.0f);
             b.twoSided = scene_.materials[tri.material].twoSidedEmission;
+            b.area = primitiveArea(scene_, light.index);
         } else {
             const Sphere& s = scene_.spheres[light.index - scene_.triangles.size()];
             b.lo = s.center - Vec3(s.radius);
@@ -275,7 +276,8 @@ void LightSet::buildTree(const std::vector<double>& power) {
             b.cone = LightCone::around(Vec3(0, 0, 1), kPi);  // its outside faces every way
         }
     }
-    tree_ = LightTree(bounds);
+    // Flat patches of lights up to a tenth of the scene's radius are chosen among by power.
+    tree_ = LightTree(bounds, 0.1f * sceneRadius(scene_));
     // The lights at infinity are no point of the tree: the tree as one item, then each
     // of them, by power (the balance of the power selection between the two groups).
     if (lights_.size() > treeLights_) {

@@ -12,6 +12,9 @@ constexpr int kBuckets = 12;
 // median, so that no root-to-leaf path outgrows the 64 bits of a light's trail.
 constexpr int kCostSplitDepth = 32;
 constexpr float kOneBelow = 0x1.fffffep-1f;  // the largest float below 1
+// Normals this close to parallel count as one plane's (float normals of one flat mesh
+// differ by rounding, and cone unions add a little).
+constexpr float kClusterConeAngle = 2e-3f;
 
 float surfaceArea(const LightBounds& b) {
     const Vec3 e = glm::max(b.hi - b.lo, Vec3(0.0f));
@@ -24,7 +27,7 @@ float splitCost(const LightBounds& b) { return b.power * orientationMeasure(b.co
 
 }  // namespace
 
-LightTree::LightTree(const std::vector<LightBounds>& lights) {
+LightTree::LightTree(const std::vector<LightBounds>& lights, float clusterRadius) : clusterRadius_(clusterRadius) {
     if (lights.empty()) return;
     std::vector<Item> items(lights.size());
     double total = 0.0;
@@ -36,6 +39,7 @@ LightTree::LightTree(const std::vector<LightBounds>& lights) {
     // clamped by its radius, far from float's range even for tiny boxes.
     for (Item& item : items) item.bounds.power = float(item.bounds.power / total);
     trails_.assign(lights.size(), 0);
+    slotOf_.assign(lights.size(), 0);
     nodes_.reserve(2 * lights.size() - 1);
     nodes_.push_back({});
     build(items, 0, items.size(), 0, 0, 0);
@@ -65,6 +69,11 @@ void LightTree::build(std::vector<Item>& items, size_t begin, size_t end, uint32
     if (end - begin == 1) {
         nodes_[node].word |= Node::kLeaf | items[begin].light;
         trails_[items[begin].light] = trail;
+        return;
+    }
+    const float radius = 0.5f * glm::length(all.hi - all.lo);
+    if (all.cone.theta <= kClusterConeAngle && radius <= clusterRadius_ && all.area >= 0.5f * kPi * radius * radius) {
+        makeCluster(items, begin, end, node, trail);
         return;
     }
 
@@ -159,6 +168,22 @@ RT_LIGHT_TREE_INLINE float nodeImportance(const LightTree::Node& n, const Vec3& 
 
 }  // namespace
 
+void LightTree::makeCluster(const std::vector<Item>& items, size_t begin, size_t end, uint32_t node, uint64_t trail) {
+    const Cluster k{uint32_t(slots_.size()), uint32_t(end - begin)};
+    double sum = 0.0, total = 0.0;
+    for (size_t i = begin; i < end; ++i) total += items[i].bounds.power;
+    for (size_t i = begin; i < end; ++i) {
+        const uint32_t light = items[i].light;
+        sum += items[i].bounds.power;
+        slotOf_[light] = uint32_t(slots_.size());
+        trails_[light] = trail;
+        slots_.push_back(light);
+        cdf_.push_back(i + 1 == end ? 1.0f : float(sum / total));
+    }
+    nodes_[node].word |= Node::kLeaf | Node::kCluster | uint32_t(clusters_.size());
+    clusters_.push_back(k);
+}
+
 float LightTree::importance(const Node& n, const Vec3& p) { return nodeImportance(n, p); }
 
 RT_LIGHT_TREE_INLINE void LightTree::childWeights(uint32_t c, const Vec3& p, float& w0, float& w1) const {
@@ -195,7 +220,15 @@ bool LightTree::sample(const Vec3& p, float u, uint32_t& light, float& pmf) cons
             i = c + 1;
         }
     }
-    light = nodes_[i].index();
+    if (nodes_[i].cluster()) {
+        const Cluster& k = clusters_[nodes_[i].index()];
+        const float* first = cdf_.data() + k.first;
+        const uint32_t s = k.first + std::min(uint32_t(std::upper_bound(first, first + k.count, u) - first), k.count - 1);
+        light = slots_[s];
+        prob *= slotProbability(k, s);
+    } else {
+        light = nodes_[i].index();
+    }
     pmf = prob;
     return prob > 0.0f;
 }
@@ -220,6 +253,7 @@ float LightTree::pmf(const Vec3& p, uint32_t light) const {
         }
         trail >>= 1;
     }
+    if (nodes_[i].cluster()) prob *= slotProbability(clusters_[nodes_[i].index()], slotOf_[light]);
     return prob;
 }
 

@@ -20,12 +20,20 @@ namespace rt {
 class LightTree {
 public:
     LightTree() = default;
-    // Light i of the caller is lights[i]; every one must have power > 0.
-    explicit LightTree(const std::vector<LightBounds>& lights);
+    // Light i of the caller is lights[i]; every one must have power > 0. A node whose
+    // lights form one flat patch (parallel normals, their area at least half of the disc
+    // of the node's bounding sphere) of radius at most clusterRadius is a leaf holding
+    // them all, chosen among by power: from anywhere but close to it, the tree would
+    // weigh them alike, and a search in a table costs less than a descent.
+    explicit LightTree(const std::vector<LightBounds>& lights, float clusterRadius = 0.0f);
 
     bool empty() const { return nodes_.empty(); }
     size_t nodeCount() const { return nodes_.size(); }
-    size_t bytes() const { return nodes_.capacity() * sizeof(Node) + trails_.capacity() * sizeof(uint64_t); }
+    size_t bytes() const {
+        return nodes_.capacity() * sizeof(Node) + trails_.capacity() * sizeof(uint64_t) +
+               clusters_.capacity() * sizeof(Cluster) + (slots_.capacity() + slotOf_.capacity()) * sizeof(uint32_t) +
+               cdf_.capacity() * sizeof(float);
+    }
 
     // Picks a light as seen from p with u in [0, 1): its index and probability (false only
     // when the tree is empty). The probabilities of all lights sum to 1 from every point.
@@ -45,8 +53,10 @@ public:
         float power;
         uint32_t word;
 
-        static constexpr uint32_t kLeaf = 1u << 31, kTwoSided = 1u << 30, kIndex = kTwoSided - 1;
+        static constexpr uint32_t kLeaf = 1u << 31, kTwoSided = 1u << 30, kCluster = 1u << 29,
+                                  kIndex = kCluster - 1;
         bool leaf() const { return word & kLeaf; }
+        bool cluster() const { return word & kCluster; }  // a leaf of several lights: index is the cluster's
         bool twoSided() const { return word & kTwoSided; }
         uint32_t index() const { return word & kIndex; }
     };
@@ -63,8 +73,21 @@ private:
     void childWeights(uint32_t c, const Vec3& p, float& w0, float& w1) const;
     void build(std::vector<Item>& items, size_t begin, size_t end, uint32_t node, uint64_t trail, int depth);
 
+    // A leaf of several lights: slots [first, first + count), chosen by cdf_ over them.
+    struct Cluster {
+        uint32_t first, count;
+    };
+    // The probability of slot s of cluster k (the difference of its CDF values).
+    float slotProbability(const Cluster& k, uint32_t s) const { return cdf_[s] - (s > k.first ? cdf_[s - 1] : 0.0f); }
+    void makeCluster(const std::vector<Item>& items, size_t begin, size_t end, uint32_t node, uint64_t trail);
+
     std::vector<Node> nodes_;      // root first; a node's children adjacent
     std::vector<uint64_t> trails_;  // per light: bit k is the child taken at depth k
+    std::vector<Cluster> clusters_;
+    std::vector<uint32_t> slots_;   // the lights of the clusters, cluster by cluster
+    std::vector<float> cdf_;        // per slot: its cluster's CDF up to it (1 at a cluster's last)
+    std::vector<uint32_t> slotOf_;  // per light: its slot, if in a cluster
+    float clusterRadius_ = 0.0f;
 };
 
 }  // namespace rt
