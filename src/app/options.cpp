@@ -79,7 +79,7 @@ const char* usageText() {
            "  --mis H          MIS heuristic: balance (default) or power\n"
            "  --rr R           roulette survival: reflectance (default, the lecture's), throughput,\n"
            "                   or sampled (sample first, survive with min(1, fr cos / p))\n"
-           "  --lights L       light selection for NEE: auto (default: tree from 16 finite lights,\n"
+           "  --lights L       light selection for NEE: auto (default: tree from 8 finite lights,\n"
            "                   else power), tree (a light BVH: power, distance and orientation\n"
            "                   seen from the point), power, uniform, or all (a shadow ray to\n"
            "                   every light)\n"

@@ -33,7 +33,7 @@ enum class LightSelection { Power, Uniform, All, Tree, Auto };
 
 // The fewest finite (area and point) lights for which Auto builds a light tree
 // (measured: bench/README.md, Light selection).
-constexpr size_t kLightTreeMinLights = 16;
+constexpr size_t kLightTreeMinLights = 8;
 
 // "power", "uniform", "all", "tree" or "auto".
 const char* lightSelectionName(LightSelection selection);
