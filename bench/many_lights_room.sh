@@ -1,5 +1,5 @@
 #!/bin/sh
-# gen.sh K: an 8 x 3 x 8 m room with K x K lamps (0.3 m squares, 2 triangles each) spread over its ceiling.
+# bench/many_lights_room.sh K > roomK.scene: an 8 x 3 x 8 m room with K x K lamps (0.3 m squares, 2 triangles each) spread over its ceiling.
 k=$1
 awk -v k=$k 'BEGIN {
   print "film 128 128"

@@ -63,7 +63,7 @@ bool lightBoxEmits(const std::string& name) {
 
 TEST_CASE("builtin: every listed scene builds completely, cornell first") {
     const auto& list = builtinScenes();
-    REQUIRE(list.size() == 7);
+    REQUIRE(list.size() == 9);
     CHECK(std::string(list[0].name) == "cornell");
     std::set<std::string> names;
     for (const BuiltinSceneInfo& info : list) {
@@ -88,6 +88,26 @@ TEST_CASE("builtin: every listed scene builds completely, cornell first") {
             CHECK(!m.twoSidedEmission);
         }
     }
+}
+
+TEST_CASE("builtin: many-lights' lamps face down and its globe's triangles face out") {
+    const Scene s = build("many-lights");
+    const Vec3 globe(2.0f, 0.6f, 10.5f);
+    int lamps = 0, globeTriangles = 0;
+    for (const Triangle& t : s.triangles) {
+        if (!s.materials[t.material].emits()) continue;
+        const Vec3 &a = s.positions[t.v[0]], &b = s.positions[t.v[1]], &c = s.positions[t.v[2]];
+        const Vec3 n = glm::cross(b - a, c - a), centre = (a + b + c) / 3.0f;
+        if (centre.y > 2.9f) {
+            CHECK(n.y < 0.0f);
+            ++lamps;
+        } else {
+            CHECK(glm::dot(n, centre - globe) > 0.0f);
+            ++globeTriangles;
+        }
+    }
+    CHECK(lamps == 96 * 18);
+    CHECK(globeTriangles == 960);
 }
 
 TEST_CASE("builtin: an unknown name returns false and leaves the scene alone") {

@@ -228,6 +228,26 @@ double triangleIrradiance(const DVec3& p, const DVec3& n, const DVec3 v[3], doub
     return 0.5 * Le * std::fabs(sum);
 }
 
+struct Estimate {
+    double mean, se;
+};
+
+// Irradiance at x (normal n) by 400000 light samples, without occlusion.
+Estimate irradiance(const LightSet& lights, const Vec3& x, const Vec3& n, Rng& rng) {
+    const int samples = 400000;
+    double sum = 0.0, sum2 = 0.0;
+    for (int i = 0; i < samples; ++i) {
+        LightSample ls;
+        double e = 0.0;
+        if (lights.sample(x, rng.next1D(), Vec2(rng.next1D(), rng.next1D()), ls))
+            e = double(average(ls.emitted)) * std::max(0.0f, glm::dot(ls.wi, n)) / ls.pdf;
+        sum += e;
+        sum2 += e * e;
+    }
+    const double mean = sum / samples;
+    return {mean, std::sqrt(std::max(0.0, sum2 / samples - mean * mean) / samples)};
+}
+
 TEST_CASE("light tree: direct light from many emitters equals the exact sum over the lights") {
     // 800 small triangles above the plane z = 0, half facing down toward it and half away;
     // the irradiance at points of the plane, estimated by light sampling (no occlusion:
@@ -259,24 +279,33 @@ TEST_CASE("light tree: direct light from many emitters equals the exact sum over
         double se[2];
         int k = 0;
         for (const LightSet* lights : {&tree, &power}) {
-            const int samples = 400000;
-            double sum = 0.0, sum2 = 0.0;
-            for (int i = 0; i < samples; ++i) {
-                LightSample ls;
-                double e = 0.0;
-                if (lights->sample(x, rng.next1D(), Vec2(rng.next1D(), rng.next1D()), ls))
-                    e = double(ls.emitted.x) * std::max(0.0f, ls.wi.z) / ls.pdf;
-                sum += e;
-                sum2 += e * e;
-            }
-            const double mean = sum / samples;
-            se[k] = std::sqrt(std::max(0.0, sum2 / samples - mean * mean) / samples);
-            INFO(lightSelectionName(lights->selection()) << ": " << mean << " +- " << se[k] << " vs " << exact);
-            CHECK(std::fabs(mean - exact) < 4.5 * se[k] + 1e-6 * exact);
+            const Estimate e = irradiance(*lights, x, Vec3(n), rng);
+            se[k] = e.se;
+            INFO(lightSelectionName(lights->selection()) << ": " << e.mean << " +- " << e.se << " vs " << exact);
+            CHECK(std::fabs(e.mean - exact) < 4.5 * e.se + 1e-6 * exact);
             ++k;
         }
         // Distance and orientation: the tree's estimate is the less noisy one.
         CHECK(se[0] < 0.7 * se[1]);
+    }
+}
+
+TEST_CASE("light tree: with lights at infinity beside it, the same irradiance as by power") {
+    // 200 scattered triangles and two point lights in the tree; a directional light and a
+    // background outside it. No occlusion (no other geometry): the irradiance at a point
+    // from every light, estimated with either selection, agrees.
+    Scene s = scatteredLights(200, 29);
+    s.directionalLights.push_back({glm::normalize(Vec3(0.3f, -1.0f, 0.2f)), Spectrum(0.7f)});
+    s.background = Spectrum(0.05f);
+    const LightSet tree(s, LightSelection::Tree), power(s, LightSelection::Power);
+    REQUIRE(tree.selection() == LightSelection::Tree);
+    CHECK(tree.pdfBackground() == doctest::Approx(power.pdfBackground()).epsilon(1e-4));
+    Rng rng(31, 0, 0);
+    const Vec3 n(0, 1, 0);
+    for (const Vec3& x : {Vec3(0.0f, -6.0f, 0.0f), Vec3(1.0f, 0.5f, -2.0f)}) {
+        const Estimate a = irradiance(tree, x, n, rng), b = irradiance(power, x, n, rng);
+        INFO("tree " << a.mean << " +- " << a.se << ", power " << b.mean << " +- " << b.se);
+        CHECK(std::fabs(a.mean - b.mean) < 4.5 * std::sqrt(a.se * a.se + b.se * b.se));
     }
 }
 
