@@ -192,10 +192,10 @@ Config parseArguments(int argc, char** argv) {
 Curve measure(const SceneView& view, const Run& run, const Config& config, const Reference& reference) {
     const Options variant = parseVariant(run.method).options;
     platform::Timer setup;
-    // A variant's light selection needs its own light set (part of the setup).
+    // A variant that names a light selection gets its own light set (part of the setup).
     const std::unique_ptr<LightSet> ownLights =
-        variant.lightSelection == view.lights.selection() ? nullptr
-                                                           : std::make_unique<LightSet>(view.scene, variant.lightSelection);
+        variant.lightSelection == LightSelection::Auto ? nullptr
+                                                       : std::make_unique<LightSet>(view.scene, variant.lightSelection);
     const SceneView runView{view.scene, view.accel, ownLights ? *ownLights : view.lights};
     const std::unique_ptr<Integrator> integrator =
         makeIntegrator(variant.integrator, runView, variant.integratorSettings);
@@ -215,9 +215,10 @@ Curve measure(const SceneView& view, const Run& run, const Config& config, const
         if (config.spp > 0 ? 2 * spp > config.spp : spp >= kMinSpp && 2.0 * rendering > run.budget) break;
     }
     const Checkpoint& last = curve.points.back();
-    std::fprintf(stderr, "converge: %s %s %s: setup %.2f s, %d spp in %.2f s, relMSE %.4g\n",
-                 view.scene.name.c_str(), run.method.c_str(), samplerName(run.sampler), curve.setupSeconds, last.spp,
-                 last.seconds, last.errors.relMse);
+    std::fprintf(stderr, "converge: %s %s %s (lights %s): setup %.2f s, %d spp in %.2f s, relMSE %.4g\n",
+                 view.scene.name.c_str(), run.method.c_str(), samplerName(run.sampler),
+                 lightSelectionName(runView.lights.selection()), curve.setupSeconds, last.spp, last.seconds,
+                 last.errors.relMse);
     return curve;
 }
 
@@ -226,7 +227,7 @@ SceneResult measureScene(const std::string& name, const Config& config) {
     Scene scene = name == "furnace" ? furnaceScene(config.size) : loadScene(name, warnings);
     scene.camera.width = scene.camera.height = config.size;
     const std::unique_ptr<Accel> accel = buildAccel(scene);
-    const LightSet lights(scene);
+    const LightSet lights(scene);  // the default selection; a variant may name another
     const SceneView view{scene, *accel, lights};
     const Reference reference =
         name == "furnace" ? exactReference(config.size, config.size, double(kFurnaceLe) / (1.0 - double(kFurnaceAlbedo)))
