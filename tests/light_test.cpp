@@ -48,26 +48,30 @@ TEST_CASE("lights are picked in proportion to their power") {
 TEST_CASE("area light sampling: pdf matches pdfArea, and E[1/pdf] is the solid angle") {
     Scene s = twoTriangleLights();
     s.triangles.pop_back();  // one light: the solid angle estimate needs a single source
-    const LightSet lights(s);
-    const Vec3 origin(0.0f);
-    Rng rng(7, 0, 0);
-    const int n = 200000;
-    double sum = 0.0, sum2 = 0.0;
-    for (int i = 0; i < n; ++i) {
-        LightSample ls;
-        REQUIRE(lights.sample(origin, rng.next1D(), Vec2(rng.next1D(), rng.next1D()), ls));
-        CHECK(!ls.delta);
-        // The density of the same point computed the way a BSDF-sampled hit would.
-        const float pdfHit = lights.pdfArea(0, origin, ls.target, Vec3(0, 0, -1));
-        if (i < 100) CHECK(pdfHit == doctest::Approx(ls.pdf).epsilon(1e-4));
-        sum += 1.0 / ls.pdf;
-        sum2 += 1.0 / (double(ls.pdf) * ls.pdf);
+    for (const TriangleSampling mode : {TriangleSampling::SolidAngle, TriangleSampling::Area}) {
+        INFO((mode == TriangleSampling::Area ? "by area" : "by solid angle"));
+        const LightSet lights(s, LightSelection::Power, mode);
+        const Vec3 origin(0.0f);
+        Rng rng(7, 0, 0);
+        const int n = 200000;
+        double sum = 0.0, sum2 = 0.0;
+        for (int i = 0; i < n; ++i) {
+            LightSample ls;
+            REQUIRE(lights.sample(origin, rng.next1D(), Vec2(rng.next1D(), rng.next1D()), ls));
+            CHECK(!ls.delta);
+            // The density of the same point computed the way a BSDF-sampled hit would.
+            const float pdfHit = lights.pdfArea(0, origin, ls.target, Vec3(0, 0, -1));
+            if (i < 100) CHECK(pdfHit == doctest::Approx(ls.pdf).epsilon(1e-4));
+            sum += 1.0 / ls.pdf;
+            sum2 += 1.0 / (double(ls.pdf) * ls.pdf);
+        }
+        const double mean = sum / n;
+        const double se = std::sqrt((sum2 / n - mean * mean) / n);
+        const double omega = triangleSolidAngle(DVec3(-1, -1, 1), DVec3(1, -1, 1), DVec3(0, 1, 1));
+        INFO(mean << " +- " << se << " vs " << omega);
+        // By solid angle every 1/pdf is the float solid angle (variance 0): allow its rounding.
+        CHECK(std::fabs(mean - omega) < 5.0 * se + (mode == TriangleSampling::SolidAngle ? 1e-6 * omega : 0.0));
     }
-    const double mean = sum / n;
-    const double se = std::sqrt((sum2 / n - mean * mean) / n);
-    const double omega = triangleSolidAngle(DVec3(-1, -1, 1), DVec3(1, -1, 1), DVec3(0, 1, 1));
-    INFO(mean << " +- " << se << " vs " << omega);
-    CHECK(std::fabs(mean - omega) < 5.0 * se);
 }
 
 TEST_CASE("coplanar overlapping emitters: light sampling counts their surface once, pdfArea is its density") {

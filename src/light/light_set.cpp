@@ -7,6 +7,7 @@
 
 #include "core/spawn.h"
 #include "core/warp.h"
+#include "light/spherical_triangle.h"
 #include "scene/surface.h"
 
 namespace rt {
@@ -137,7 +138,8 @@ double areaLightPower(const Material& m, float area) {
     return kPi * double(average(m.ke)) * area * (m.twoSidedEmission ? 2.0 : 1.0);
 }
 
-LightSet::LightSet(const Scene& scene, LightSelection selection) : scene_(scene), selection_(selection) {
+LightSet::LightSet(const Scene& scene, LightSelection selection, TriangleSampling triangles)
+    : scene_(scene), selection_(selection), triangleSampling_(triangles) {
     std::vector<double> power;
     // An exact duplicate of an emitter already listed (the same corners in the same
     // winding, or the same sphere) is not a second light: rays see one surface there,
@@ -309,17 +311,29 @@ bool LightSet::sampleLight(size_t i, const Vec3& p, Vec2 u, LightSample& out) co
 bool LightSet::sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample& out) const {
     Vec3 q, qError, n;
     uint32_t mat;
+    float solidAnglePdf = 0.0f;  // > 0: sampled uniformly in solid angle, this density
     if (light.index < scene_.triangles.size()) {
         const Triangle& tri = scene_.triangles[light.index];
         const Vec3& p0 = scene_.positions[tri.v[0]];
         const Vec3& p1 = scene_.positions[tri.v[1]];
         const Vec3& p2 = scene_.positions[tri.v[2]];
-        const Vec2 b = sampleUniformTriangle(u);
-        const float b0 = 1.0f - b.x - b.y;
-        q = b0 * p0 + b.x * p1 + b.y * p2;
-        qError = errorGamma(6) * (glm::abs(b0 * p0) + glm::abs(b.x * p1) + glm::abs(b.y * p2));
         n = glm::normalize(glm::cross(p1 - p0, p2 - p0));
         mat = tri.material;
+        // A one-sided emitter seen from behind gives nothing: skip the sampling.
+        if (!scene_.materials[mat].twoSidedEmission && !(glm::dot(n, p - p0) > 0.0f)) return false;
+        // Uniform in solid angle where that is stable (light/spherical_triangle.h), else
+        // uniform in area; pdfArea makes the same choice from the same point.
+        const float omega = sphericalSolidAngle(light.index, p);
+        Vec3 b;
+        if (omega > 0.0f) {
+            if (!sampleSphericalTriangle(p, p0, p1, p2, omega, u, b)) return false;
+            solidAnglePdf = 1.0f / omega;
+        } else {
+            const Vec2 b12 = sampleUniformTriangle(u);
+            b = Vec3(1.0f - b12.x - b12.y, b12.x, b12.y);
+        }
+        q = b.x * p0 + b.y * p1 + b.z * p2;
+        qError = errorGamma(6) * (glm::abs(b.x * p0) + glm::abs(b.y * p1) + glm::abs(b.z * p2));
         if (ownerAt(light.index, q) != light.index) return false;  // counted by the owner's samples
     } else {
         const Sphere& s = scene_.spheres[light.index - scene_.triangles.size()];
@@ -339,13 +353,24 @@ bool LightSet::sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample
     if (isBlack(out.emitted) || !(cosLight > 0.0f)) return false;
     out.target = offsetRayOrigin(q, qError, n, -out.wi);
     out.finite = true;
-    out.pdf = dist2 / (cosLight * primitiveArea(scene_, light.index));
+    out.pdf = solidAnglePdf > 0.0f ? solidAnglePdf : dist2 / (cosLight * primitiveArea(scene_, light.index));
     out.delta = false;
     return true;
 }
 
+float LightSet::sphericalSolidAngle(uint32_t prim, const Vec3& p) const {
+    if (triangleSampling_ != TriangleSampling::SolidAngle || prim >= scene_.triangles.size()) return 0.0f;
+    const Triangle& tri = scene_.triangles[prim];
+    const float omega =
+        triangleSolidAngle(p, scene_.positions[tri.v[0]], scene_.positions[tri.v[1]], scene_.positions[tri.v[2]]);
+    return useSphericalSampling(omega) ? omega : 0.0f;
+}
+
 float LightSet::pdfArea(uint32_t hitPrim, const Vec3& from, const Vec3& pLight, const Vec3& nLight) const {
     const uint32_t prim = ownerAt(hitPrim, pLight);
+    // The choice sampleArea makes from the same point: by solid angle, density 1 / omega.
+    const float omega = sphericalSolidAngle(prim, from);
+    if (omega > 0.0f) return selectionProbability(prim) / omega;
     const Vec3 d = pLight - from;
     const float dist2 = glm::dot(d, d);
     const float cosLight = std::fabs(glm::dot(nLight, d)) / std::sqrt(dist2);

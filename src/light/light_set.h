@@ -28,15 +28,22 @@ struct LightSample {
 // uniformly, or every light with a shadow ray each (option 1).
 enum class LightSelection { Power, Uniform, All };
 
+// How a point on a triangle emitter is chosen: uniformly in the solid angle it subtends
+// (Arvo 1995; light/spherical_triangle.h; by area where that is unstable), or uniformly
+// in area (the lecture's area form, sec. 2; kept for comparison and tests).
+enum class TriangleSampling { SolidAngle, Area };
+
 class LightSet {
 public:
-    explicit LightSet(const Scene& scene, LightSelection selection = LightSelection::Power);
+    explicit LightSet(const Scene& scene, LightSelection selection = LightSelection::Power,
+                      TriangleSampling triangles = TriangleSampling::SolidAngle);
 
     bool empty() const { return lights_.empty(); }
     size_t size() const { return lights_.size(); }
     // Bytes of the light list and the selection table (render --stats).
     size_t bytes() const { return lights_.capacity() * sizeof(Light) + select_.size() * (sizeof(float) + sizeof(double)); }
     LightSelection selection() const { return selection_; }
+    TriangleSampling triangleSampling() const { return triangleSampling_; }
 
     // Picks one light (by power or uniformly) and a point on it, as seen from p.
     // False when the chosen light cannot light p (back side, zero distance).
@@ -49,6 +56,7 @@ public:
     // Solid-angle density with which sample() would have produced the direction from
     // `from` to the point pLight with geometric normal nLight on emitting primitive prim.
     // Where emitters overlap coplanar, the density of the one that owns pLight.
+    // For a triangle sampled by solid angle from `from`, 1 / solid angle (times the selection).
     float pdfArea(uint32_t prim, const Vec3& from, const Vec3& pLight, const Vec3& nLight) const;
     // Density with which sample() produces a given background direction.
     float pdfBackground() const { return backgroundPdf_; }
@@ -64,6 +72,9 @@ private:
     };
 
     bool sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample& out) const;
+    // The solid angle of emitting triangle prim seen from p if it is sampled by solid
+    // angle from there, else 0: the one choice sampleArea and pdfArea both make.
+    float sphericalSolidAngle(uint32_t prim, const Vec3& p) const;
     float pickProbability(size_t i) const;
     void findCoplanarOverlaps();
     // The emitting triangle whose emission at point q of emitting primitive prim counts:
@@ -72,6 +83,7 @@ private:
 
     const Scene& scene_;
     LightSelection selection_;
+    TriangleSampling triangleSampling_;
     std::vector<Light> lights_;
     Distribution1D select_;   // by power; empty when there is one light or no choice by power
     double totalPower_ = 0.0;

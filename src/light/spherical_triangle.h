@@ -1,0 +1,119 @@
+// Sampling a triangle by the solid angle it subtends (Arvo 1995, "Stratified sampling
+// of spherical triangles", SIGGRAPH): directions uniform over the spherical triangle
+// that the corners project to on the unit sphere around the shading point, so the
+// density is 1 / solid angle, constant over the light. Area sampling's density
+// d^2 / (cos A) varies over a large or near light; this one does not.
+//
+// Float throughout, written against cancellation: great-circle normals and the solid
+// angle from the exact edge vectors of the triangle (not from differences of the unit
+// directions), angles from atan2 and chords (never acos of a dot product), 1 - cos
+// from chords.
+// Below kMinSphericalSolidAngle the corner angles lose their digits (the area is their
+// sum minus pi) and above kMaxSphericalSolidAngle the point is nearly on the light:
+// callers sample by area there. The choice depends only on the point and the triangle
+// (useSphericalSampling), so a density evaluated later agrees with the sample's.
+#pragma once
+#include <cmath>
+
+#include "core/math.h"
+
+namespace rt {
+
+// Bounds of the solid angles sampled spherically (pbrt-v4 uses the same: below 3e-4 sr
+// the triangle is far enough that area sampling is nearly uniform in solid angle anyway).
+constexpr float kMinSphericalSolidAngle = 3e-4f;
+constexpr float kMaxSphericalSolidAngle = 6.22f;
+
+namespace spherical_detail {
+
+// The angle between unit vectors, accurate near 0 and pi (from the chord, not acos).
+inline float angleBetween(const Vec3& u, const Vec3& v) {
+    if (glm::dot(u, v) < 0.0f) return kPi - 2.0f * std::asin(std::fmin(1.0f, 0.5f * glm::length(u + v)));
+    return 2.0f * std::asin(std::fmin(1.0f, 0.5f * glm::length(v - u)));
+}
+
+}  // namespace spherical_detail
+
+// Solid angle of triangle (p0, p1, p2) seen from p (Van Oosterom & Strackee 1983):
+// tan(Omega / 2) = det[a b c] / (|a||b||c| + (a.b)|c| + (a.c)|b| + (b.c)|a|), a = p0 - p, ...,
+// here with unit vectors (the denominator divided by |a||b||c|) and the determinant
+// as (p0 - p) . ((p1 - p0) x (p2 - p0)): the plane's distance times twice the area,
+// without the cancellation of a triple product of nearly parallel vectors.
+inline float triangleSolidAngle(const Vec3& p, const Vec3& p0, const Vec3& p1, const Vec3& p2) {
+    const Vec3 a = p0 - p, b = p1 - p, c = p2 - p;
+    const float la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
+    if (!(la > 0.0f && lb > 0.0f && lc > 0.0f)) return 0.0f;
+    const Vec3 ua = a / la, ub = b / lb, uc = c / lc;
+    const float det = glm::dot(ua, glm::cross(p1 - p0, p2 - p0)) / (lb * lc);
+    const float den = 1.0f + glm::dot(ua, ub) + glm::dot(ua, uc) + glm::dot(ub, uc);
+    const float omega = 2.0f * std::atan2(std::fabs(det), den);
+    return std::isfinite(omega) ? omega : 0.0f;
+}
+
+// Whether a triangle of solid angle omega (triangleSolidAngle) is sampled spherically.
+inline bool useSphericalSampling(float omega) {
+    return omega >= kMinSphericalSolidAngle && omega <= kMaxSphericalSolidAngle;
+}
+
+// A direction uniform in the solid angle of triangle (p0, p1, p2) seen from p (Arvo 1995,
+// sec. 2), returned as the barycentrics (b0, b1, b2) of the point of the triangle it
+// meets; omega is triangleSolidAngle(p, p0, p1, p2). False where the triangle is
+// degenerate as seen from p (a sample of probability zero: the density is still 1 / omega).
+//
+// Step 1 differs from Arvo's fig. 2 in how it finds C': his closed form for cos(AC')
+// subtracts nearly equal cosines when the angle at A is small (a sliver: 5% off in float
+// at 0.1 degree). Here arc AC' comes from the excess E of a triangle with sides b, c and
+// the angle alpha between them, tan(E/2) = tan(b/2) tan(c/2) sin(alpha) / (1 + tan(b/2)
+// tan(c/2) cos(alpha)), solved for b:  tan(b/2) = sin(E/2) / (tan(c/2) sin(alpha - E/2)),
+// where alpha - E/2 > 0 in every spherical triangle. No differences of nearly equal terms.
+inline bool sampleSphericalTriangle(const Vec3& p, const Vec3& p0, const Vec3& p1, const Vec3& p2, float omega,
+                                    Vec2 u, Vec3& barycentric) {
+    using spherical_detail::angleBetween;
+    const Vec3 a = p0 - p, b = p1 - p, c = p2 - p;
+    // Normals of the great circles through AB and AC: a x b = a x (p1 - p0) and
+    // a x c = a x (p2 - p0), from the exact edge vectors.
+    const Vec3 nAB = glm::cross(a, p1 - p0), nAC = glm::cross(a, p2 - p0);
+    const float lAB = glm::length(nAB), lAC = glm::length(nAC), la = glm::length(a);
+    if (!(lAB > 0.0f && lAC > 0.0f && la > 0.0f && omega > 0.0f)) return false;
+    const Vec3 A = a / la, mAC = nAC / lAC;
+    // The angle at A (between the sides' normals: the tangents toward B and C turned by
+    // 90 degrees about A), and side c = arc AB from |a x b| and a . b.
+    const float alpha = angleBetween(nAB / lAB, mAC);
+    const float sideC = std::atan2(lAB, glm::dot(a, b));
+
+    // Step 1 (Arvo eq. 3-5, solved as above): C' on arc AC such that triangle A B C' has
+    // area u.x * omega.
+    const float halfArea = 0.5f * u.x * omega;
+    const float arcAC = 2.0f * std::atan2(std::sin(halfArea) * std::cos(0.5f * sideC),
+                                          std::sin(0.5f * sideC) * std::sin(std::fmax(0.0f, alpha - halfArea)));
+    if (!std::isfinite(arcAC)) return false;
+    // The unit tangent at A toward C: (a x c) x A.
+    const Vec3 towardC = glm::normalize(glm::cross(mAC, A));
+    const Vec3 cPrime = std::cos(arcAC) * A + std::sin(arcAC) * towardC;
+    const Vec3 B = glm::normalize(b);
+
+    // Step 2 (Arvo eq. 6): a point on arc B C' with 1 - cos uniform in [0, 1 - C'.B].
+    // 1 - C'.B from the chord; the tangent at B toward C' is (C' - B) + (1 - C'.B) B.
+    const Vec3 chord = cPrime - B;
+    const float oneMinusCos = 0.5f * glm::dot(chord, chord);
+    Vec3 w = B;
+    if (oneMinusCos > 0.0f) {
+        const float h = u.y * oneMinusCos;
+        const Vec3 towardCPrime = glm::normalize(chord + oneMinusCos * B);
+        w = (1.0f - h) * B + std::sqrt(std::fmax(0.0f, h * (2.0f - h))) * towardCPrime;
+    }
+
+    // Where w meets the triangle: barycentric i is proportional to the volume spanned by w
+    // and the other two corners' vectors, b x c = b x (p2 - p1) and so on, all of the sign
+    // of det[a b c]; clamped against rounding at the sides.
+    const float sign = glm::dot(a, glm::cross(p1 - p0, p2 - p0)) < 0.0f ? -1.0f : 1.0f;
+    const float w0 = std::fmax(0.0f, sign * glm::dot(w, glm::cross(b, p2 - p1)));
+    const float w1 = std::fmax(0.0f, sign * glm::dot(w, glm::cross(c, p0 - p2)));
+    const float w2 = std::fmax(0.0f, sign * glm::dot(w, nAB));
+    const float sum = w0 + w1 + w2;
+    if (!(sum > 0.0f) || !std::isfinite(sum)) return false;
+    barycentric = Vec3(w0, w1, w2) / sum;
+    return true;
+}
+
+}  // namespace rt
