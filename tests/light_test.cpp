@@ -48,8 +48,8 @@ TEST_CASE("lights are picked in proportion to their power") {
 TEST_CASE("area light sampling: pdf matches pdfArea, and E[1/pdf] is the solid angle") {
     Scene s = twoTriangleLights();
     s.triangles.pop_back();  // one light: the solid angle estimate needs a single source
-    for (const TriangleSampling mode : {TriangleSampling::SolidAngle, TriangleSampling::Area}) {
-        INFO((mode == TriangleSampling::Area ? "by area" : "by solid angle"));
+    for (const TriangleSampling mode : {TriangleSampling::Adaptive, TriangleSampling::SolidAngle, TriangleSampling::Area}) {
+        INFO(int(mode));
         const LightSet lights(s, LightSelection::Power, mode);
         const Vec3 origin(0.0f);
         Rng rng(7, 0, 0);
@@ -70,7 +70,8 @@ TEST_CASE("area light sampling: pdf matches pdfArea, and E[1/pdf] is the solid a
         const double omega = triangleSolidAngle(DVec3(-1, -1, 1), DVec3(1, -1, 1), DVec3(0, 1, 1));
         INFO(mean << " +- " << se << " vs " << omega);
         // By solid angle every 1/pdf is the float solid angle (variance 0): allow its rounding.
-        CHECK(std::fabs(mean - omega) < 5.0 * se + (mode == TriangleSampling::SolidAngle ? 1e-6 * omega : 0.0));
+        CHECK(std::fabs(mean - omega) < 5.0 * se + (lights.sphericalSolidAngle(0, origin) > 0.0f ? 1e-6 * omega : 0.0));
+        CHECK((lights.sphericalSolidAngle(0, origin) > 0.0f) == (mode != TriangleSampling::Area));
     }
 }
 

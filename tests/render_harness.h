@@ -27,7 +27,7 @@ struct RenderJob {
     int threads = 1;
     int tile = 16;
     LightSelection lightSelection = LightSelection::Power;
-    TriangleSampling triangleSampling = TriangleSampling::SolidAngle;
+    TriangleSampling triangleSampling = TriangleSampling::Adaptive;
     std::vector<Film>* bounceFilms = nullptr;  // optional per-bounce split
     std::optional<AccelLayout> layout;          // unset: defaultAccelLayout()
     bool cameraPackets = true;                  // RenderSettings::cameraPackets

@@ -78,6 +78,30 @@ TEST_CASE("estimator consistency: BSDF-only, light-only and MIS agree") {
     checkEstimatorsAgree("cornell-area-spheres", 64);
 }
 
+// Sampling triangle lights by solid angle (light/spherical_triangle.h) changes the noise,
+// not the image: pt-mis and pt-nee with it converge to the images of area sampling, per
+// pixel (image_ztest.h) and per quadrant. Independent seeds for the two.
+TEST_CASE("solid-angle light sampling: the image of area sampling, per pixel") {
+    for (const char* sceneName : {"cornell", "cornell-area-diffuse"}) {
+        const Scene scene = test::builtinScene(sceneName, 32);
+        for (const char* integrator : {"pt-mis", "pt-nee"}) {
+            std::vector<Film> byMode[2];
+            for (int mode = 0; mode < 2; ++mode) {
+                test::RenderJob job;
+                job.integrator = integrator;
+                job.spp = 4;
+                job.seed = 1000 + 100 * uint64_t(mode);
+                job.threads = 2;
+                job.triangleSampling = mode == 0 ? TriangleSampling::SolidAngle : TriangleSampling::Area;
+                byMode[mode] = test::renderBatches(scene, job, 16);
+            }
+            const std::string what = std::string(sceneName) + " " + integrator + ": solid angle vs area";
+            test::checkQuadrantsAgree(test::mergedFilm(byMode[0]), test::mergedFilm(byMode[1]), what);
+            test::checkImagesAgree(test::meanOfBatches(byMode[0]), test::meanOfBatches(byMode[1]), what + ", per pixel");
+        }
+    }
+}
+
 bool sameFilm(const Film& a, const Film& b) {
     for (int y = 0; y < a.height(); ++y)
         for (int x = 0; x < a.width(); ++x)

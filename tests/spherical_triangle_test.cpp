@@ -188,13 +188,23 @@ TEST_CASE("spherical triangle: points land on the triangle as pdfArea says (chi-
     // Exact cells: sub-triangles of the emitter, each expecting the integral of the density
     // over its solid angle. Unlike a histogram of directions it resolves slivers and
     // grazing views, where a cubature over (cos theta, phi) cells misses thin regions.
-    const double alpha = rt::test::sidakAlpha(kAlpha, 2 * int(std::size(kConfigs)));
+    // Both modes that sample spherically: SolidAngle wherever stable, Adaptive only where
+    // the solid angle is large (here: near, large; the others by area).
+    const double alpha = rt::test::sidakAlpha(kAlpha, 2 * 2 * int(std::size(kConfigs)));
     const Scene s = oneTriangle(kCorners[0], kCorners[1], kCorners[2]);
-    const LightSet lights(s);
     const Vec3 n = glm::normalize(glm::cross(kCorners[1] - kCorners[0], kCorners[2] - kCorners[0]));
     uint64_t stream = 0;
-    for (const Config& c : kConfigs) {
-        INFO(std::string(c.name));
+    for (const TriangleSampling mode : {TriangleSampling::SolidAngle, TriangleSampling::Adaptive})
+    for (const Config& config : kConfigs) {
+        const LightSet lights(s, LightSelection::Power, mode);
+        Config c = config;
+        INFO(std::string(c.name) << (mode == TriangleSampling::Adaptive ? ", adaptive" : ", solid angle"));
+        if (mode == TriangleSampling::Adaptive) {
+            c.spherical = lights.sphericalSolidAngle(0, c.p) > 0.0f;
+            CHECK(c.spherical == (&config == &kConfigs[0] || &config == &kConfigs[3]));
+        } else {
+            CHECK(c.spherical == (lights.sphericalSolidAngle(0, c.p) > 0.0f));
+        }
         std::vector<double> observed(kCells + 1, 0.0);
         Rng rng(31, ++stream, 0);
         int mismatched = 0, checked = 0;
@@ -234,7 +244,7 @@ TEST_CASE("spherical triangle: directions match pdfArea (chi-square over the sph
     // whose thin slivers of directions fall between its nodes; the test above covers them).
     const double alpha = rt::test::sidakAlpha(kAlpha, 2 * int(std::size(kConfigs)));
     const Scene s = oneTriangle(kCorners[0], kCorners[1], kCorners[2]);
-    const LightSet lights(s);
+    const LightSet lights(s, LightSelection::Power, TriangleSampling::SolidAngle);
     const Vec3 n(0, 0, -1);
     uint64_t stream = 0;
     for (const Config& c : {kConfigs[0], kConfigs[1], kConfigs[3]}) {
@@ -266,7 +276,7 @@ TEST_CASE("spherical triangle: directions match pdfArea (chi-square over the sph
 TEST_CASE("spherical triangle: the density integrates to one over the sphere (brute force)") {
     // Independent of the histogram's cubature: E[4 pi pdf(w)] over uniform directions w.
     const Scene s = oneTriangle(kCorners[0], kCorners[1], kCorners[2]);
-    const LightSet lights(s);
+    const LightSet lights(s, LightSelection::Power, TriangleSampling::SolidAngle);
     for (const Config& c : {kConfigs[0], kConfigs[3]}) {
         INFO(std::string(c.name));
         Rng rng(23, 0, 0);
@@ -294,7 +304,8 @@ TEST_CASE("spherical triangle: irradiance from a triangle emitter is Lambert's p
     // E = L/2 sum of edge terms, for receivers whose horizon the light lies above; the
     // estimator's mean within 5 standard errors (from the sample variance).
     const Scene s = oneTriangle(kCorners[0], kCorners[1], kCorners[2]);
-    const LightSet lights(s), byArea(s, LightSelection::Power, TriangleSampling::Area);
+    const LightSet lights(s, LightSelection::Power, TriangleSampling::SolidAngle),
+        byArea(s, LightSelection::Power, TriangleSampling::Area);
     const Vec3 up(0, 0, 1);
     for (size_t config = 0; config < std::size(kConfigs); ++config) {
         const Config& c = kConfigs[config];
@@ -357,7 +368,7 @@ TEST_CASE("spherical triangle: degenerate and sliver triangles never give NaN") 
                 CHECK(b.x + b.y + b.z == doctest::Approx(1.0f));
             }
             if (primitiveArea(s, 0) > 0.0f) {
-                const LightSet lights(s);
+                const LightSet lights(s, LightSelection::Power, TriangleSampling::SolidAngle);
                 LightSample ls;
                 if (lights.sample(k.p, 0.5f, u, ls)) {
                     CHECK(std::isfinite(ls.pdf));

@@ -359,10 +359,13 @@ bool LightSet::sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample
 }
 
 float LightSet::sphericalSolidAngle(uint32_t prim, const Vec3& p) const {
-    if (triangleSampling_ != TriangleSampling::SolidAngle || prim >= scene_.triangles.size()) return 0.0f;
+    if (triangleSampling_ == TriangleSampling::Area || prim >= scene_.triangles.size()) return 0.0f;
     const Triangle& tri = scene_.triangles[prim];
-    const float omega =
-        triangleSolidAngle(p, scene_.positions[tri.v[0]], scene_.positions[tri.v[1]], scene_.positions[tri.v[2]]);
+    const Vec3 &p0 = scene_.positions[tri.v[0]], &p1 = scene_.positions[tri.v[1]], &p2 = scene_.positions[tri.v[2]];
+    if (triangleSampling_ == TriangleSampling::Adaptive &&
+        !nearEnoughForSphericalSampling(p, p0, p1, p2, kAdaptiveMinSolidAngle))
+        return 0.0f;
+    const float omega = triangleSolidAngle(p, p0, p1, p2);
     return useSphericalSampling(omega) ? omega : 0.0f;
 }
 

@@ -28,15 +28,25 @@ struct LightSample {
 // uniformly, or every light with a shadow ray each (option 1).
 enum class LightSelection { Power, Uniform, All };
 
-// How a point on a triangle emitter is chosen: uniformly in the solid angle it subtends
-// (Arvo 1995; light/spherical_triangle.h; by area where that is unstable), or uniformly
-// in area (the lecture's area form, sec. 2; kept for comparison and tests).
-enum class TriangleSampling { SolidAngle, Area };
+// How a point on a triangle emitter is chosen, as seen from the shading point:
+//   Adaptive    uniformly in solid angle (Arvo 1995, light/spherical_triangle.h) where the
+//               triangle's solid angle is at least kAdaptiveMinSolidAngle, else by area.
+//               Spherical sampling costs some 150 ns more per sample and gains little
+//               where area sampling's density is nearly uniform in solid angle anyway:
+//               measured in bench/README.md (Triangle lights by solid angle).
+//   SolidAngle  uniformly in solid angle wherever that is stable (3e-4 to 6.22 sr).
+//   Area        uniformly in area (the lecture's area form, sec. 2).
+enum class TriangleSampling { Adaptive, SolidAngle, Area };
+
+// Adaptive's threshold (sr), on the estimate area x cos / distance^2 from the centroid
+// (nearEnoughForSphericalSampling): on cornell no triangle light is sampled spherically
+// from most of the room at this value; on lens.scene's large panel nearly all are.
+constexpr float kAdaptiveMinSolidAngle = 0.1f;
 
 class LightSet {
 public:
     explicit LightSet(const Scene& scene, LightSelection selection = LightSelection::Power,
-                      TriangleSampling triangles = TriangleSampling::SolidAngle);
+                      TriangleSampling triangles = TriangleSampling::Adaptive);
 
     bool empty() const { return lights_.empty(); }
     size_t size() const { return lights_.size(); }
@@ -58,6 +68,10 @@ public:
     // Where emitters overlap coplanar, the density of the one that owns pLight.
     // For a triangle sampled by solid angle from `from`, 1 / solid angle (times the selection).
     float pdfArea(uint32_t prim, const Vec3& from, const Vec3& pLight, const Vec3& nLight) const;
+    // The solid angle of emitting triangle prim seen from p if sample() picks a point on it
+    // by solid angle from there, else 0 (by area, or not a triangle): the one choice that
+    // sampleArea and pdfArea both make.
+    float sphericalSolidAngle(uint32_t prim, const Vec3& p) const;
     // Density with which sample() produces a given background direction.
     float pdfBackground() const { return backgroundPdf_; }
 
@@ -72,9 +86,6 @@ private:
     };
 
     bool sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample& out) const;
-    // The solid angle of emitting triangle prim seen from p if it is sampled by solid
-    // angle from there, else 0: the one choice sampleArea and pdfArea both make.
-    float sphericalSolidAngle(uint32_t prim, const Vec3& p) const;
     float pickProbability(size_t i) const;
     void findCoplanarOverlaps();
     // The emitting triangle whose emission at point q of emitting primitive prim counts:

@@ -24,16 +24,6 @@ namespace rt {
 constexpr float kMinSphericalSolidAngle = 3e-4f;
 constexpr float kMaxSphericalSolidAngle = 6.22f;
 
-namespace spherical_detail {
-
-// The angle between unit vectors, accurate near 0 and pi (from the chord, not acos).
-inline float angleBetween(const Vec3& u, const Vec3& v) {
-    if (glm::dot(u, v) < 0.0f) return kPi - 2.0f * std::asin(std::fmin(1.0f, 0.5f * glm::length(u + v)));
-    return 2.0f * std::asin(std::fmin(1.0f, 0.5f * glm::length(v - u)));
-}
-
-}  // namespace spherical_detail
-
 // Solid angle of triangle (p0, p1, p2) seen from p (Van Oosterom & Strackee 1983):
 // tan(Omega / 2) = det[a b c] / (|a||b||c| + (a.b)|c| + (a.c)|b| + (b.c)|a|), a = p0 - p, ...,
 // here with unit vectors (the denominator divided by |a||b||c|) and the determinant
@@ -43,11 +33,23 @@ inline float triangleSolidAngle(const Vec3& p, const Vec3& p0, const Vec3& p1, c
     const Vec3 a = p0 - p, b = p1 - p, c = p2 - p;
     const float la = glm::length(a), lb = glm::length(b), lc = glm::length(c);
     if (!(la > 0.0f && lb > 0.0f && lc > 0.0f)) return 0.0f;
-    const Vec3 ua = a / la, ub = b / lb, uc = c / lc;
-    const float det = glm::dot(ua, glm::cross(p1 - p0, p2 - p0)) / (lb * lc);
+    const float ia = 1.0f / la, ib = 1.0f / lb, ic = 1.0f / lc;
+    const Vec3 ua = a * ia, ub = b * ib, uc = c * ic;
+    const float det = glm::dot(ua, glm::cross(p1 - p0, p2 - p0)) * (ib * ic);
     const float den = 1.0f + glm::dot(ua, ub) + glm::dot(ua, uc) + glm::dot(ub, uc);
     const float omega = 2.0f * std::atan2(std::fabs(det), den);
     return std::isfinite(omega) ? omega : 0.0f;
+}
+
+// A cheap first test, without square roots or trigonometry: whether the solid angle of the
+// triangle seen from p, estimated as |N . d| / (2 |d|^3) (N the triangle's normal of length
+// twice its area, d from p to the centroid: area x cosine / distance^2), is at least
+// minSolidAngle. Far triangles fail it before their solid angle is computed.
+inline bool nearEnoughForSphericalSampling(const Vec3& p, const Vec3& p0, const Vec3& p1, const Vec3& p2,
+                                           float minSolidAngle) {
+    const Vec3 d = (p0 + p1 + p2) * (1.0f / 3.0f) - p;
+    const float nd = glm::dot(glm::cross(p1 - p0, p2 - p0), d), dd = glm::dot(d, d);
+    return nd * nd >= 4.0f * minSolidAngle * minSolidAngle * (dd * dd * dd);
 }
 
 // Whether a triangle of solid angle omega (triangleSolidAngle) is sampled spherically.
@@ -65,32 +67,41 @@ inline bool useSphericalSampling(float omega) {
 // at 0.1 degree). Here arc AC' comes from the excess E of a triangle with sides b, c and
 // the angle alpha between them, tan(E/2) = tan(b/2) tan(c/2) sin(alpha) / (1 + tan(b/2)
 // tan(c/2) cos(alpha)), solved for b:  tan(b/2) = sin(E/2) / (tan(c/2) sin(alpha - E/2)),
-// where alpha - E/2 > 0 in every spherical triangle. No differences of nearly equal terms.
+// where alpha - E/2 > 0 in every spherical triangle. No differences of nearly equal terms,
+// and four trigonometric calls in all (one atan2 here, two sines; the solid angle's atan2).
 inline bool sampleSphericalTriangle(const Vec3& p, const Vec3& p0, const Vec3& p1, const Vec3& p2, float omega,
                                     Vec2 u, Vec3& barycentric) {
-    using spherical_detail::angleBetween;
     const Vec3 a = p0 - p, b = p1 - p, c = p2 - p;
-    // Normals of the great circles through AB and AC: a x b = a x (p1 - p0) and
-    // a x c = a x (p2 - p0), from the exact edge vectors.
+    // Normals of the great circles through AB and AC, a x b = a x (p1 - p0) and
+    // a x c = a x (p2 - p0), from the exact edge vectors; det[a b c] = a . (the
+    // triangle's normal), without cancellation.
     const Vec3 nAB = glm::cross(a, p1 - p0), nAC = glm::cross(a, p2 - p0);
-    const float lAB = glm::length(nAB), lAC = glm::length(nAC), la = glm::length(a);
-    if (!(lAB > 0.0f && lAC > 0.0f && la > 0.0f && omega > 0.0f)) return false;
-    const Vec3 A = a / la, mAC = nAC / lAC;
-    // The angle at A (between the sides' normals: the tangents toward B and C turned by
-    // 90 degrees about A), and side c = arc AB from |a x b| and a . b.
-    const float alpha = angleBetween(nAB / lAB, mAC);
-    const float sideC = std::atan2(lAB, glm::dot(a, b));
+    const float det = glm::dot(a, glm::cross(p1 - p0, p2 - p0));
+    const float la = glm::length(a), lb = glm::length(b), lAB = glm::length(nAB), lAC = glm::length(nAC);
+    if (!(la > 0.0f && lb > 0.0f && lAB > 0.0f && lAC > 0.0f && omega > 0.0f)) return false;
+    // The angle at A is the angle between the sides' normals (the tangents toward B and
+    // C turned by 90 degrees about A): (a x b) x (a x c) = det a, so tan(alpha) =
+    // |a| |det| / ((a x b) . (a x c)). Half of side c = arc AB: tan(c/2) = |a x b| /
+    // (|a| |b| + a . b).
+    const float alpha = std::atan2(la * std::fabs(det), glm::dot(nAB, nAC));
+    const float tanHalfCDen = la * lb + glm::dot(a, b);
 
     // Step 1 (Arvo eq. 3-5, solved as above): C' on arc AC such that triangle A B C' has
-    // area u.x * omega.
+    // area u.x * omega, from tan(AC'/2) = y / x; cos and sin of AC' from the half-angle
+    // tangent, without trigonometric calls.
     const float halfArea = 0.5f * u.x * omega;
-    const float arcAC = 2.0f * std::atan2(std::sin(halfArea) * std::cos(0.5f * sideC),
-                                          std::sin(0.5f * sideC) * std::sin(std::fmax(0.0f, alpha - halfArea)));
-    if (!std::isfinite(arcAC)) return false;
-    // The unit tangent at A toward C: (a x c) x A.
-    const Vec3 towardC = glm::normalize(glm::cross(mAC, A));
-    const Vec3 cPrime = std::cos(arcAC) * A + std::sin(arcAC) * towardC;
-    const Vec3 B = glm::normalize(b);
+    const float y = std::sin(halfArea) * tanHalfCDen;
+    const float x = lAB * std::sin(alpha > halfArea ? alpha - halfArea : 0.0f);
+    const float r = std::sqrt(x * x + y * y);
+    if (!(r > 0.0f) || !std::isfinite(r)) return false;
+    const float ir = 1.0f / r, cx = x * ir, sy = y * ir;
+    const float cosArc = (cx - sy) * (cx + sy), sinArc = 2.0f * cx * sy;
+    // A and the unit tangent at A toward C, (a x c) x a / (|a x c| |a|).
+    const float ia = 1.0f / la;
+    const Vec3 A = a * ia;
+    const Vec3 towardC = glm::cross(nAC, a) * (ia / lAC);
+    const Vec3 cPrime = cosArc * A + sinArc * towardC;
+    const Vec3 B = b * (1.0f / lb);
 
     // Step 2 (Arvo eq. 6): a point on arc B C' with 1 - cos uniform in [0, 1 - C'.B].
     // 1 - C'.B from the chord; the tangent at B toward C' is (C' - B) + (1 - C'.B) B.
@@ -100,19 +111,21 @@ inline bool sampleSphericalTriangle(const Vec3& p, const Vec3& p0, const Vec3& p
     if (oneMinusCos > 0.0f) {
         const float h = u.y * oneMinusCos;
         const Vec3 towardCPrime = glm::normalize(chord + oneMinusCos * B);
-        w = (1.0f - h) * B + std::sqrt(std::fmax(0.0f, h * (2.0f - h))) * towardCPrime;
+        const float s2 = h * (2.0f - h);
+        w = (1.0f - h) * B + std::sqrt(s2 > 0.0f ? s2 : 0.0f) * towardCPrime;
     }
 
     // Where w meets the triangle: barycentric i is proportional to the volume spanned by w
     // and the other two corners' vectors, b x c = b x (p2 - p1) and so on, all of the sign
     // of det[a b c]; clamped against rounding at the sides.
-    const float sign = glm::dot(a, glm::cross(p1 - p0, p2 - p0)) < 0.0f ? -1.0f : 1.0f;
-    const float w0 = std::fmax(0.0f, sign * glm::dot(w, glm::cross(b, p2 - p1)));
-    const float w1 = std::fmax(0.0f, sign * glm::dot(w, glm::cross(c, p0 - p2)));
-    const float w2 = std::fmax(0.0f, sign * glm::dot(w, nAB));
+    const float sign = det < 0.0f ? -1.0f : 1.0f;
+    const auto positive = [](float v) { return v > 0.0f ? v : 0.0f; };  // NaN -> 0; sum checked below
+    const float w0 = positive(sign * glm::dot(w, glm::cross(b, p2 - p1)));
+    const float w1 = positive(sign * glm::dot(w, glm::cross(c, p0 - p2)));
+    const float w2 = positive(sign * glm::dot(w, nAB));
     const float sum = w0 + w1 + w2;
-    if (!(sum > 0.0f) || !std::isfinite(sum)) return false;
-    barycentric = Vec3(w0, w1, w2) / sum;
+    if (!(sum > 0.0f) || !std::isfinite(sum) || !isFinite(w)) return false;
+    barycentric = Vec3(w0, w1, w2) * (1.0f / sum);
     return true;
 }
 
