@@ -76,6 +76,15 @@ if grep -q '"kernel": "area-lights"' a.json && grep -q '"peak_resident_bytes": [
 "$render" cornell-mirror-area --spp 2 --width 12 --height 12 --kernel generic -o generic.pfm --quiet 2>/dev/null
 if cmp -s auto.pfm generic.pfm; then ok; else bad "--kernel generic changes the image"; fi
 expect_error "bad kernel" "--kernel: 'fast' is not auto or generic" cornell --kernel fast
+expect_error "bad triangle-lights" "--triangle-lights: 'sphere' is not adaptive, solid-angle or area" cornell --triangle-lights sphere
+# Triangle lights by solid angle or by area: other noise (other bits), and a checkpoint of
+# one is not resumed by the other.
+"$render" cornell --spp 2 --width 12 --height 12 --triangle-lights solid-angle -o sa.pfm -o sa.film --quiet 2>/dev/null
+"$render" cornell --spp 2 --width 12 --height 12 --triangle-lights area -o ar.pfm --quiet 2>/dev/null
+if [ -s sa.pfm ] && [ -s ar.pfm ] && ! cmp -s sa.pfm ar.pfm; then ok; else bad "--triangle-lights solid-angle vs area: same image or none"; fi
+"$render" cornell --spp 4 --width 12 --height 12 --triangle-lights area --resume sa.film -o r.pfm --quiet 2>stderr.txt
+rc=$?
+if [ $rc -eq 2 ] && grep -q "refusing to resume" stderr.txt; then ok; else bad "resume across --triangle-lights: rc $rc $(cat stderr.txt)"; fi
 if grep -q '"spp": 2' a.json && grep -q '"nonfinite_dropped": 0' a.json; then ok; else bad "stats JSON"; fi
 "$render" cornell --spp 1 --width 8 --height 8 --sampler sobol --seed 7 -o s.png --stats s.json --quiet 2>/dev/null
 if grep -q '"sampler": "sobol"' s.json && grep -q '"seed": 7' s.json && grep -q '"sampler": "independent"' a.json

@@ -58,6 +58,7 @@ const char* usageText() {
     return "usage: render [SCENE] [-o FILE]... [--spp N | --time S] [--threads N]\n"
            "              [--integrator NAME] [--max-depth N] [--min-depth N] [--mis balance|power]\n"
            "              [--rr reflectance|throughput|sampled] [--lights power|uniform|all] [--bounces K]\n"
+           "              [--triangle-lights adaptive|solid-angle|area]\n"
            "              [--width W] [--height H] [--seed S] [--tile N] [--stats FILE.json]\n"
            "              [--exposure E] [--eye x,y,z] [--target x,y,z] [--up x,y,z] [--fov DEG]\n"
            "              [--checkpoint FILE] [--checkpoint-every S] [--resume FILE] [--shard K/N]\n"
@@ -81,6 +82,9 @@ const char* usageText() {
            "                   or sampled (sample first, survive with min(1, fr cos / p))\n"
            "  --lights L       light selection for NEE: power (default), uniform, or all (a shadow\n"
            "                   ray to every light)\n"
+           "  --triangle-lights T  points on triangle emitters for NEE: adaptive (default: uniform\n"
+           "                   in solid angle where the triangle spans at least 0.1 sr, else by\n"
+           "                   area), solid-angle (wherever stable, 3e-4 to 6.22 sr), or area\n"
            "  --bounces K      also write <out>.bounce<k>.pfm for k = 0..K (K: K and more bounces);\n"
            "                   they sum to the image (successive approximations)\n"
            "  --width, --height  image size (default: the scene's)\n"
@@ -143,6 +147,13 @@ Options parseOptions(int argc, const char* const* argv) {
             else if (l == "uniform") o.lightSelection = LightSelection::Uniform;
             else if (l == "all") o.lightSelection = LightSelection::All;
             else usageError("--lights: '" + l + "' is not power, uniform or all");
+        }
+        else if (arg == "--triangle-lights") {
+            const std::string t = value();
+            if (t == "adaptive") o.triangleSampling = TriangleSampling::Adaptive;
+            else if (t == "solid-angle") o.triangleSampling = TriangleSampling::SolidAngle;
+            else if (t == "area") o.triangleSampling = TriangleSampling::Area;
+            else usageError("--triangle-lights: '" + t + "' is not adaptive, solid-angle or area");
         }
         else if (arg == "--mis") {
             const std::string h = value();

@@ -21,6 +21,7 @@ struct Options {
     std::string integrator = "pt-mis";
     IntegratorSettings integratorSettings;
     LightSelection lightSelection = LightSelection::Power;
+    TriangleSampling triangleSampling = TriangleSampling::Adaptive;
     int bounces = -1;  // >= 0: also write per-bounce images 0..bounces
     std::optional<int> width, height;
     uint64_t seed = 0;
