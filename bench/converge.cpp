@@ -6,6 +6,7 @@
 //   build/bench/converge [--scenes A,B,...] [--methods M,...] [--samplers S,...]
 //                        [--budget SECONDS | --spp N] [--size N] [--reference-spp N] [--regenerate]
 //                        [--target-relmse X] [--seed S] [--threads N] [--out DIR] [--cache DIR]
+//                        [--triangle-lights adaptive|solid-angle|area]
 //
 // Scenes: built-in names, .scene/.obj files, or `furnace` (analytic: exact reference).
 // Methods: any name of `render --help`'s list, each run with every --samplers entry.
@@ -54,6 +55,7 @@ struct Config {
     uint64_t seed = 1;          // of the measured renders (the references use their own)
     int threads = 0;            // 0: all
     std::string outDir = "out/report";
+    TriangleSampling triangleSampling = TriangleSampling::Adaptive;  // of the measured runs, not the references
 };
 
 constexpr int kMaxSpp = 1 << 20;
@@ -150,6 +152,13 @@ Config parseArguments(int argc, char** argv) {
         else if (arg == "--threads") c.threads = int(parseNumber(arg, value(), 1, 4096));
         else if (arg == "--out") c.outDir = value();
         else if (arg == "--cache") c.reference.cacheDir = value();
+        else if (arg == "--triangle-lights") {
+            const std::string t = value();
+            if (t == "adaptive") c.triangleSampling = TriangleSampling::Adaptive;
+            else if (t == "solid-angle") c.triangleSampling = TriangleSampling::SolidAngle;
+            else if (t == "area") c.triangleSampling = TriangleSampling::Area;
+            else throw InputError("--triangle-lights: '" + t + "' is not adaptive, solid-angle or area");
+        }
         else throw InputError("unknown argument '" + arg + "' (see the top of bench/converge.cpp)");
     }
     if (c.scenes.empty() || c.samplers.empty()) throw InputError("--scenes and --samplers need at least one name each");
@@ -190,11 +199,13 @@ SceneResult measureScene(const std::string& name, const Config& config) {
     Scene scene = name == "furnace" ? furnaceScene(config.size) : loadScene(name, warnings);
     scene.camera.width = scene.camera.height = config.size;
     const std::unique_ptr<Accel> accel = buildAccel(scene);
-    const LightSet lights(scene);
-    const SceneView view{scene, *accel, lights};
+    // The reference with the default light sampling whatever --triangle-lights says, so one
+    // cached reference serves every setting.
+    const LightSet referenceLights(scene), lights(scene, LightSelection::Power, config.triangleSampling);
+    const SceneView referenceView{scene, *accel, referenceLights}, view{scene, *accel, lights};
     const Reference reference =
         name == "furnace" ? exactReference(config.size, config.size, double(kFurnaceLe) / (1.0 - double(kFurnaceAlbedo)))
-                          : renderedReference(scene, view, config.reference);
+                          : renderedReference(scene, referenceView, config.reference);
     SceneResult result{scene.name, config.size, config.size, reference.description, reference.spp, {}};
     for (const Run& run : workload(config)) result.curves.push_back(measure(view, run, config, reference));
     return result;
