@@ -212,8 +212,11 @@ uint32_t shootPatchRay(const SceneView& view, const RadiosityMesh& mesh, uint32_
 
 std::vector<Spectrum> directRadiosity(const SceneView& view, const RadiosityMesh& mesh, int samplesPerPatch,
                                       uint64_t& rays) {
-    // Lights chosen by power whatever the command line asked of the path tracers.
-    const LightSet lights(view.scene, LightSelection::Power);
+    // Lights chosen by power whatever the command line asked of the path tracers, points on
+    // triangle lights by area: this estimate is MIS with a stratified cosine ray, and in the
+    // furnace cube (radiosity_test) light points by solid angle (--triangle-lights adaptive)
+    // raised the relative RMS error per patch from 0.0293 to 0.0312 at 64 samples.
+    const LightSet lights(view.scene, LightSelection::Power, TriangleSampling::Area);
     std::vector<Spectrum> D(mesh.size(), Spectrum(0.0f));
     if (lights.empty()) return D;
     const uint32_t m = strataPerAxis(samplesPerPatch);
