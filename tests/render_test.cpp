@@ -2,6 +2,7 @@
 // of independent estimators, and bit-exact determinism.
 #include <doctest/doctest.h>
 
+#include <array>
 #include <cstring>
 
 #include "integrator/path.h"
@@ -99,6 +100,54 @@ TEST_CASE("solid-angle light sampling: the image of area sampling, per pixel") {
             test::checkQuadrantsAgree(test::mergedFilm(byMode[0]), test::mergedFilm(byMode[1]), what);
             test::checkImagesAgree(test::meanOfBatches(byMode[0]), test::meanOfBatches(byMode[1]), what + ", per pixel");
         }
+    }
+}
+
+// A floor under a large two-sided panel (lens.scene without the lens and the spheres): from
+// every floor point the panel's triangles span well over 0.1 sr, so adaptive sampling
+// takes its solid-angle branch almost everywhere; it must give area sampling's image.
+Scene floorUnderPanel() {
+    Scene s;
+    Material floor, panel;
+    floor.kd = Spectrum(0.5f);
+    panel.ke = Spectrum(3.0f);
+    panel.twoSidedEmission = true;
+    const uint32_t mf = s.addMaterial(floor), mp = s.addMaterial(panel);
+    s.positions = {Vec3(-10, 0, -10), Vec3(-10, 0, 10), Vec3(10, 0, 10), Vec3(10, 0, -10),
+                   Vec3(-3, 4, -3),   Vec3(3, 4, -3),   Vec3(3, 4, 3),   Vec3(-3, 4, 3)};
+    for (const auto& t : {std::array<uint32_t, 4>{0, 1, 2, mf}, {0, 2, 3, mf}, {4, 5, 6, mp}, {4, 6, 7, mp}}) {
+        Triangle tri{{t[0], t[1], t[2]}};
+        tri.material = t[3];
+        REQUIRE(s.addTriangle(tri));
+    }
+    s.camera.eye = Vec3(0, 1.2f, 9);
+    s.camera.forward = Vec3(0, -0.7f, -9);
+    s.camera.vfovDegrees = 40.0f;
+    s.camera.width = s.camera.height = 32;
+    return s;
+}
+
+TEST_CASE("adaptive triangle-light sampling near a large light: the image of area sampling, per pixel") {
+    const Scene scene = floorUnderPanel();
+    {
+        const LightSet lights(scene);
+        CHECK(lights.sphericalSolidAngle(2, Vec3(0, 0, 0)) > 0.0f);   // under the panel
+        CHECK(lights.sphericalSolidAngle(2, Vec3(0, 0, 60)) == 0.0f);  // far away: by area
+    }
+    for (const char* integrator : {"pt-mis", "pt-nee"}) {
+        std::vector<Film> byMode[2];
+        for (int mode = 0; mode < 2; ++mode) {
+            test::RenderJob job;
+            job.integrator = integrator;
+            job.spp = 4;
+            job.seed = 2000 + 100 * uint64_t(mode);
+            job.threads = 2;
+            job.triangleSampling = mode == 0 ? TriangleSampling::Adaptive : TriangleSampling::Area;
+            byMode[mode] = test::renderBatches(scene, job, 16);
+        }
+        const std::string what = std::string("floor under a panel, ") + integrator + ": adaptive vs area";
+        test::checkQuadrantsAgree(test::mergedFilm(byMode[0]), test::mergedFilm(byMode[1]), what);
+        test::checkImagesAgree(test::meanOfBatches(byMode[0]), test::meanOfBatches(byMode[1]), what + ", per pixel");
     }
 }
 
