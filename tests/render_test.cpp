@@ -81,26 +81,29 @@ TEST_CASE("estimator consistency: BSDF-only, light-only and MIS agree") {
 
 // Sampling triangle lights by solid angle (light/spherical_triangle.h) changes the noise,
 // not the image: pt-mis and pt-nee with it converge to the images of area sampling, per
-// pixel (image_ztest.h) and per quadrant. Independent seeds for the two.
-TEST_CASE("solid-angle light sampling: the image of area sampling, per pixel") {
-    for (const char* sceneName : {"cornell", "cornell-area-diffuse"}) {
-        const Scene scene = test::builtinScene(sceneName, 32);
-        for (const char* integrator : {"pt-mis", "pt-nee"}) {
-            std::vector<Film> byMode[2];
-            for (int mode = 0; mode < 2; ++mode) {
-                test::RenderJob job;
-                job.integrator = integrator;
-                job.spp = 4;
-                job.seed = 1000 + 100 * uint64_t(mode);
-                job.threads = 2;
-                job.triangleSampling = mode == 0 ? TriangleSampling::SolidAngle : TriangleSampling::Area;
-                byMode[mode] = test::renderBatches(scene, job, 16);
-            }
-            const std::string what = std::string(sceneName) + " " + integrator + ": solid angle vs area";
-            test::checkQuadrantsAgree(test::mergedFilm(byMode[0]), test::mergedFilm(byMode[1]), what);
-            test::checkImagesAgree(test::meanOfBatches(byMode[0]), test::meanOfBatches(byMode[1]), what + ", per pixel");
+// pixel (image_ztest.h) and per quadrant. 16 batches of 4 spp each, independent seeds.
+void checkSameImageAsArea(const Scene& scene, const std::string& label, TriangleSampling sampling, uint64_t seed) {
+    for (const char* integrator : {"pt-mis", "pt-nee"}) {
+        std::vector<Film> byMode[2];
+        for (int mode = 0; mode < 2; ++mode) {
+            test::RenderJob job;
+            job.integrator = integrator;
+            job.spp = 4;
+            job.seed = seed + 100 * uint64_t(mode);
+            job.threads = 2;
+            job.triangleSampling = mode == 0 ? sampling : TriangleSampling::Area;
+            byMode[mode] = test::renderBatches(scene, job, 16);
         }
+        const std::string what = label + ", " + integrator + " against area sampling";
+        test::checkQuadrantsAgree(test::mergedFilm(byMode[0]), test::mergedFilm(byMode[1]), what);
+        test::checkImagesAgree(test::meanOfBatches(byMode[0]), test::meanOfBatches(byMode[1]), what + ", per pixel");
     }
+}
+
+TEST_CASE("solid-angle light sampling: the image of area sampling, per pixel") {
+    for (const char* sceneName : {"cornell", "cornell-area-diffuse"})
+        checkSameImageAsArea(test::builtinScene(sceneName, 32), std::string(sceneName) + " by solid angle",
+                             TriangleSampling::SolidAngle, 1000);
 }
 
 // A floor under a large two-sided panel (lens.scene without the lens and the spheres): from
@@ -134,21 +137,7 @@ TEST_CASE("adaptive triangle-light sampling near a large light: the image of are
         CHECK(lights.sphericalSolidAngle(2, Vec3(0, 0, 0)) > 0.0f);   // under the panel
         CHECK(lights.sphericalSolidAngle(2, Vec3(0, 0, 60)) == 0.0f);  // far away: by area
     }
-    for (const char* integrator : {"pt-mis", "pt-nee"}) {
-        std::vector<Film> byMode[2];
-        for (int mode = 0; mode < 2; ++mode) {
-            test::RenderJob job;
-            job.integrator = integrator;
-            job.spp = 4;
-            job.seed = 2000 + 100 * uint64_t(mode);
-            job.threads = 2;
-            job.triangleSampling = mode == 0 ? TriangleSampling::Adaptive : TriangleSampling::Area;
-            byMode[mode] = test::renderBatches(scene, job, 16);
-        }
-        const std::string what = std::string("floor under a panel, ") + integrator + ": adaptive vs area";
-        test::checkQuadrantsAgree(test::mergedFilm(byMode[0]), test::mergedFilm(byMode[1]), what);
-        test::checkImagesAgree(test::meanOfBatches(byMode[0]), test::meanOfBatches(byMode[1]), what + ", per pixel");
-    }
+    checkSameImageAsArea(scene, "floor under a panel, adaptive", TriangleSampling::Adaptive, 2000);
 }
 
 bool sameFilm(const Film& a, const Film& b) {
