@@ -86,8 +86,8 @@ if [ -s sa.pfm ] && [ -s ar.pfm ] && ! cmp -s sa.pfm ar.pfm; then ok; else bad "
 rc=$?
 if [ $rc -eq 2 ] && grep -q "refusing to resume" stderr.txt; then ok; else bad "resume across --triangle-lights: rc $rc $(cat stderr.txt)"; fi
 if grep -q '"spp": 2' a.json && grep -q '"nonfinite_dropped": 0' a.json; then ok; else bad "stats JSON"; fi
-"$render" cornell --spp 1 --width 8 --height 8 --sampler sobol --seed 7 -o s.png --stats s.json --quiet 2>/dev/null
-if grep -q '"sampler": "sobol"' s.json && grep -q '"seed": 7' s.json && grep -q '"sampler": "independent"' a.json
+"$render" cornell --spp 1 --width 8 --height 8 --sampler independent --seed 7 -o s.png --stats s.json --quiet 2>/dev/null
+if grep -q '"sampler": "independent"' s.json && grep -q '"seed": 7' s.json && grep -q '"sampler": "sobol"' a.json
 then ok; else bad "stats JSON: sampler and seed"; fi
 if [ -z "$(ls -A | grep -i tmp)" ]; then ok; else bad "temporary files left: $(ls -A)"; fi
 

@@ -1,39 +1,40 @@
 #include "core/warp.h"
 
+#include "core/trig.h"
+
 namespace rt {
 
 Vec2 sampleConcentricDisk(Vec2 u) {
     const Vec2 o = 2.0f * u - Vec2(1.0f);
     if (o.x == 0.0f && o.y == 0.0f) return Vec2(0.0f);
-    float r, theta;
+    // Shirley & Chiu 1997: the angle is (pi/4)(y/x), or pi/2 - (pi/4)(x/y), whose cosine
+    // and sine are the sine and cosine of (pi/4)(x/y).
     if (std::fabs(o.x) > std::fabs(o.y)) {
-        r = o.x;
-        theta = (kPi / 4.0f) * (o.y / o.x);
-    } else {
-        r = o.y;
-        theta = kPi / 2.0f - (kPi / 4.0f) * (o.x / o.y);
+        const SinCos a = sinCosQuarterPi((kPi / 4.0f) * (o.y / o.x));
+        return o.x * Vec2(a.cos, a.sin);
     }
-    return r * Vec2(std::cos(theta), std::sin(theta));
+    const SinCos a = sinCosQuarterPi((kPi / 4.0f) * (o.x / o.y));
+    return o.y * Vec2(a.sin, a.cos);
 }
 
 Vec3 sampleCosineHemisphere(Vec2 u) {
     const Vec2 d = sampleConcentricDisk(u);
-    const float z = std::sqrt(std::fmax(0.0f, 1.0f - d.x * d.x - d.y * d.y));
+    const float z = std::sqrt(maxOf(0.0f, 1.0f - d.x * d.x - d.y * d.y));
     return Vec3(d.x, d.y, z);
 }
 
 Vec3 sampleUniformHemisphere(Vec2 u) {
     const float z = u.x;
-    const float r = std::sqrt(std::fmax(0.0f, 1.0f - z * z));
-    const float phi = 2.0f * kPi * u.y;
-    return Vec3(r * std::cos(phi), r * std::sin(phi), z);
+    const float r = std::sqrt(maxOf(0.0f, 1.0f - z * z));
+    const SinCos phi = sinCosTurns(u.y);
+    return Vec3(r * phi.cos, r * phi.sin, z);
 }
 
 Vec3 sampleUniformSphere(Vec2 u) {
     const float z = 1.0f - 2.0f * u.x;
-    const float r = std::sqrt(std::fmax(0.0f, 1.0f - z * z));
-    const float phi = 2.0f * kPi * u.y;
-    return Vec3(r * std::cos(phi), r * std::sin(phi), z);
+    const float r = std::sqrt(maxOf(0.0f, 1.0f - z * z));
+    const SinCos phi = sinCosTurns(u.y);
+    return Vec3(r * phi.cos, r * phi.sin, z);
 }
 
 Vec2 sampleUniformTriangle(Vec2 u) {
@@ -54,9 +55,9 @@ Vec3 samplePowerCosine(Vec2 u, float exponent) {
     const float logU = std::log1p(-u.x) / (exponent + 1.0f);
     const float cosAlpha = std::exp(logU);
     const float oneMinusCos = -std::expm1(logU);
-    const float sinAlpha = std::sqrt(std::fmax(0.0f, oneMinusCos * (1.0f + cosAlpha)));
-    const float phi = 2.0f * kPi * u.y;
-    return Vec3(sinAlpha * std::cos(phi), sinAlpha * std::sin(phi), cosAlpha);
+    const float sinAlpha = std::sqrt(maxOf(0.0f, oneMinusCos * (1.0f + cosAlpha)));
+    const SinCos phi = sinCosTurns(u.y);
+    return Vec3(sinAlpha * phi.cos, sinAlpha * phi.sin, cosAlpha);
 }
 
 float powerCosinePdfW(float cosAlpha, float exponent) {
