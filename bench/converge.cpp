@@ -192,10 +192,13 @@ Config parseArguments(int argc, char** argv) {
 Curve measure(const SceneView& view, const Run& run, const Config& config, const Reference& reference) {
     const Options variant = parseVariant(run.method).options;
     platform::Timer setup;
-    // A variant that names a light selection gets its own light set (part of the setup).
+    // A variant that names a light selection or triangle sampling gets its own light set
+    // (part of the setup); the scene's serves the defaults and the reference.
+    const bool defaultLights = variant.lightSelection == LightSelection::Auto &&
+                               variant.triangleSampling == TriangleSampling::Adaptive;
     const std::unique_ptr<LightSet> ownLights =
-        variant.lightSelection == LightSelection::Auto ? nullptr
-                                                       : std::make_unique<LightSet>(view.scene, variant.lightSelection);
+        defaultLights ? nullptr
+                      : std::make_unique<LightSet>(view.scene, variant.lightSelection, variant.triangleSampling);
     const SceneView runView{view.scene, view.accel, ownLights ? *ownLights : view.lights};
     const std::unique_ptr<Integrator> integrator =
         makeIntegrator(variant.integrator, runView, variant.integratorSettings);

@@ -2,6 +2,7 @@
 // of independent estimators, and bit-exact determinism.
 #include <doctest/doctest.h>
 
+#include <array>
 #include <cstring>
 
 #include "integrator/path.h"
@@ -76,6 +77,67 @@ void checkEstimatorsAgree(const char* sceneName, int spp) {
 TEST_CASE("estimator consistency: BSDF-only, light-only and MIS agree") {
     checkEstimatorsAgree("cornell", 64);
     checkEstimatorsAgree("cornell-area-spheres", 64);
+}
+
+// Sampling triangle lights by solid angle (light/spherical_triangle.h) changes the noise,
+// not the image: pt-mis and pt-nee with it converge to the images of area sampling, per
+// pixel (image_ztest.h) and per quadrant. 16 batches of 4 spp each, independent seeds.
+void checkSameImageAsArea(const Scene& scene, const std::string& label, TriangleSampling sampling, uint64_t seed) {
+    for (const char* integrator : {"pt-mis", "pt-nee"}) {
+        std::vector<Film> byMode[2];
+        for (int mode = 0; mode < 2; ++mode) {
+            test::RenderJob job;
+            job.integrator = integrator;
+            job.spp = 4;
+            job.seed = seed + 100 * uint64_t(mode);
+            job.threads = 2;
+            job.triangleSampling = mode == 0 ? sampling : TriangleSampling::Area;
+            byMode[mode] = test::renderBatches(scene, job, 16);
+        }
+        const std::string what = label + ", " + integrator + " against area sampling";
+        test::checkQuadrantsAgree(test::mergedFilm(byMode[0]), test::mergedFilm(byMode[1]), what);
+        test::checkImagesAgree(test::meanOfBatches(byMode[0]), test::meanOfBatches(byMode[1]), what + ", per pixel");
+    }
+}
+
+TEST_CASE("solid-angle light sampling: the image of area sampling, per pixel") {
+    for (const char* sceneName : {"cornell", "cornell-area-diffuse"})
+        checkSameImageAsArea(test::builtinScene(sceneName, 32), std::string(sceneName) + " by solid angle",
+                             TriangleSampling::SolidAngle, 1000);
+}
+
+// A floor under a large two-sided panel (lens.scene without the lens and the spheres): from
+// every floor point the panel's triangles span well over 0.1 sr, so adaptive sampling
+// takes its solid-angle branch almost everywhere; it must give area sampling's image.
+Scene floorUnderPanel() {
+    Scene s;
+    Material floor, panel;
+    floor.kd = Spectrum(0.5f);
+    panel.ke = Spectrum(3.0f);
+    panel.twoSidedEmission = true;
+    const uint32_t mf = s.addMaterial(floor), mp = s.addMaterial(panel);
+    s.positions = {Vec3(-10, 0, -10), Vec3(-10, 0, 10), Vec3(10, 0, 10), Vec3(10, 0, -10),
+                   Vec3(-3, 4, -3),   Vec3(3, 4, -3),   Vec3(3, 4, 3),   Vec3(-3, 4, 3)};
+    for (const auto& t : {std::array<uint32_t, 4>{0, 1, 2, mf}, {0, 2, 3, mf}, {4, 5, 6, mp}, {4, 6, 7, mp}}) {
+        Triangle tri{{t[0], t[1], t[2]}};
+        tri.material = t[3];
+        REQUIRE(s.addTriangle(tri));
+    }
+    s.camera.eye = Vec3(0, 1.2f, 9);
+    s.camera.forward = Vec3(0, -0.7f, -9);
+    s.camera.vfovDegrees = 40.0f;
+    s.camera.width = s.camera.height = 32;
+    return s;
+}
+
+TEST_CASE("adaptive triangle-light sampling near a large light: the image of area sampling, per pixel") {
+    const Scene scene = floorUnderPanel();
+    {
+        const LightSet lights(scene);
+        CHECK(lights.sphericalSolidAngle(2, Vec3(0, 0, 0)) > 0.0f);   // under the panel
+        CHECK(lights.sphericalSolidAngle(2, Vec3(0, 0, 60)) == 0.0f);  // far away: by area
+    }
+    checkSameImageAsArea(scene, "floor under a panel, adaptive", TriangleSampling::Adaptive, 2000);
 }
 
 bool sameFilm(const Film& a, const Film& b) {

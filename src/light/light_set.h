@@ -38,9 +38,25 @@ constexpr size_t kLightTreeMinLights = 8;
 // "power", "uniform", "all", "tree" or "auto".
 const char* lightSelectionName(LightSelection selection);
 
+// How a point on a triangle emitter is chosen, as seen from the shading point:
+//   Adaptive    uniformly in solid angle (Arvo 1995, light/spherical_triangle.h) where the
+//               triangle's solid angle is at least kAdaptiveMinSolidAngle, else by area.
+//               Spherical sampling costs some 150 ns more per sample and gains little
+//               where area sampling's density is nearly uniform in solid angle anyway:
+//               measured in bench/README.md (Triangle lights by solid angle).
+//   SolidAngle  uniformly in solid angle wherever that is stable (3e-4 to 6.22 sr).
+//   Area        uniformly in area (the lecture's area form, sec. 2).
+enum class TriangleSampling { Adaptive, SolidAngle, Area };
+
+// Adaptive's threshold (sr), on the estimate area x cos / distance^2 from the centroid
+// (nearEnoughForSphericalSampling): on cornell no triangle light is sampled spherically
+// from most of the room at this value; on lens.scene's large panel nearly all are.
+constexpr float kAdaptiveMinSolidAngle = 0.1f;
+
 class LightSet {
 public:
-    explicit LightSet(const Scene& scene, LightSelection selection = LightSelection::Auto);
+    explicit LightSet(const Scene& scene, LightSelection selection = LightSelection::Auto,
+                      TriangleSampling triangles = TriangleSampling::Adaptive);
 
     bool empty() const { return lights_.empty(); }
     size_t size() const { return lights_.size(); }
@@ -52,6 +68,7 @@ public:
     LightSelection selection() const { return selection_; }
     // Nodes of the light tree (0 unless the selection is Tree).
     size_t treeNodes() const { return tree_.nodeCount(); }
+    TriangleSampling triangleSampling() const { return triangleSampling_; }
 
     // Picks one light (by power, uniformly or by the tree from p) and a point on it, as seen from p.
     // False when the chosen light cannot light p (back side, zero distance).
@@ -64,7 +81,12 @@ public:
     // Solid-angle density with which sample() would have produced the direction from
     // `from` to the point pLight with geometric normal nLight on emitting primitive prim.
     // Where emitters overlap coplanar, the density of the one that owns pLight.
+    // For a triangle sampled by solid angle from `from`, 1 / solid angle (times the selection).
     float pdfArea(uint32_t prim, const Vec3& from, const Vec3& pLight, const Vec3& nLight) const;
+    // The solid angle of emitting triangle prim seen from p if sample() picks a point on it
+    // by solid angle from there, else 0 (by area, or not a triangle): the one choice that
+    // sampleArea and pdfArea both make.
+    float sphericalSolidAngle(uint32_t prim, const Vec3& p) const;
     // Density with which sample() produces a given background direction.
     float pdfBackground() const { return backgroundPdf_; }
 
@@ -94,6 +116,7 @@ private:
 
     const Scene& scene_;
     LightSelection selection_;
+    TriangleSampling triangleSampling_;
     std::vector<Light> lights_;
     Distribution1D select_;   // by power; empty when there is one light or no choice by power
                               // (under Tree: the tree, then each light at infinity; empty if none)
