@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <initializer_list>
 
 #include "core/trig.h"
 
@@ -67,4 +68,38 @@ TEST_CASE("sinCosTurns is within 2 ulps of sin and cos of 2 pi u for every 24-bi
     MESSAGE("largest error: sin " << worst.sin << " ulp, cos " << worst.cos << " ulp");
     CHECK(worst.sin <= 2.0);
     CHECK(worst.cos <= 2.0);
+}
+
+TEST_CASE("sinUpToPi is within 2 ulps of sin x on [0, pi]") {
+    Worst worst;
+    for (uint32_t k = 0; k <= (1u << 22); ++k) {
+        const float x = float(k) * (kPi / float(1u << 22));
+        if (x > kPi) break;
+        const double exact = std::sin(double(x));
+        worst.sin = std::fmax(worst.sin, ulpError(sinUpToPi(x), exact));
+    }
+    for (float x = 0x1p-30f; x < 1e-3f; x *= 1.01f) worst.sin = std::fmax(worst.sin, ulpError(sinUpToPi(x), std::sin(double(x))));
+    MESSAGE("largest error: " << worst.sin << " ulp");
+    CHECK(worst.sin <= 2.0);
+}
+
+TEST_CASE("atan2NonNegative is within 3 ulps of atan2 for y >= 0") {
+    // The budget: the fold's difference and quotient (1 ulp), the series (1), and the
+    // sum with pi/4 near 0.4, where the result has half the ulp of pi/4 (1).
+    double worst = 0.0;
+    // Directions all around the upper half plane, at several lengths, and the axes.
+    for (uint32_t k = 0; k <= (1u << 20); ++k) {
+        const double angle = 3.14159265358979323846 * double(k) / double(1u << 20);
+        for (float length : {1e-20f, 1.0f, 3.7e15f}) {
+            const float y = std::fmax(0.0f, float(length * std::sin(angle))), x = float(length * std::cos(angle));
+            const double exact = std::atan2(double(y), double(x));
+            if (exact == 0.0) CHECK(atan2NonNegative(y, x) == 0.0f);
+            else worst = std::fmax(worst, ulpError(atan2NonNegative(y, x), exact));
+        }
+    }
+    for (float t = 0x1p-30f; t < 1e-3f; t *= 1.01f) worst = std::fmax(worst, ulpError(atan2NonNegative(t, 1.0f), std::atan2(double(t), 1.0)));
+    MESSAGE("largest error: " << worst << " ulp");
+    CHECK(worst <= 3.0);
+    CHECK(atan2NonNegative(0.0f, 0.0f) == 0.0f);
+    CHECK(atan2NonNegative(0.0f, -1.0f) == kPi);
 }

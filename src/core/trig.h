@@ -37,4 +37,46 @@ inline SinCos sinCosTurns(float u) {
     }
 }
 
+namespace detail {
+// pi/4, pi/2 and pi in parts (Cody & Waite 1980): a high part with many low zero bits,
+// so sums and differences with it round once, and the rest; pi in three parts, for
+// sin x near pi, where the result is as small as pi - x.
+constexpr float kQuarterPiHi = 0.78515625f, kQuarterPiLo = 2.4191339616663754e-4f;
+constexpr float kHalfPiHi = 1.5703125f, kHalfPiLo = 4.8382679233327512e-4f;
+constexpr float kPiHi = 3.140625f, kPiLo = 9.676535846665502e-4f, kPiLo2 = 5.126565838509123e-12f;
+}  // namespace detail
+
+// sin x for x in [0, pi]: onto [0, pi/4] by x itself, pi - x = (pi_hi - x) + pi_lo..., or
+// x - pi/2 (whose cosine it is); pi_hi - x is exact near pi (Sterbenz), where the result
+// is small and needs it.
+inline float sinUpToPi(float x) {
+    using namespace detail;
+    if (x <= kPi / 4.0f) return sinCosQuarterPi(x).sin;
+    if (x >= 3.0f * kPi / 4.0f) return sinCosQuarterPi(((kPiHi - x) + kPiLo) + kPiLo2).sin;
+    return sinCosQuarterPi((x - kHalfPiHi) - kHalfPiLo).cos;
+}
+
+// atan2(y, x) for y >= 0 (the angle in [0, pi]): the ratio t of the smaller to the larger
+// magnitude, in [0, 1], is folded onto [-tan(pi/8), tan(pi/8)] by atan t = pi/4 +
+// atan((t - 1) / (t + 1)) above tan(pi/8), and the series t - t^3/3 + ... through t^19,
+// whose first omitted term is below 0.4143^21 / 21 = 5e-10, takes it from there; the
+// octant's reflections use the parts of pi/2 and pi.
+inline float atan2NonNegative(float y, float x) {
+    using namespace detail;
+    const float ax = std::fabs(x);
+    const bool steep = y > ax;
+    const float big = steep ? y : ax, small = steep ? ax : y;
+    if (!(big > 0.0f)) return x < 0.0f ? kPi : 0.0f;
+    // The fold's (t - 1) / (t + 1) straight from the magnitudes: one rounding, not two.
+    const bool folded = small > 0.41421356f * big;
+    const float t = folded ? (small - big) / (small + big) : small / big;
+    const float z = t * t;
+    float series = -1.0f / 19.0f;  // (atan t - t) / t^3, by Horner's rule in z
+    for (int k = 17; k >= 3; k -= 2) series = (k % 4 == 1 ? 1.0f : -1.0f) / float(k) + z * series;
+    const float atanT = t + t * z * series;
+    const float firstOctant = folded ? (atanT + kQuarterPiLo) + kQuarterPiHi : atanT;
+    const float firstQuadrant = steep ? (kHalfPiHi - firstOctant) + kHalfPiLo : firstOctant;
+    return x < 0.0f ? (kPiHi - firstQuadrant) + kPiLo : firstQuadrant;
+}
+
 }  // namespace rt

@@ -16,6 +16,7 @@
 #include <cmath>
 
 #include "core/math.h"
+#include "core/trig.h"
 
 namespace rt {
 
@@ -37,7 +38,7 @@ inline float triangleSolidAngle(const Vec3& p, const Vec3& p0, const Vec3& p1, c
     const Vec3 ua = a * ia, ub = b * ib, uc = c * ic;
     const float det = glm::dot(ua, glm::cross(p1 - p0, p2 - p0)) * (ib * ic);
     const float den = 1.0f + glm::dot(ua, ub) + glm::dot(ua, uc) + glm::dot(ub, uc);
-    const float omega = 2.0f * std::atan2(std::fabs(det), den);
+    const float omega = 2.0f * atan2NonNegative(std::fabs(det), den);
     return std::isfinite(omega) ? omega : 0.0f;
 }
 
@@ -68,7 +69,8 @@ inline bool useSphericalSampling(float omega) {
 // the angle alpha between them, tan(E/2) = tan(b/2) tan(c/2) sin(alpha) / (1 + tan(b/2)
 // tan(c/2) cos(alpha)), solved for b:  tan(b/2) = sin(E/2) / (tan(c/2) sin(alpha - E/2)),
 // where alpha - E/2 > 0 in every spherical triangle. No differences of nearly equal terms,
-// and four trigonometric calls in all (one atan2 here, two sines; the solid angle's atan2).
+// and four trigonometric functions in all (one atan2 here, two sines; the solid angle's
+// atan2), core/trig.h's, so no library call.
 inline bool sampleSphericalTriangle(const Vec3& p, const Vec3& p0, const Vec3& p1, const Vec3& p2, float omega,
                                     Vec2 u, Vec3& barycentric) {
     const Vec3 a = p0 - p, b = p1 - p, c = p2 - p;
@@ -83,15 +85,15 @@ inline bool sampleSphericalTriangle(const Vec3& p, const Vec3& p0, const Vec3& p
     // C turned by 90 degrees about A): (a x b) x (a x c) = det a, so tan(alpha) =
     // |a| |det| / ((a x b) . (a x c)). Half of side c = arc AB: tan(c/2) = |a x b| /
     // (|a| |b| + a . b).
-    const float alpha = std::atan2(la * std::fabs(det), glm::dot(nAB, nAC));
+    const float alpha = atan2NonNegative(la * std::fabs(det), glm::dot(nAB, nAC));
     const float tanHalfCDen = la * lb + glm::dot(a, b);
 
     // Step 1 (Arvo eq. 3-5, solved as above): C' on arc AC such that triangle A B C' has
     // area u.x * omega, from tan(AC'/2) = y / x; cos and sin of AC' from the half-angle
     // tangent, without trigonometric calls.
     const float halfArea = 0.5f * u.x * omega;
-    const float y = std::sin(halfArea) * tanHalfCDen;
-    const float x = lAB * std::sin(alpha > halfArea ? alpha - halfArea : 0.0f);
+    const float y = sinUpToPi(halfArea) * tanHalfCDen;
+    const float x = lAB * sinUpToPi(alpha > halfArea ? alpha - halfArea : 0.0f);
     const float r = std::sqrt(x * x + y * y);
     if (!(r > 0.0f) || !std::isfinite(r)) return false;
     const float ir = 1.0f / r, cx = x * ir, sy = y * ir;
