@@ -79,6 +79,32 @@ TEST_CASE("estimator consistency: BSDF-only, light-only and MIS agree") {
     checkEstimatorsAgree("cornell-area-spheres", 64);
 }
 
+// The defaults chosen by measurement (Owen-scrambled Sobol samples, roulette from the
+// third hit on: IntegratorSettings and RenderSettings) change the noise, not the image:
+// per pixel and per quadrant they agree with the lecture's estimator exactly as it
+// stands (independent samples, roulette with the reflectance from the first hit). 16
+// batches of 4 spp each with seeds of their own; a scrambled Sobol batch is unbiased, so
+// batch means are independent estimates like any other.
+TEST_CASE("the default render converges to the lecture's estimator's image, per pixel") {
+    for (const char* sceneName : {"cornell", "cornell-area-spheres"}) {
+        const Scene scene = test::builtinScene(sceneName, 32);
+        test::RenderJob defaults;
+        defaults.sampler = RenderSettings{}.sampler;
+        defaults.spp = 4;
+        defaults.threads = 2;
+        test::RenderJob lecture = defaults;
+        lecture.sampler = SamplerKind::Independent;
+        lecture.integratorSettings.minDepth = 0;
+        lecture.seed = 1000;
+        REQUIRE(defaults.sampler == SamplerKind::Sobol);
+        REQUIRE(defaults.integratorSettings.minDepth == 3);
+        const std::vector<Film> a = test::renderBatches(scene, defaults, 16), b = test::renderBatches(scene, lecture, 16);
+        const std::string what = std::string(sceneName) + ": defaults against the lecture's estimator";
+        test::checkQuadrantsAgree(test::mergedFilm(a), test::mergedFilm(b), what);
+        test::checkImagesAgree(test::meanOfBatches(a), test::meanOfBatches(b), what + ", per pixel");
+    }
+}
+
 // Sampling triangle lights by solid angle (light/spherical_triangle.h) changes the noise,
 // not the image: pt-mis and pt-nee with it converge to the images of area sampling, per
 // pixel (image_ztest.h) and per quadrant. 16 batches of 4 spp each, independent seeds.
