@@ -4,6 +4,7 @@
 set -u
 render=$(realpath "$1")
 render_mpi=${2:+$(realpath "$2")}  # resolved before the cd below
+scenes=$(realpath "$(dirname "$0")/../scenes")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work" || exit 1
@@ -86,6 +87,16 @@ if [ -z "$(ls -A | grep -i tmp)" ]; then ok; else bad "temporary files left: $(l
 "$render" cornell-area-spheres --spp 3 --width 32 --height 32 --threads 1 -o t1.pfm --quiet 2>/dev/null
 "$render" cornell-area-spheres --spp 3 --width 32 --height 32 --threads 2 --tile 5 -o t2.pfm --quiet 2>/dev/null
 if cmp -s t1.pfm t2.pfm; then ok; else bad "1 vs 2 threads differ"; fi
+
+# scenes/cornell-box.{scene,obj,mtl} are the built-in cornell as files (bench/cycles renders
+# them with Blender): the same triangles, materials and camera give the same image bit for bit,
+# through the scene file's camera and through the command line's.
+"$render" cornell --spp 2 --width 48 --height 40 -o builtin.pfm --quiet 2>/dev/null
+"$render" "$scenes/cornell-box.scene" --spp 2 --width 48 --height 40 -o boxfile.pfm --quiet 2>/dev/null
+if cmp -s builtin.pfm boxfile.pfm; then ok; else bad "scenes/cornell-box.scene differs from the built-in cornell"; fi
+"$render" "$scenes/cornell-box.obj" --eye 278,273,-800 --target 278,273,-799 --up 0,1,0 --fov 39.3076477 \
+    --spp 2 --width 48 --height 40 -o boxobj.pfm --quiet 2>/dev/null
+if cmp -s builtin.pfm boxobj.pfm; then ok; else bad "scenes/cornell-box.obj with the built-in's camera differs from cornell"; fi
 
 # SIGINT stops at a pass boundary, writes the image so far and exits 130.
 "$render" cornell --spp 100000 --width 64 --height 64 -o int.pfm --quiet 2>int.txt &
