@@ -5,13 +5,16 @@
 //
 //   build/bench/converge [--scenes A,B,...] [--methods M,...] [--samplers S,...]
 //                        [--budget SECONDS | --spp N] [--size N] [--reference-spp N] [--regenerate]
-//                        [--target-relmse X] [--seed S] [--threads N] [--out DIR] [--cache DIR]
+//                        [--target-relmse X] [--seed S] [--threads N[,N...]] [--out DIR] [--cache DIR]
+//                        [--peer FILE.csv]
 //
 // Scenes: built-in names, .scene/.obj files, or `furnace` (analytic: exact reference).
 // Methods: any name of `render --help`'s list, each run with every --samplers entry.
 // Without --methods: every method (see workload). Without arguments: the default report.
 // The errors are a function of the seed alone (whatever the thread count); with
 // --spp so are the checkpoints, and only the seconds vary from run to run.
+// --threads 1,2 renders every run once per thread count, back to back (0: all).
+// --peer adds another renderer's curves (bench/converge_peer.h; make bench-cycles).
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -21,6 +24,7 @@
 #include <vector>
 
 #include "accel/accel.h"
+#include "bench/converge_peer.h"
 #include "bench/converge_report.h"
 #include "bench/converge_reference.h"
 #include "integrator/integrator.h"
@@ -52,8 +56,9 @@ struct Config {
     ReferenceRequest reference;
     double targetRelMse = 0.0;  // 0: automaticTarget (bench/converge_report.h)
     uint64_t seed = 1;          // of the measured renders (the references use their own)
-    int threads = 0;            // 0: all
+    std::vector<int> threads = {0};  // each run once per entry; 0: all
     std::string outDir = "out/report";
+    std::string peerCsv;             // "": no peer curves
 };
 
 constexpr int kMaxSpp = 1 << 20;
@@ -147,7 +152,12 @@ Config parseArguments(int argc, char** argv) {
         else if (arg == "--regenerate") c.reference.regenerate = true;
         else if (arg == "--target-relmse") c.targetRelMse = parseNumber(arg, value(), 1e-12, 1e12);
         else if (arg == "--seed") c.seed = uint64_t(parseNumber(arg, value(), 0, 1e15));
-        else if (arg == "--threads") c.threads = int(parseNumber(arg, value(), 1, 4096));
+        else if (arg == "--threads") {
+            c.threads.clear();
+            for (const std::string& n : splitList(value())) c.threads.push_back(int(parseNumber(arg, n, 0, 4096)));
+            if (c.threads.empty()) throw InputError("--threads needs at least one number");
+        }
+        else if (arg == "--peer") c.peerCsv = value();
         else if (arg == "--out") c.outDir = value();
         else if (arg == "--cache") c.reference.cacheDir = value();
         else throw InputError("unknown argument '" + arg + "' (see the top of bench/converge.cpp)");
@@ -165,6 +175,7 @@ Curve measure(const SceneView& view, const Run& run, const Config& config, const
     const std::unique_ptr<Integrator> integrator = makeIntegrator(run.method, view, IntegratorSettings{});
     if (!integrator) throw InputError("unknown method '" + run.method + "' (see render --help)");
     Curve curve{run.method, run.sampler, {}, setup.seconds()};
+    curve.threads = platform::threadCount();
     Film film(view.scene.camera.width, view.scene.camera.height);
     RenderSettings settings;
     settings.seed = config.seed;
@@ -179,9 +190,9 @@ Curve measure(const SceneView& view, const Run& run, const Config& config, const
         if (config.spp > 0 ? 2 * spp > config.spp : spp >= kMinSpp && 2.0 * rendering > run.budget) break;
     }
     const Checkpoint& last = curve.points.back();
-    std::fprintf(stderr, "converge: %s %s %s: setup %.2f s, %d spp in %.2f s, relMSE %.4g\n",
-                 view.scene.name.c_str(), run.method.c_str(), samplerName(run.sampler), curve.setupSeconds, last.spp,
-                 last.seconds, last.errors.relMse);
+    std::fprintf(stderr, "converge: %s %s %s, %d threads: setup %.2f s, %d spp in %.2f s, relMSE %.4g\n",
+                 view.scene.name.c_str(), run.method.c_str(), samplerName(run.sampler), curve.threads,
+                 curve.setupSeconds, last.spp, last.seconds, last.errors.relMse);
     return curve;
 }
 
@@ -195,8 +206,17 @@ SceneResult measureScene(const std::string& name, const Config& config) {
     const Reference reference =
         name == "furnace" ? exactReference(config.size, config.size, double(kFurnaceLe) / (1.0 - double(kFurnaceAlbedo)))
                           : renderedReference(scene, view, config.reference);
-    SceneResult result{scene.name, config.size, config.size, reference.description, reference.spp, {}};
-    for (const Run& run : workload(config)) result.curves.push_back(measure(view, run, config, reference));
+    SceneResult result{scene.name, config.size, config.size, reference.description, reference.spp,
+                       meanOf(reference.rgb), {}};
+    for (const Run& run : workload(config))
+        for (int threads : config.threads) {
+            platform::setThreadCount(threads);
+            result.curves.push_back(measure(view, run, config, reference));
+        }
+    platform::setThreadCount(0);  // the next scene's reference: all threads
+    if (!config.peerCsv.empty())
+        for (Curve& c : peerCurves(config.peerCsv, scene.name, config.size, config.size, reference))
+            result.curves.push_back(std::move(c));
     return result;
 }
 
@@ -205,12 +225,23 @@ void write(const std::string& path, const std::string& contents) {
     if (!problem.empty()) throw InputError(problem);
 }
 
-std::string header(int argc, char** argv) {
+// "2", or "1, 2" for --threads 1,2 (0: every hardware thread).
+std::string threadCounts(const Config& config) {
+    std::string text;
+    for (int n : config.threads) {
+        platform::setThreadCount(n);
+        text += (text.empty() ? "" : ", ") + std::to_string(platform::threadCount());
+    }
+    platform::setThreadCount(0);
+    return text;
+}
+
+std::string header(int argc, char** argv, const Config& config) {
     std::string command = "build/bench/converge";
     for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
     char text[2048];
     std::snprintf(text, sizeof text,
-                  "# Convergence report\n\n`%s` on %s, %d threads (%s), SIMD %s.\n\n"
+                  "# Convergence report\n\n`%s` on %s, %s threads (%s), SIMD %s.\n\n"
                   "Checkpoints at spp 1, 2, 4, ...; seconds = the method's setup (in brackets when it shows: a "
                   "radiosity solve) plus its rendering, wall clock. "
                   "relMSE = mean over pixels and channels of ((x - r)^2 - var r) / (r^2 + eps), eps = %g, "
@@ -220,7 +251,7 @@ std::string header(int argc, char** argv) {
                   "checkpoint. Slope: least-squares fit of log relMSE against log rendering seconds (setup left out) "
                   "over the last %zu checkpoints from spp %d on; unbiased Monte Carlo gives -1, a slope above %.1f "
                   "flags a biased method.\n\n",
-                  command.c_str(), platform::cpuName().c_str(), platform::threadCount(),
+                  command.c_str(), platform::cpuName().c_str(), threadCounts(config).c_str(),
                   platform::threadBackendName(), platform::simdLevel().c_str(), kRelMseEpsilon, kFitPoints, kFitFromSpp,
                   kBiasedSlope);
     return text;
@@ -228,10 +259,9 @@ std::string header(int argc, char** argv) {
 
 int run(int argc, char** argv) {
     const Config config = parseArguments(argc, argv);
-    platform::setThreadCount(config.threads);
     std::filesystem::create_directories(config.outDir);
     const bool gnuplot = std::system("command -v gnuplot > /dev/null 2>&1") == 0;
-    std::string csv = csvHeader(), markdown = header(argc, argv);
+    std::string csv = csvHeader(), markdown = header(argc, argv, config);
     for (const std::string& name : config.scenes) {
         const SceneResult result = measureScene(name, config);
         csv += csvRows(result);
@@ -242,7 +272,7 @@ int run(int argc, char** argv) {
             if (std::system(("gnuplot '" + script + "'").c_str()) == 0) plot = result.scene + ".png";
             else std::fprintf(stderr, "converge: warning: gnuplot failed on %s\n", script.c_str());
         }
-        markdown += markdownSection(result, config.targetRelMse, plot);
+        markdown += markdownSection(result, config.targetRelMse, plot) + peerSection(result);
     }
     if (!gnuplot) markdown += "(No plot: gnuplot is not installed.)\n";
     write(config.outDir + "/convergence.csv", csv);

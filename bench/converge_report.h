@@ -26,6 +26,8 @@ struct Curve {
     SamplerKind sampler = SamplerKind::Independent;
     std::vector<Checkpoint> points;  // spp 1, 2, 4, ...
     double setupSeconds = 0.0;       // before the first sample (a radiosity solve), in every point's seconds
+    int threads = 0;                 // the threads it rendered on
+    bool peer = false;               // rendered by another renderer (bench/converge_peer.h): method names it
 };
 
 struct SceneResult {
@@ -33,8 +35,19 @@ struct SceneResult {
     int width = 0, height = 0;
     std::string reference;  // how the reference was made
     int referenceSpp = 0;   // 0: exact
+    double referenceMean = 0.0;  // over pixels and channels
     std::vector<Curve> curves;
 };
+
+// The sampler column: a peer samples its own way.
+inline const char* samplerLabel(const Curve& c) { return c.peer ? "its own" : samplerName(c.sampler); }
+
+// The method, with its thread count where the scene's curves ran on several.
+inline std::string curveLabel(const SceneResult& r, const Curve& c) {
+    for (const Curve& other : r.curves)
+        if (other.threads != c.threads) return c.method + " (" + std::to_string(c.threads) + " threads)";
+    return c.method;
+}
 
 // The slope is fitted over the last kFitPoints checkpoints from kFitFromSpp on,
 // against the rendering seconds (setup left out): the first few are dominated by
@@ -107,16 +120,16 @@ inline double relMseAt(const Curve& c, int spp) {
     return std::numeric_limits<double>::quiet_NaN();
 }
 
-inline std::string csvHeader() { return "scene,method,sampler,spp,seconds,rmse,relmse,mae,bias\n"; }
+inline std::string csvHeader() { return "scene,method,sampler,spp,seconds,rmse,relmse,mae,bias,threads\n"; }
 
 inline std::string csvRows(const SceneResult& r) {
     std::string out;
     char line[256];
     for (const Curve& c : r.curves)
         for (const Checkpoint& p : c.points) {
-            std::snprintf(line, sizeof line, "%s,%s,%s,%d,%.6f,%.6g,%.6g,%.6g,%.6g\n", r.scene.c_str(),
-                          c.method.c_str(), samplerName(c.sampler), p.spp, p.seconds, p.errors.rmse, p.errors.relMse,
-                          p.errors.mae, p.errors.bias);
+            std::snprintf(line, sizeof line, "%s,%s,%s,%d,%.6f,%.6g,%.6g,%.6g,%.6g,%d\n", r.scene.c_str(),
+                          c.method.c_str(), samplerLabel(c), p.spp, p.seconds, p.errors.rmse, p.errors.relMse,
+                          p.errors.mae, p.errors.bias, c.threads);
             out += line;
         }
     return out;
@@ -131,12 +144,12 @@ inline std::string fixedOr(double v, const char* format, const char* otherwise) 
 
 // One line in words for a run the slope flags: where its error levels off, and what
 // its method leaves out (render --help's description) when it is a known method.
-inline std::string biasedNote(const Curve& c) {
+inline std::string biasedNote(const SceneResult& r, const Curve& c) {
     const Checkpoint& last = c.points.back();
     char text[256];
-    std::snprintf(text, sizeof text, "- %s %s: relMSE %.3g at %d spp, bias of the mean %.3g", c.method.c_str(),
-                  samplerName(c.sampler), last.errors.relMse, last.spp, last.errors.bias);
-    const IntegratorInfo* info = findIntegrator(c.method);
+    std::snprintf(text, sizeof text, "- %s %s: relMSE %.3g at %d spp, bias of the mean %.3g", curveLabel(r, c).c_str(),
+                  samplerLabel(c), last.errors.relMse, last.spp, last.errors.bias);
+    const IntegratorInfo* info = c.peer ? nullptr : findIntegrator(c.method);
     return text + (info ? std::string(". ") + info->description : std::string()) + ".\n";
 }
 
@@ -178,10 +191,10 @@ inline std::string markdownSection(const SceneResult& r, double targetRelMse, co
             fixedOr(s.timeToTarget, s.extrapolated ? "~%.3g s (extrapolated)" : "%.2f s", "not reached");
         const std::string setup = c.setupSeconds >= 0.005 ? fixedOr(c.setupSeconds, " (%.2f)", "") : "";
         std::snprintf(text, sizeof text, "| %s | %s | %d | %.2f%s | %.4g | %.3g | %s | %.4g | %s |\n",
-                      c.method.c_str(), samplerName(c.sampler), last.spp, last.seconds, setup.c_str(),
+                      curveLabel(r, c).c_str(), samplerLabel(c), last.spp, last.seconds, setup.c_str(),
                       last.errors.relMse, last.errors.bias, time.c_str(), s.efficiency, slope.c_str());
         out += text;
-        if (s.biased) biasedNotes += biasedNote(c);
+        if (s.biased) biasedNotes += biasedNote(r, c);
     }
     if (!biasedNotes.empty())
         out += "\nFlagged by the slope: more time no longer lowers the error, so these runs converge to a different "
@@ -191,11 +204,13 @@ inline std::string markdownSection(const SceneResult& r, double targetRelMse, co
     // (timing noise included) and the relMSE ratio at equal spp (the samplers alone).
     std::string ratios;
     for (const Curve& sobol : r.curves) {
-        if (sobol.sampler != SamplerKind::Sobol) continue;
+        if (sobol.sampler != SamplerKind::Sobol || sobol.peer) continue;
         for (const Curve& independent : r.curves) {
-            if (independent.sampler != SamplerKind::Independent || independent.method != sobol.method) continue;
+            if (independent.sampler != SamplerKind::Independent || independent.peer ||
+                independent.method != sobol.method || independent.threads != sobol.threads)
+                continue;
             const int spp = std::min(sobol.points.back().spp, independent.points.back().spp);
-            std::snprintf(text, sizeof text, "\n| %s | %.2fx | %d | %.2fx |", sobol.method.c_str(),
+            std::snprintf(text, sizeof text, "\n| %s | %.2fx | %d | %.2fx |", curveLabel(r, sobol).c_str(),
                           summarize(sobol, targetRelMse).efficiency / summarize(independent, targetRelMse).efficiency,
                           spp, relMseAt(independent, spp) / relMseAt(sobol, spp));
             ratios += text;
@@ -237,11 +252,12 @@ inline std::string gnuplotScript(const SceneResult& r, const std::string& pngPat
     out += "plot ";
     for (size_t i = 0; i < r.curves.size(); ++i) {
         const Curve& c = r.curves[i];
-        const size_t m = size_t(std::find(methods.begin(), methods.end(), c.method) - methods.begin());
-        if (m == methods.size()) methods.push_back(c.method);
+        const std::string key = curveLabel(r, c);
+        const size_t m = size_t(std::find(methods.begin(), methods.end(), key) - methods.begin());
+        if (m == methods.size()) methods.push_back(key);
         std::snprintf(line, sizeof line, "$curve%zu using 1:2 with linespoints lc rgb '%s' pt %zu dt %d title '%s %s', ",
-                      i, kColours[m % 10], 1 + m % 13, c.sampler == SamplerKind::Sobol ? 2 : 1, c.method.c_str(),
-                      samplerName(c.sampler));
+                      i, kColours[m % 10], 1 + m % 13, c.sampler == SamplerKind::Sobol ? 2 : 1, curveLabel(r, c).c_str(),
+                      samplerLabel(c));
         out += line;
     }
     return out + "guide(x) with lines dashtype 3 lc 'black' title '1/sqrt(t)'\n";

@@ -7,9 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "bench/converge_peer.h"
 #include "bench/converge_report.h"
 #include "bench/converge_metrics.h"
 #include "core/rng.h"
+#include "platform/image.h"
+#include "tests/scratch_dir.h"
 
 using namespace rt;
 using namespace rt::bench;
@@ -176,7 +179,7 @@ TEST_CASE("convergence: CSV rows and plot styles") {
     r.curves = {c, syntheticCurve("pt-mis", 1.0, 0.0, 0.0), c};
     r.curves[2].sampler = SamplerKind::Independent;
     const std::string csv = csvRows(r);
-    CHECK(csv.substr(0, csv.find('\n') + 1) == "s,pt-nee,sobol,4,0.500000,0.25,0.125,0.2,-0.01\n");
+    CHECK(csv.substr(0, csv.find('\n') + 1) == "s,pt-nee,sobol,4,0.500000,0.25,0.125,0.2,-0.01,0\n");
     // One colour per method, whatever the sampler; sobol dashed.
     const std::string gp = gnuplotScript(r, "s.png");
     CHECK(gp.find("$curve0 using 1:2 with linespoints lc rgb '#1f77b4' pt 1 dt 2 title 'pt-nee sobol'") !=
@@ -185,4 +188,72 @@ TEST_CASE("convergence: CSV rows and plot styles") {
           std::string::npos);
     CHECK(gp.find("$curve2 using 1:2 with linespoints lc rgb '#1f77b4' pt 1 dt 1 title 'pt-nee independent'") !=
           std::string::npos);
+}
+
+TEST_CASE("convergence: a peer's PFM images become a curve against our reference") {
+    test::ScratchDir dir;
+    // 2x1 pixels; writePfm stores the bottom row first, readPfm gives the top row first.
+    const std::vector<float> top = {1, 2, 3, 4, 5, 6}, bottom = {7, 8, 9, 10, 11, 12};
+    std::vector<float> image = top;
+    image.insert(image.end(), bottom.begin(), bottom.end());
+    REQUIRE(platform::writePfm(dir.file("a.pfm"), 2, 2, image.data()).empty());
+    int w = 0, h = 0;
+    CHECK(readPfm(dir.file("a.pfm"), w, h) == image);
+    CHECK((w == 2 && h == 2));
+
+    std::vector<float> half = image;
+    for (float& v : half) v *= 0.5f;
+    REQUIRE(platform::writePfm(dir.file("b.pfm"), 2, 2, half.data()).empty());
+    dir.write("peer.csv", "scene,method,threads,spp,seconds,image\n"
+                          "box,cycles,1,1,0.5,b.pfm\nbox,cycles,1,2,1.0,a.pfm\nother,cycles,1,1,0.5,b.pfm\n"
+                          "box,cycles,2,1,0.25,a.pfm\n");
+    const Reference reference{image, {}, 0, "exact"};
+    const std::vector<Curve> curves = peerCurves(dir.file("peer.csv"), "box", 2, 2, reference);
+    REQUIRE(curves.size() == 2);  // one per thread count; the other scene's row skipped
+    CHECK((curves[0].peer && curves[0].method == "cycles" && curves[0].threads == 1));
+    REQUIRE(curves[0].points.size() == 2);
+    CHECK(curves[0].points[0].errors.bias == doctest::Approx(-3.25));  // mean of half the values 1..12
+    CHECK(curves[0].points[1].errors.rmse == 0.0);
+    CHECK(curves[1].threads == 2);
+    CHECK_THROWS_AS(peerCurves(dir.file("peer.csv"), "box", 4, 4, reference), InputError);  // other size
+    dir.write("bad.csv", "header\nbox,cycles,1\n");
+    CHECK_THROWS_AS(peerCurves(dir.file("bad.csv"), "box", 2, 2, reference), InputError);
+    dir.write("short.pfm", "PF\n2 2\n-1.0\n1234");
+    CHECK_THROWS_AS(readPfm(dir.file("short.pfm"), w, h), InputError);
+}
+
+TEST_CASE("convergence: time to a peer's RMSE, ours over theirs, thread counts in the labels") {
+    // RMSE 1/sqrt(spp), one second per sample: an unbiased curve.
+    auto curve = [](const char* method, double secondsPerSample, int threads, bool peer) {
+        Curve c;
+        c.method = method;
+        c.threads = threads;
+        c.peer = peer;
+        for (int spp = 1; spp <= 64; spp *= 2)
+            c.points.push_back({spp, spp * secondsPerSample, {1.0 / std::sqrt(spp), 1.0 / spp, 0.0, 0.001}});
+        return c;
+    };
+    bool extrapolated = true;
+    const Curve ours = curve("pt-mis", 0.5, 2, false);
+    CHECK(timeToRmse(ours, 0.25, extrapolated) == doctest::Approx(8.0));  // spp 16
+    CHECK_FALSE(extrapolated);
+    CHECK(timeToRmse(ours, 1.0 / 16, extrapolated) == doctest::Approx(128.0).epsilon(0.01));  // 256 spp, along -1
+    CHECK(extrapolated);
+
+    SceneResult r;
+    r.scene = "box";
+    r.width = r.height = 4;
+    r.referenceMean = 0.5;
+    r.curves = {ours, curve("pt-mis", 1.0, 1, false), curve("cycles", 1.0, 2, true)};
+    CHECK(curveLabel(r, r.curves[0]) == "pt-mis (2 threads)");
+    const std::string md = peerSection(r);
+    CHECK(md.find("### Ours against cycles, 2 threads") != std::string::npos);
+    // Ours reaches cycles' 64-spp RMSE in 32 s, cycles in 64 s; the 1-thread curve is not compared.
+    CHECK(md.find("| pt-mis | independent | 64 | 32.000 | 0.125 | 0.501 | +0.001 (+0.1) | 32 s | 0.50x |") !=
+          std::string::npos);
+    CHECK(md.find("| cycles | its own | 64 | 64.000 | 0.125 | 0.501 | +0.001 (+0.1) | 64 s | 1.00x |") !=
+          std::string::npos);
+    CHECK(md.find("| 32.000 |") == md.rfind("| 32.000 |"));
+    r.curves.pop_back();
+    CHECK(peerSection(r).empty());
 }

@@ -1,0 +1,151 @@
+// Another renderer's convergence curve beside ours (bench/cycles: Blender Cycles): its
+// images at checkpoints, listed in a CSV, compared with the same reference as our runs,
+// and a table of the time each needs to reach the peer's final RMSE.
+//
+// CSV, one row per checkpoint (the header line first):
+//   scene,method,threads,spp,seconds,image
+// scene: the name of the scene it belongs to (rows of other scenes are skipped); method:
+// the curve's name ("cycles"); seconds: its own rendering time; image: a PFM of the
+// same size, relative to the CSV's folder. Rows of one method and thread count make a
+// curve, in the order given.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench/converge_reference.h"
+#include "bench/converge_report.h"
+#include "scene/input_error.h"
+
+namespace rt::bench {
+
+// A little-endian float PFM ("PF", negative scale) as RGB rows, top row first (the
+// file stores the bottom row first). Throws InputError naming the file.
+inline std::vector<float> readPfm(const std::string& path, int& width, int& height) {
+    std::ifstream in(path, std::ios::binary);
+    std::string magic;
+    double scale = 0.0;
+    if (!(in >> magic >> width >> height >> scale) || magic != "PF" || width <= 0 || height <= 0 || in.get() != '\n')
+        throw InputError(path + ": not an RGB PFM image");
+    if (!(scale < 0.0)) throw InputError(path + ": big-endian PFM (positive scale) is not supported");
+    std::vector<float> rows(size_t(3) * width * height);
+    const size_t rowFloats = size_t(3) * width;
+    for (int y = height - 1; y >= 0; --y) {
+        unsigned char bytes[4];
+        for (size_t i = 0; i < rowFloats; ++i) {
+            if (!in.read(reinterpret_cast<char*>(bytes), 4)) throw InputError(path + ": truncated PFM image");
+            const uint32_t bits = uint32_t(bytes[0]) | uint32_t(bytes[1]) << 8 | uint32_t(bytes[2]) << 16 |
+                                  uint32_t(bytes[3]) << 24;
+            std::memcpy(&rows[size_t(y) * rowFloats + i], &bits, 4);
+        }
+    }
+    return rows;
+}
+
+inline double meanOf(const std::vector<float>& values) {
+    return std::accumulate(values.begin(), values.end(), 0.0) / double(values.size());
+}
+
+// The curves csvPath lists for scene, each checkpoint's errors against reference.
+inline std::vector<Curve> peerCurves(const std::string& csvPath, const std::string& scene, int width, int height,
+                                     const Reference& reference) {
+    std::ifstream in(csvPath);
+    if (!in) throw InputError(csvPath + ": cannot read");
+    const std::filesystem::path folder = std::filesystem::path(csvPath).parent_path();
+    std::vector<Curve> curves;
+    std::string line;
+    for (int number = 1; std::getline(in, line); ++number) {
+        if (number == 1 || line.empty()) continue;  // the header
+        std::vector<std::string> fields;
+        std::stringstream row(line);
+        for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+        const std::string where = csvPath + ":" + std::to_string(number);
+        if (fields.size() != 6) throw InputError(where + ": expected scene,method,threads,spp,seconds,image");
+        if (fields[0] != scene) continue;
+        char* end = nullptr;
+        const long threads = std::strtol(fields[2].c_str(), &end, 10), spp = std::strtol(fields[3].c_str(), &end, 10);
+        const double seconds = std::strtod(fields[4].c_str(), &end);
+        if (threads < 1 || spp < 1 || !(seconds >= 0.0)) throw InputError(where + ": bad threads, spp or seconds");
+        int w = 0, h = 0;
+        const std::vector<float> image = readPfm((folder / fields[5]).string(), w, h);
+        if (w != width || h != height)
+            throw InputError(where + ": image is " + std::to_string(w) + "x" + std::to_string(h) + ", the scene " +
+                             std::to_string(width) + "x" + std::to_string(height));
+        if (curves.empty() || curves.back().method != fields[1] || curves.back().threads != int(threads)) {
+            curves.push_back({fields[1], SamplerKind::Independent, {}, 0.0});
+            curves.back().threads = int(threads);
+            curves.back().peer = true;
+        }
+        curves.back().points.push_back({int(spp), seconds, imageErrors(image, reference.rgb, reference.variance)});
+    }
+    return curves;
+}
+
+// Seconds for c to reach an RMSE: log-log between its checkpoints, or beyond its last
+// one along its fitted slope (MSE falls as relMSE does), setup added once; NaN for a
+// biased curve that never gets there.
+inline double timeToRmse(const Curve& c, double target, bool& extrapolated) {
+    std::vector<double> seconds, rmse;
+    for (const Checkpoint& p : c.points) {
+        seconds.push_back(p.seconds);
+        rmse.push_back(p.errors.rmse);
+    }
+    extrapolated = false;
+    const double t = timeToReach(seconds, rmse, target);
+    const CurveSummary s = summarize(c, 1.0);
+    const Checkpoint& last = c.points.back();
+    if (!std::isnan(t) || s.biased || !(last.errors.rmse > 0.0)) return t;
+    extrapolated = true;
+    return c.setupSeconds +
+           (last.seconds - c.setupSeconds) * std::pow(target * target / (last.errors.rmse * last.errors.rmse), 1.0 / s.slope);
+}
+
+// Per peer curve: the time it and each of our curves on as many threads take to reach
+// its final RMSE, their ratio, and every curve's image mean against the reference's
+// (a convention mismatch, in units, emission or colour, shows as a bias far beyond
+// the noise of the mean, about RMSE / sqrt(values)).
+inline std::string peerSection(const SceneResult& r) {
+    std::string out;
+    char text[512];
+    const double values = 3.0 * r.width * r.height;
+    for (const Curve& peer : r.curves) {
+        if (!peer.peer) continue;
+        const Checkpoint& end = peer.points.back();
+        bool extrapolated = false;
+        const double peerTime = timeToRmse(peer, end.errors.rmse, extrapolated);
+        std::snprintf(text, sizeof text,
+                      "### Ours against %s, %d threads\n\nTarget: the RMSE of %s at its last checkpoint, %.4g (%d spp).\n\n"
+                      "| renderer | sampler | spp | seconds | RMSE | image mean | bias of the mean (z) | time to RMSE %.4g | "
+                      "over %s |\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n",
+                      peer.method.c_str(), peer.threads, peer.method.c_str(), end.errors.rmse, end.spp, end.errors.rmse,
+                      peer.method.c_str());
+        out += text;
+        for (const Curve& c : r.curves) {
+            if (c.threads != peer.threads || (c.peer && &c != &peer)) continue;
+            const Checkpoint& last = c.points.back();
+            const double time = &c == &peer ? peerTime : timeToRmse(c, end.errors.rmse, extrapolated);
+            const double z = last.errors.rmse > 0.0 ? last.errors.bias / (last.errors.rmse / std::sqrt(values)) : 0.0;
+            std::snprintf(text, sizeof text, "| %s | %s | %d | %.3f | %.4g | %.6g | %+.3g (%+.1f) | %s | %s |\n",
+                          c.method.c_str(), samplerLabel(c), last.spp, last.seconds, last.errors.rmse,
+                          r.referenceMean + last.errors.bias, last.errors.bias, z,
+                          fixedOr(time, extrapolated && &c != &peer ? "~%.3g s (extrapolated)" : "%.3g s", "not reached").c_str(),
+                          fixedOr(time / peerTime, "%.2fx", "n/a").c_str());
+            out += text;
+        }
+        std::snprintf(text, sizeof text,
+                      "\nReference mean %.6g. z = bias / (RMSE / sqrt(%.0f values)): the bias in units of the "
+                      "mean's noise if pixels were independent; |z| well above 3 is a real difference.\n\n",
+                      r.referenceMean, values);
+        out += text;
+    }
+    return out;
+}
+
+}  // namespace rt::bench
