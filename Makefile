@@ -1,5 +1,5 @@
 # Plain GNU make. Targets: all (build/render), render, test, bench, bench-tools, bench-embree,
-# report, stability, fuzz, deps, clean.
+# bench-cycles, report, stability, fuzz, deps, clean.
 # Options: OPENMP=0|1  SIMD=auto|scalar|sse4|avx2|avx512  DEBUG=1
 #          SANITIZE=address,undefined  CXX=clang++  MPI=1 (also build/render-mpi)  FUZZ_SECONDS=60
 #          KERNEL_FEATURES=MASK (path-tracing kernels with only these features, src/integrator/kernel.h)
@@ -135,13 +135,48 @@ bench-embree: $(BUILD)/librender.a
 	    -o $(BUILD)/bench/rays-embree
 	@echo "bench-embree: built $(BUILD)/bench/rays-embree; run it from the repository root: $(BUILD)/bench/rays-embree [SIZE [SCENE]]"
 
+# Blender Cycles side by side (bench/README.md, "Cycles side by side"): Debian's Blender
+# (installed where missing, as root) renders CYCLES_SCENE with Cycles on the CPU at spp 1,
+# 2, 4, ..., CYCLES_SPP on each of CYCLES_THREADS, then bench/converge renders ours on the
+# same thread counts and compares both with one cached reference of ours (out/cycles/report).
+# make report adds the same comparison (out/report/cycles) once out/cycles/cycles.csv exists.
+# Never a dependency of the renderer or of make test.
+CYCLES_SCENE ?= scenes/cornell-box.scene
+CYCLES_SIZE ?= 512
+CYCLES_SPP ?= 64
+CYCLES_THREADS ?= 1,2
+CYCLES_REFERENCE_SPP ?= 1024
+CYCLES_OUT ?= out/cycles
+CYCLES_CONVERGE = $(BUILD)/bench/converge --scenes $(CYCLES_SCENE) --size $(CYCLES_SIZE) --methods pt-mis \
+    --samplers independent --spp $(CYCLES_SPP) --threads $(CYCLES_THREADS) \
+    --reference-spp $(CYCLES_REFERENCE_SPP) --peer $(CYCLES_OUT)/cycles.csv
+.PHONY: bench-cycles
+bench-cycles: $(BUILD)/bench/converge
+	@if ! command -v blender > /dev/null 2>&1; then \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq blender; \
+	  else echo "bench-cycles: run: sudo apt-get install -y blender"; exit 1; fi; \
+	fi
+	bash bench/cycles/run.sh $(CYCLES_SCENE) $(CYCLES_SIZE) $(CYCLES_SPP) $(CYCLES_THREADS) $(CYCLES_OUT)
+	$(CYCLES_CONVERGE) --out $(CYCLES_OUT)/report
+
 # Convergence report (bench/converge): error against time of every method (the path
 # tracers with both samplers) on cornell and a glossy scene, into out/report/
 # (references cached in .cache/references/). make test runs it end to end on a tiny
 # budget: the whole default workload on the exact furnace, then a cached reference.
-.PHONY: report report-test
-report: $(BUILD)/bench/converge
+# The plots need gnuplot: installed here when missing (as root), else the report has none.
+.PHONY: report report-test report-deps
+report: $(BUILD)/bench/converge | report-deps
 	$(BUILD)/bench/converge --out out/report
+	@if [ -f $(CYCLES_OUT)/cycles.csv ]; then echo "$(CYCLES_CONVERGE) --out out/report/cycles"; \
+	  $(CYCLES_CONVERGE) --out out/report/cycles; fi
+
+report-deps:
+	@if ! command -v gnuplot > /dev/null 2>&1; then \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq gnuplot-nox; \
+	  else echo "report: no gnuplot, so no plots (sudo apt-get install -y gnuplot-nox)"; fi; \
+	fi
 
 test: report-test
 report-test: $(BUILD)/bench/converge

@@ -121,10 +121,10 @@ inline std::string peerSection(const SceneResult& r) {
         bool extrapolated = false;
         const double peerTime = timeToRmse(peer, end.errors.rmse, extrapolated);
         std::snprintf(text, sizeof text,
-                      "### Ours against %s, %d threads\n\nTarget: the RMSE of %s at its last checkpoint, %.4g (%d spp).\n\n"
+                      "### Ours against %s, %d thread%s\n\nTarget: the RMSE of %s at its last checkpoint, %.4g (%d spp).\n\n"
                       "| renderer | sampler | spp | seconds | RMSE | image mean | bias of the mean (z) | time to RMSE %.4g | "
                       "over %s |\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n",
-                      peer.method.c_str(), peer.threads, peer.method.c_str(), end.errors.rmse, end.spp, end.errors.rmse,
+                      peer.method.c_str(), peer.threads, peer.threads == 1 ? "" : "s", peer.method.c_str(), end.errors.rmse, end.spp, end.errors.rmse,
                       peer.method.c_str());
         out += text;
         for (const Curve& c : r.curves) {

@@ -45,7 +45,8 @@ inline const char* samplerLabel(const Curve& c) { return c.peer ? "its own" : sa
 // The method, with its thread count where the scene's curves ran on several.
 inline std::string curveLabel(const SceneResult& r, const Curve& c) {
     for (const Curve& other : r.curves)
-        if (other.threads != c.threads) return c.method + " (" + std::to_string(c.threads) + " threads)";
+        if (other.threads != c.threads)
+            return c.method + " (" + std::to_string(c.threads) + (c.threads == 1 ? " thread)" : " threads)");
     return c.method;
 }
 
