@@ -145,10 +145,11 @@ CYCLES_SCENE ?= scenes/cornell-box.scene
 CYCLES_SIZE ?= 512
 CYCLES_SPP ?= 64
 CYCLES_THREADS ?= 1,2
+CYCLES_SAMPLERS ?= independent,sobol
 CYCLES_REFERENCE_SPP ?= 1024
 CYCLES_OUT ?= out/cycles
 CYCLES_CONVERGE = $(BUILD)/bench/converge --scenes $(CYCLES_SCENE) --size $(CYCLES_SIZE) --methods pt-mis \
-    --samplers independent --spp $(CYCLES_SPP) --threads $(CYCLES_THREADS) \
+    --samplers $(CYCLES_SAMPLERS) --spp $(CYCLES_SPP) --threads $(CYCLES_THREADS) \
     --reference-spp $(CYCLES_REFERENCE_SPP) --peer $(CYCLES_OUT)/cycles.csv
 .PHONY: bench-cycles
 bench-cycles: $(BUILD)/bench/converge

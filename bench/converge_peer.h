@@ -88,55 +88,64 @@ inline std::vector<Curve> peerCurves(const std::string& csvPath, const std::stri
     return curves;
 }
 
-// Seconds for c to reach an RMSE: log-log between its checkpoints, or beyond its last
-// one along its fitted slope (MSE falls as relMSE does), setup added once; NaN for a
-// biased curve that never gets there.
-inline double timeToRmse(const Curve& c, double target, bool& extrapolated) {
-    std::vector<double> seconds, rmse;
+// Seconds for c to reach an error (metric: rmse or relMse) of target: log-log between
+// its checkpoints, or beyond its last one along its fitted relMSE slope (MSE, the
+// square of the RMSE, falls as relMSE does), setup added once; NaN for a biased curve
+// that never gets there.
+inline double timeToError(const Curve& c, double ImageErrors::*metric, double target, bool& extrapolated) {
+    std::vector<double> seconds, error;
     for (const Checkpoint& p : c.points) {
         seconds.push_back(p.seconds);
-        rmse.push_back(p.errors.rmse);
+        error.push_back(p.errors.*metric);
     }
     extrapolated = false;
-    const double t = timeToReach(seconds, rmse, target);
+    const double t = timeToReach(seconds, error, target);
     const CurveSummary s = summarize(c, 1.0);
-    const Checkpoint& last = c.points.back();
-    if (!std::isnan(t) || s.biased || !(last.errors.rmse > 0.0)) return t;
+    const double last = c.points.back().errors.*metric, power = metric == &ImageErrors::rmse ? 2.0 : 1.0;
+    if (!std::isnan(t) || s.biased || !(last > 0.0)) return t;
     extrapolated = true;
-    return c.setupSeconds +
-           (last.seconds - c.setupSeconds) * std::pow(target * target / (last.errors.rmse * last.errors.rmse), 1.0 / s.slope);
+    return c.setupSeconds + (c.points.back().seconds - c.setupSeconds) * std::pow(std::pow(target / last, power), 1.0 / s.slope);
+}
+
+// "12.3 s (0.52x)": c's time to the peer's final error and its ratio to the peer's.
+inline std::string timeAndRatio(const Curve& c, const Curve& peer, double ImageErrors::*metric) {
+    const double target = peer.points.back().errors.*metric;
+    bool extrapolated = false, peerExtrapolated = false;
+    const double time = timeToError(c, metric, target, extrapolated);
+    const double peerTime = timeToError(peer, metric, target, peerExtrapolated);
+    return fixedOr(time, extrapolated ? "~%.3g s (extrapolated)" : "%.3g s", "not reached") + " | " +
+           fixedOr(time / peerTime, "%.2fx", "n/a");
 }
 
 // Per peer curve: the time it and each of our curves on as many threads take to reach
-// its final RMSE, their ratio, and every curve's image mean against the reference's
-// (a convention mismatch, in units, emission or colour, shows as a bias far beyond
-// the noise of the mean, about RMSE / sqrt(values)).
+// its final RMSE and its final relMSE, ours over its, and every curve's image mean
+// against the reference's (a convention mismatch, in units, emission or colour, shows
+// as a bias far beyond the noise of the mean, about RMSE / sqrt(values)).
 inline std::string peerSection(const SceneResult& r) {
     std::string out;
-    char text[512];
+    char text[1024];
     const double values = 3.0 * r.width * r.height;
     for (const Curve& peer : r.curves) {
         if (!peer.peer) continue;
         const Checkpoint& end = peer.points.back();
-        bool extrapolated = false;
-        const double peerTime = timeToRmse(peer, end.errors.rmse, extrapolated);
+        const char* name = peer.method.c_str();
         std::snprintf(text, sizeof text,
-                      "### Ours against %s, %d thread%s\n\nTarget: the RMSE of %s at its last checkpoint, %.4g (%d spp).\n\n"
-                      "| renderer | sampler | spp | seconds | RMSE | image mean | bias of the mean (z) | time to RMSE %.4g | "
-                      "over %s |\n|---|---|---:|---:|---:|---:|---:|---:|---:|\n",
-                      peer.method.c_str(), peer.threads, peer.threads == 1 ? "" : "s", peer.method.c_str(), end.errors.rmse, end.spp, end.errors.rmse,
-                      peer.method.c_str());
+                      "### Ours against %s, %d thread%s\n\nTargets: the RMSE and the relMSE of %s at its last checkpoint "
+                      "(%d spp).\n\n| renderer | sampler | spp | seconds | RMSE | relMSE | image mean | bias of the mean (z) "
+                      "| time to RMSE %.4g | over %s | time to relMSE %.4g | over %s |\n"
+                      "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+                      name, peer.threads, peer.threads == 1 ? "" : "s", name, end.spp, end.errors.rmse, name,
+                      end.errors.relMse, name);
         out += text;
         for (const Curve& c : r.curves) {
             if (c.threads != peer.threads || (c.peer && &c != &peer)) continue;
             const Checkpoint& last = c.points.back();
-            const double time = &c == &peer ? peerTime : timeToRmse(c, end.errors.rmse, extrapolated);
             const double z = last.errors.rmse > 0.0 ? last.errors.bias / (last.errors.rmse / std::sqrt(values)) : 0.0;
-            std::snprintf(text, sizeof text, "| %s | %s | %d | %.3f | %.4g | %.6g | %+.3g (%+.1f) | %s | %s |\n",
-                          c.method.c_str(), samplerLabel(c), last.spp, last.seconds, last.errors.rmse,
+            std::snprintf(text, sizeof text, "| %s | %s | %d | %.3f | %.4g | %.4g | %.6g | %+.3g (%+.1f) | %s | %s |\n",
+                          c.method.c_str(), samplerLabel(c), last.spp, last.seconds, last.errors.rmse, last.errors.relMse,
                           r.referenceMean + last.errors.bias, last.errors.bias, z,
-                          fixedOr(time, extrapolated && &c != &peer ? "~%.3g s (extrapolated)" : "%.3g s", "not reached").c_str(),
-                          fixedOr(time / peerTime, "%.2fx", "n/a").c_str());
+                          timeAndRatio(c, peer, &ImageErrors::rmse).c_str(),
+                          timeAndRatio(c, peer, &ImageErrors::relMse).c_str());
             out += text;
         }
         std::snprintf(text, sizeof text,

@@ -235,10 +235,12 @@ TEST_CASE("convergence: time to a peer's RMSE, ours over theirs, thread counts i
     };
     bool extrapolated = true;
     const Curve ours = curve("pt-mis", 0.5, 2, false);
-    CHECK(timeToRmse(ours, 0.25, extrapolated) == doctest::Approx(8.0));  // spp 16
+    CHECK(timeToError(ours, &ImageErrors::rmse, 0.25, extrapolated) == doctest::Approx(8.0));  // spp 16
     CHECK_FALSE(extrapolated);
-    CHECK(timeToRmse(ours, 1.0 / 16, extrapolated) == doctest::Approx(128.0).epsilon(0.01));  // 256 spp, along -1
+    // 256 spp, along the slope -1 of relMSE (and of MSE)
+    CHECK(timeToError(ours, &ImageErrors::rmse, 1.0 / 16, extrapolated) == doctest::Approx(128.0).epsilon(0.01));
     CHECK(extrapolated);
+    CHECK(timeToError(ours, &ImageErrors::relMse, 1.0 / 256, extrapolated) == doctest::Approx(128.0).epsilon(0.01));
 
     SceneResult r;
     r.scene = "box";
@@ -249,10 +251,10 @@ TEST_CASE("convergence: time to a peer's RMSE, ours over theirs, thread counts i
     const std::string md = peerSection(r);
     CHECK(md.find("### Ours against cycles, 2 threads") != std::string::npos);
     // Ours reaches cycles' 64-spp RMSE in 32 s, cycles in 64 s; the 1-thread curve is not compared.
-    CHECK(md.find("| pt-mis | independent | 64 | 32.000 | 0.125 | 0.501 | +0.001 (+0.1) | 32 s | 0.50x |") !=
-          std::string::npos);
-    CHECK(md.find("| cycles | its own | 64 | 64.000 | 0.125 | 0.501 | +0.001 (+0.1) | 64 s | 1.00x |") !=
-          std::string::npos);
+    CHECK(md.find("| pt-mis | independent | 64 | 32.000 | 0.125 | 0.01562 | 0.501 | +0.001 (+0.1) | 32 s | 0.50x | "
+                  "32 s | 0.50x |") != std::string::npos);
+    CHECK(md.find("| cycles | its own | 64 | 64.000 | 0.125 | 0.01562 | 0.501 | +0.001 (+0.1) | 64 s | 1.00x | "
+                  "64 s | 1.00x |") != std::string::npos);
     CHECK(md.find("| 32.000 |") == md.rfind("| 32.000 |"));
     r.curves.pop_back();
     CHECK(peerSection(r).empty());
