@@ -89,22 +89,33 @@ inline std::vector<Curve> peerCurves(const std::string& csvPath, const std::stri
 }
 
 // Seconds for c to reach an error (metric: rmse or relMse) of target: log-log between
-// its checkpoints, or beyond its last one along its fitted relMSE slope (MSE, the
-// square of the RMSE, falls as relMSE does), setup added once; NaN for a biased curve
-// that never gets there.
+// its checkpoints; beyond its last one, the samples that error takes along the slope
+// of the error (MSE, the square of the RMSE, or relMSE) against spp, fitted as
+// summarize fits relMSE against seconds but free of timing noise (for a given seed the
+// errors are exact), at the last checkpoint's seconds per sample. NaN for a curve whose
+// error stops falling.
 inline double timeToError(const Curve& c, double ImageErrors::*metric, double target, bool& extrapolated) {
-    std::vector<double> seconds, error;
+    std::vector<double> seconds, error, fitSpp, fitError;
+    const double power = metric == &ImageErrors::rmse ? 2.0 : 1.0;
     for (const Checkpoint& p : c.points) {
         seconds.push_back(p.seconds);
         error.push_back(p.errors.*metric);
+        if (p.spp >= kFitFromSpp) {
+            fitSpp.push_back(p.spp);
+            fitError.push_back(std::pow(p.errors.*metric, power));
+        }
     }
     extrapolated = false;
     const double t = timeToReach(seconds, error, target);
-    const CurveSummary s = summarize(c, 1.0);
-    const double last = c.points.back().errors.*metric, power = metric == &ImageErrors::rmse ? 2.0 : 1.0;
-    if (!std::isnan(t) || s.biased || !(last > 0.0)) return t;
+    const size_t skip = fitSpp.size() > kFitPoints ? fitSpp.size() - kFitPoints : 0;
+    fitSpp.erase(fitSpp.begin(), fitSpp.begin() + skip);
+    fitError.erase(fitError.begin(), fitError.begin() + skip);
+    const double slope = logLogSlope(fitSpp, fitError);
+    const Checkpoint& last = c.points.back();
+    if (!std::isnan(t) || !(slope <= kBiasedSlope) || !(last.errors.*metric > 0.0)) return t;
     extrapolated = true;
-    return c.setupSeconds + (c.points.back().seconds - c.setupSeconds) * std::pow(std::pow(target / last, power), 1.0 / s.slope);
+    const double samples = std::pow(std::pow(target / last.errors.*metric, power), 1.0 / slope);
+    return c.setupSeconds + (last.seconds - c.setupSeconds) * samples;
 }
 
 // "12.3 s (0.52x)": c's time to the peer's final error and its ratio to the peer's.

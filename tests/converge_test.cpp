@@ -241,6 +241,9 @@ TEST_CASE("convergence: time to a peer's RMSE, ours over theirs, thread counts i
     CHECK(timeToError(ours, &ImageErrors::rmse, 1.0 / 16, extrapolated) == doctest::Approx(128.0).epsilon(0.01));
     CHECK(extrapolated);
     CHECK(timeToError(ours, &ImageErrors::relMse, 1.0 / 256, extrapolated) == doctest::Approx(128.0).epsilon(0.01));
+    Curve flat = ours;  // an error that stops falling is never extrapolated
+    for (Checkpoint& p : flat.points) p.errors.rmse = p.errors.relMse = 0.5;
+    CHECK(std::isnan(timeToError(flat, &ImageErrors::rmse, 0.25, extrapolated)));
 
     SceneResult r;
     r.scene = "box";
