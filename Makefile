@@ -3,6 +3,7 @@
 # Options: OPENMP=0|1  SIMD=auto|scalar|sse4|avx2|avx512  DEBUG=1
 #          SANITIZE=address,undefined  CXX=clang++  MPI=1 (also build/render-mpi)  FUZZ_SECONDS=60
 #          KERNEL_FEATURES=MASK (path-tracing kernels with only these features, src/integrator/kernel.h)
+#          CYCLES_SPP, CYCLES_THREADS, CYCLES_SIZE, CYCLES_SAMPLERS, CYCLES_REFERENCE_SPP (make bench-cycles)
 CXX ?= g++
 OPENMP ?= 1
 SIMD ?= auto

@@ -4,8 +4,10 @@
 # "Cycles side by side"). Writes OUT/cycles-tT-sppN.pfm and OUT/cycles-tT.csv, the
 # rows bench/converge --peer reads. Runs inside Blender, whose Python has no numpy:
 #
-#   blender -b --factory-startup -noaudio -t T -P bench/cycles/cycles_render.py -- \
+#   blender -b --factory-startup -noaudio --debug-cycles -t T -P bench/cycles/cycles_render.py -- \
 #       --scene scenes/cornell-box.scene --spp 64 --threads T --out out/cycles [--size 512]
+#
+# (--debug-cycles makes Cycles log its render time, which this script reads.)
 #
 # The scene is built from the files here rather than with Blender's OBJ importer, so no
 # axis conversion happens: Blender's world axes are used as ours (both right-handed,
