@@ -3,7 +3,8 @@
 # Options: OPENMP=0|1  SIMD=auto|scalar|sse4|avx2|avx512  DEBUG=1
 #          SANITIZE=address,undefined  CXX=clang++  MPI=1 (also build/render-mpi)  FUZZ_SECONDS=60
 #          KERNEL_FEATURES=MASK (path-tracing kernels with only these features, src/integrator/kernel.h)
-#          CYCLES_SPP, CYCLES_THREADS, CYCLES_SIZE, CYCLES_SAMPLERS, CYCLES_REFERENCE_SPP (make bench-cycles)
+#          CYCLES_SPP, CYCLES_THREADS, CYCLES_SIZE, CYCLES_SAMPLERS, CYCLES_REFERENCE_SPP,
+#          CYCLES_SAMPLE_OFFSET (make bench-cycles)
 CXX ?= g++
 OPENMP ?= 1
 SIMD ?= auto
@@ -148,6 +149,7 @@ CYCLES_SPP ?= 64
 CYCLES_THREADS ?= 1,2
 CYCLES_SAMPLERS ?= independent,sobol
 CYCLES_REFERENCE_SPP ?= 1024
+CYCLES_SAMPLE_OFFSET ?= 0
 CYCLES_OUT ?= out/cycles
 CYCLES_CONVERGE = $(BUILD)/bench/converge --scenes $(CYCLES_SCENE) --size $(CYCLES_SIZE) --methods pt-mis \
     --samplers $(CYCLES_SAMPLERS) --spp $(CYCLES_SPP) --threads $(CYCLES_THREADS) \
@@ -159,7 +161,7 @@ bench-cycles: $(BUILD)/bench/converge
 	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq blender; \
 	  else echo "bench-cycles: run: sudo apt-get install -y blender"; exit 1; fi; \
 	fi
-	bash bench/cycles/run.sh $(CYCLES_SCENE) $(CYCLES_SIZE) $(CYCLES_SPP) $(CYCLES_THREADS) $(CYCLES_OUT)
+	bash bench/cycles/run.sh $(CYCLES_SCENE) $(CYCLES_SIZE) $(CYCLES_SPP) $(CYCLES_THREADS) $(CYCLES_OUT) $(CYCLES_SAMPLE_OFFSET)
 	$(CYCLES_CONVERGE) --out $(CYCLES_OUT)/report
 
 # Convergence report (bench/converge): error against time of every method (the path

@@ -219,6 +219,9 @@ def configure(scene, width, height, threads):
     cycles.use_denoising = False
     scene.view_layers[0].cycles.use_denoising = False
     cycles.seed, cycles.use_animated_seed = 0, False
+    # Cycles 3.4 puts sample 0 of every pixel at its centre (rand_filter = (0.5, 0.5) in
+    # kernel/integrator/init_from_camera.h), so an N-sample pixel is biased by about 1/N
+    # where an edge crosses it; main() sets sample_offset (default 0, Cycles' own).
     # Path length as unlimited as Cycles allows (1024 segments of each kind); Cycles'
     # own Russian roulette ends the paths, as ours does.
     cycles.max_bounces = cycles.diffuse_bounces = cycles.glossy_bounces = 1024
@@ -293,6 +296,8 @@ def main():
     parser.add_argument("--size", type=int, default=0, help="width and height instead of the film's")
     parser.add_argument("--name", default="", help="the scene's name in the CSV (default: the file's stem)")
     parser.add_argument("--out", default="out/cycles")
+    parser.add_argument("--sample-offset", type=int, default=0,
+                        help="samples to skip: 1 skips the first, which Cycles puts at every pixel's centre")
     a = parser.parse_args(argv)
     description = read_scene(a.scene)
     width, height = (a.size, a.size) if a.size > 0 else description["size"]
@@ -300,6 +305,8 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     scene = build_scene(description)
     configure(scene, width, height, a.threads)
+    scene.cycles.sample_offset = a.sample_offset
+    method = "cycles" if a.sample_offset == 0 else "cycles-offset%d" % a.sample_offset
 
     # A 1-sample warm-up render first (not recorded), so no checkpoint pays for
     # loading the kernels; then every checkpoint is a fresh render of that many samples.
@@ -319,7 +326,7 @@ def main():
         if index == 0:
             os.remove(pfm)
             continue
-        rows.append("%s,cycles,%d,%d,%.6f,%s" % (name, a.threads, spp, seconds, os.path.basename(pfm)))
+        rows.append("%s,%s,%d,%d,%.6f,%s" % (name, method, a.threads, spp, seconds, os.path.basename(pfm)))
         print("cycles_render: %s %dx%d, %d thread(s), %d spp: %.3f s rendering (%.3f s with sync and output), mean %.6g"
               % (name, width, height, a.threads, spp, seconds, wall, mean), file=sys.stderr)
     with open(os.path.join(a.out, "cycles-t%d.csv" % a.threads), "w") as f:
