@@ -158,10 +158,17 @@ def make_material(name, kd, ke):
     return m
 
 
-def build_scene(description):
+# scale: Blender units (metres) per scene unit. Radiance does not depend on it, but
+# Cycles 3.4 does: its choice between solid-angle and area sampling of a triangle light
+# (kernel/light/light.h, triangle_light_sample) compares an edge length with a
+# distance divided by twice the area, which is not scale invariant. The Cornell box in
+# millimetres gets solid-angle sampling everywhere and a 0.2% darker image; in metres
+# (0.001), area sampling as ours, and our image (bench/README.md, "Cycles side by side").
+def build_scene(description, scale):
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
     vertices, triangles, library = read_obj(description["mesh"])
+    vertices = [[scale * c for c in v] for v in vertices]
     library_materials = read_mtl(library) if library else {}
     names = sorted({name for _, name in triangles}, key=lambda n: (n is None, n or ""))
     mesh = bpy.data.meshes.new("mesh")
@@ -185,12 +192,12 @@ def build_scene(description):
     camera.sensor_fit = "VERTICAL"  # our fov is vertical whatever the aspect
     camera.angle_y = math.radians(description["fov"])
     camera.shift_x = camera.shift_y = 0.0
-    camera.clip_start, camera.clip_end = 1e-3, 1e9  # scene units are millimetres here
+    camera.clip_start, camera.clip_end = 1e-6, 1e9  # nothing of the scene clipped
     camera_object = bpy.data.objects.new("camera", camera)
     camera_object.matrix_world = Matrix((
-        (right.x, up.x, -forward.x, description["eye"][0]),
-        (right.y, up.y, -forward.y, description["eye"][1]),
-        (right.z, up.z, -forward.z, description["eye"][2]),
+        (right.x, up.x, -forward.x, scale * description["eye"][0]),
+        (right.y, up.y, -forward.y, scale * description["eye"][1]),
+        (right.z, up.z, -forward.z, scale * description["eye"][2]),
         (0.0, 0.0, 0.0, 1.0)))
     scene.collection.objects.link(camera_object)
     scene.camera = camera_object
@@ -296,6 +303,8 @@ def main():
     parser.add_argument("--size", type=int, default=0, help="width and height instead of the film's")
     parser.add_argument("--name", default="", help="the scene's name in the CSV (default: the file's stem)")
     parser.add_argument("--out", default="out/cycles")
+    parser.add_argument("--scale", type=float, default=0.001,
+                        help="Blender units per scene unit (default: scene in mm, Blender in m)")
     parser.add_argument("--sample-offset", type=int, default=0,
                         help="samples to skip: 1 skips the first, which Cycles puts at every pixel's centre")
     a = parser.parse_args(argv)
@@ -303,7 +312,7 @@ def main():
     width, height = (a.size, a.size) if a.size > 0 else description["size"]
     name = a.name or os.path.splitext(os.path.basename(a.scene))[0]
     os.makedirs(a.out, exist_ok=True)
-    scene = build_scene(description)
+    scene = build_scene(description, a.scale)
     configure(scene, width, height, a.threads)
     scene.cycles.sample_offset = a.sample_offset
     method = "cycles" if a.sample_offset == 0 else "cycles-offset%d" % a.sample_offset
