@@ -1,4 +1,4 @@
-# Plain GNU make. Targets: all (build/render), render, test, bench, bench-tools, bench-embree,
+# Plain GNU make. Targets: all (build/render), render, test, bench, bench-tools, bench-embree, bench-smallvcm,
 # bench-cycles, report, stability, fuzz, deps, clean.
 # Options: OPENMP=0|1  SIMD=auto|scalar|sse4|avx2|avx512  DEBUG=1
 #          SANITIZE=address,undefined  CXX=clang++  MPI=1 (also build/render-mpi)  FUZZ_SECONDS=60
@@ -163,6 +163,14 @@ bench-cycles: $(BUILD)/bench/converge
 	fi
 	bash bench/cycles/run.sh $(CYCLES_SCENE) $(CYCLES_SIZE) $(CYCLES_SPP) $(CYCLES_THREADS) $(CYCLES_OUT) $(CYCLES_SAMPLE_OFFSET)
 	$(CYCLES_CONVERGE) --out $(CYCLES_OUT)/report
+# SmallVCM side by side (bench/README.md): its path tracer against ours on its Cornell
+# scenes, Mpaths/s and time to equal error. SmallVCM is not part of this repository: pass
+# its binary, SMALLVCM=/path/to/smallvcm. Never a dependency of the renderer or of make test.
+.PHONY: bench-smallvcm
+bench-smallvcm: $(BUILD)/render $(BUILD)/bench/smallvcm_compare
+	@if [ -z "$(SMALLVCM)" ]; then \
+	  echo "bench-smallvcm: set SMALLVCM=/path/to/smallvcm (bench/README.md, \"SmallVCM side by side\")"; exit 2; fi
+	SMALLVCM="$(SMALLVCM)" RENDER=$(BUILD)/render COMPARE=$(BUILD)/bench/smallvcm_compare bash bench/smallvcm.sh
 
 # Convergence report (bench/converge): error against time of every method (the path
 # tracers with both samplers) on cornell and a glossy scene, into out/report/
@@ -194,16 +202,12 @@ report-test: $(BUILD)/bench/converge
 	@grep -q '^| pt-mis | independent |' $(BUILD)/report-test/cornell/convergence.md
 	@echo "report-test: passed"
 
-$(BUILD)/bench/converge: $(wildcard bench/converge_*.h)
-
 # Numerical stability table (bench/stability, issue 6): stiff and extreme cases against
 # analytic answers, references in double and exact twins; a few minutes. Exit 1 if any
 # case is outside its tolerance. The cheap versions run in make test (stability_test.cpp).
 .PHONY: stability
 stability: $(BUILD)/bench/stability
 	$(BUILD)/bench/stability
-
-$(BUILD)/bench/stability: bench/stability_cases.h
 
 deps:
 ifeq ($(MISSING_HEADERS),)
@@ -279,4 +283,4 @@ fuzz-smoke:
 clean:
 	rm -rf $(BUILD) $(FUZZ_BUILD)
 
--include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)
+-include $(shell find $(BUILD)/obj $(BUILD)/bench -name '*.d' 2>/dev/null)

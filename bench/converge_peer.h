@@ -6,7 +6,7 @@
 //   scene,method,threads,spp,seconds,image
 // scene: the name of the scene it belongs to (rows of other scenes are skipped); method:
 // the curve's name ("cycles"); seconds: its own rendering time; image: a PFM of the
-// same size, relative to the CSV's folder. Rows of one method and thread count make a
+// same size (or a Radiance .hdr: bench/image_read.h), relative to the CSV's folder. Rows of one method and thread count make a
 // curve, in the order given.
 #pragma once
 #include <cmath>
@@ -21,33 +21,11 @@
 #include <vector>
 
 #include "bench/converge_reference.h"
+#include "bench/image_read.h"
 #include "bench/converge_report.h"
 #include "scene/input_error.h"
 
 namespace rt::bench {
-
-// A little-endian float PFM ("PF", negative scale) as RGB rows, top row first (the
-// file stores the bottom row first). Throws InputError naming the file.
-inline std::vector<float> readPfm(const std::string& path, int& width, int& height) {
-    std::ifstream in(path, std::ios::binary);
-    std::string magic;
-    double scale = 0.0;
-    if (!(in >> magic >> width >> height >> scale) || magic != "PF" || width <= 0 || height <= 0 || in.get() != '\n')
-        throw InputError(path + ": not an RGB PFM image");
-    if (!(scale < 0.0)) throw InputError(path + ": big-endian PFM (positive scale) is not supported");
-    std::vector<float> rows(size_t(3) * width * height);
-    const size_t rowFloats = size_t(3) * width;
-    for (int y = height - 1; y >= 0; --y) {
-        unsigned char bytes[4];
-        for (size_t i = 0; i < rowFloats; ++i) {
-            if (!in.read(reinterpret_cast<char*>(bytes), 4)) throw InputError(path + ": truncated PFM image");
-            const uint32_t bits = uint32_t(bytes[0]) | uint32_t(bytes[1]) << 8 | uint32_t(bytes[2]) << 16 |
-                                  uint32_t(bytes[3]) << 24;
-            std::memcpy(&rows[size_t(y) * rowFloats + i], &bits, 4);
-        }
-    }
-    return rows;
-}
 
 inline double meanOf(const std::vector<float>& values) {
     return std::accumulate(values.begin(), values.end(), 0.0) / double(values.size());
@@ -73,17 +51,21 @@ inline std::vector<Curve> peerCurves(const std::string& csvPath, const std::stri
         const long threads = std::strtol(fields[2].c_str(), &end, 10), spp = std::strtol(fields[3].c_str(), &end, 10);
         const double seconds = std::strtod(fields[4].c_str(), &end);
         if (threads < 1 || spp < 1 || !(seconds >= 0.0)) throw InputError(where + ": bad threads, spp or seconds");
-        int w = 0, h = 0;
-        const std::vector<float> image = readPfm((folder / fields[5]).string(), w, h);
-        if (w != width || h != height)
-            throw InputError(where + ": image is " + std::to_string(w) + "x" + std::to_string(h) + ", the scene " +
-                             std::to_string(width) + "x" + std::to_string(height));
+        FloatImage image;
+        try {
+            image = readFloatImage((folder / fields[5]).string());
+        } catch (const std::runtime_error& e) {
+            throw InputError(where + ": " + e.what());
+        }
+        if (image.width != width || image.height != height)
+            throw InputError(where + ": image is " + std::to_string(image.width) + "x" + std::to_string(image.height) +
+                             ", the scene " + std::to_string(width) + "x" + std::to_string(height));
         if (curves.empty() || curves.back().method != fields[1] || curves.back().threads != int(threads)) {
             curves.push_back({fields[1], SamplerKind::Independent, {}, 0.0});
             curves.back().threads = int(threads);
             curves.back().peer = true;
         }
-        curves.back().points.push_back({int(spp), seconds, imageErrors(image, reference.rgb, reference.variance)});
+        curves.back().points.push_back({int(spp), seconds, imageErrors(image.rgb, reference.rgb, reference.variance)});
     }
     return curves;
 }

@@ -192,14 +192,8 @@ TEST_CASE("convergence: CSV rows and plot styles") {
 
 TEST_CASE("convergence: a peer's PFM images become a curve against our reference") {
     test::ScratchDir dir;
-    // 2x1 pixels; writePfm stores the bottom row first, readPfm gives the top row first.
-    const std::vector<float> top = {1, 2, 3, 4, 5, 6}, bottom = {7, 8, 9, 10, 11, 12};
-    std::vector<float> image = top;
-    image.insert(image.end(), bottom.begin(), bottom.end());
+    const std::vector<float> image = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12};  // 2x2 pixels
     REQUIRE(platform::writePfm(dir.file("a.pfm"), 2, 2, image.data()).empty());
-    int w = 0, h = 0;
-    CHECK(readPfm(dir.file("a.pfm"), w, h) == image);
-    CHECK((w == 2 && h == 2));
 
     std::vector<float> half = image;
     for (float& v : half) v *= 0.5f;
@@ -219,7 +213,8 @@ TEST_CASE("convergence: a peer's PFM images become a curve against our reference
     dir.write("bad.csv", "header\nbox,cycles,1\n");
     CHECK_THROWS_AS(peerCurves(dir.file("bad.csv"), "box", 2, 2, reference), InputError);
     dir.write("short.pfm", "PF\n2 2\n-1.0\n1234");
-    CHECK_THROWS_AS(readPfm(dir.file("short.pfm"), w, h), InputError);
+    dir.write("short.csv", "scene,method,threads,spp,seconds,image\nbox,cycles,1,1,0.5,short.pfm\n");
+    CHECK_THROWS_AS(peerCurves(dir.file("short.csv"), "box", 2, 2, reference), InputError);  // one line, no crash
 }
 
 TEST_CASE("convergence: time to a peer's RMSE, ours over theirs, thread counts in the labels") {

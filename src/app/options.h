@@ -20,11 +20,11 @@ struct Options {
     int threads = 0;  // 0: all hardware threads
     std::string integrator = "pt-mis";
     IntegratorSettings integratorSettings;
-    LightSelection lightSelection = LightSelection::Power;
+    LightSelection lightSelection = LightSelection::Auto;
     int bounces = -1;  // >= 0: also write per-bounce images 0..bounces
     std::optional<int> width, height;
     uint64_t seed = 0;
-    SamplerKind sampler = SamplerKind::Independent;
+    SamplerKind sampler = SamplerKind::Sobol;
     int tile = 16;
     std::string statsPath;
     std::string checkpointPath;     // default: <first output>.checkpoint.film
