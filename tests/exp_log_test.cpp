@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <functional>
 
 #include "core/exp_log.h"
@@ -20,16 +19,8 @@ double ulpError(float got, double exact) {
     return std::fabs(double(got) - exact) / ulp;
 }
 
-float fromBits(uint32_t b) {
-    float f;
-    std::memcpy(&f, &b, sizeof f);
-    return f;
-}
-uint32_t toBits(float f) {
-    uint32_t b;
-    std::memcpy(&b, &f, sizeof b);
-    return b;
-}
+float fromBits(uint32_t b) { return detail::bitsToFloat(b); }
+uint32_t toBits(float f) { return detail::floatToBits(f); }
 
 // The largest error of f against exact over the floats of [lo, hi] of one sign, every
 // step-th bit pattern and both ends.
