@@ -1,5 +1,5 @@
 # Plain GNU make. Targets: all (build/render), render, test, bench, bench-tools, bench-embree, bench-smallvcm,
-# bench-cycles, report, stability, fuzz, deps, clean.
+# bench-cycles, bench-goal, report, stability, fuzz, deps, clean.
 # Options: OPENMP=0|1  SIMD=auto|scalar|sse4|avx2|avx512  DEBUG=1
 #          SANITIZE=address,undefined  CXX=clang++  MPI=1 (also build/render-mpi)  FUZZ_SECONDS=60
 #          KERNEL_FEATURES=MASK (path-tracing kernels with only these features, src/integrator/kernel.h)
@@ -166,6 +166,14 @@ bench-cycles: $(BUILD)/bench/converge
 # SmallVCM side by side (bench/README.md): its path tracer against ours on its Cornell
 # scenes, Mpaths/s and time to equal error. SmallVCM is not part of this repository: pass
 # its binary, SMALLVCM=/path/to/smallvcm. Never a dependency of the renderer or of make test.
+# Every figure of the convergence goal in one command (bench/README.md, "The goal against
+# Cycles and SmallVCM"): make bench-cycles on the Cornell box, then make bench-smallvcm
+# (SMALLVCM=/path/to/smallvcm) on SmallVCM's scenes, one after the other.
+.PHONY: bench-goal
+bench-goal:
+	$(MAKE) bench-cycles
+	$(MAKE) bench-smallvcm
+
 .PHONY: bench-smallvcm
 bench-smallvcm: $(BUILD)/render $(BUILD)/bench/smallvcm_compare
 	@if [ -z "$(SMALLVCM)" ]; then \
