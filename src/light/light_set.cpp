@@ -170,7 +170,14 @@ LightSet::LightSet(const Scene& scene, LightSelection selection, TriangleSamplin
         if (!(phi > 0.0)) continue;
         const auto [it, added] = emitters.emplace(geometryKey(scene, prim), uint32_t(lights_.size()));
         if (added) {
-            lights_.push_back({Kind::Area, prim});
+            Light light{Kind::Area, prim};
+            if (prim < scene.triangles.size()) {
+                const Triangle& tri = scene.triangles[prim];
+                const Vec3& p0 = scene.positions[tri.v[0]];
+                light.normal = glm::normalize(glm::cross(scene.positions[tri.v[1]] - p0, scene.positions[tri.v[2]] - p0));
+                light.area = primitiveArea(scene, prim);
+            }
+            lights_.push_back(light);
             power.push_back(phi);
         } else {
             duplicateOf_[prim] = it->second;
@@ -409,7 +416,7 @@ bool LightSet::sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample
         const Vec3& p0 = scene_.positions[tri.v[0]];
         const Vec3& p1 = scene_.positions[tri.v[1]];
         const Vec3& p2 = scene_.positions[tri.v[2]];
-        n = glm::normalize(glm::cross(p1 - p0, p2 - p0));
+        n = light.normal;
         mat = tri.material;
         // A one-sided emitter seen from behind gives nothing: skip the sampling.
         if (!scene_.materials[mat].twoSidedEmission && !(glm::dot(n, p - p0) > 0.0f)) return false;
@@ -445,7 +452,8 @@ bool LightSet::sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample
     if (isBlack(out.emitted) || !(cosLight > 0.0f)) return false;
     out.target = offsetRayOrigin(q, qError, n, -out.wi);
     out.finite = true;
-    out.pdf = solidAnglePdf > 0.0f ? solidAnglePdf : dist2 / (cosLight * primitiveArea(scene_, light.index));
+    const float area = light.index < scene_.triangles.size() ? light.area : primitiveArea(scene_, light.index);
+    out.pdf = solidAnglePdf > 0.0f ? solidAnglePdf : dist2 / (cosLight * area);
     out.delta = false;
     return true;
 }

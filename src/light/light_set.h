@@ -99,6 +99,10 @@ private:
     struct Light {
         Kind kind;
         uint32_t index;  // primitive id, or index into the scene's point/directional lists
+        // A triangle light's unit normal and area, which every light sample needs: the
+        // same values surfaceAt and primitiveArea compute, kept (zero for other lights).
+        Vec3 normal{0.0f};
+        float area = 0.0f;
     };
 
     bool sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample& out) const;
