@@ -23,7 +23,8 @@
 #
 # Both sides render 512x512 (SmallVCM's only size), one camera path per pixel per
 # iteration, and are timed by the wall clock of the whole process, back to back.
-# Path length 10 (SmallVCM's default) = our --max-depth 10. The errors are RMSEs against
+# Path length 10 (SmallVCM's default) = our --max-depth 10, with --min-depth 0 --sampler
+# independent for SmallVCM's estimator (its roulette, plain random numbers). The errors are RMSEs against
 # a reference of ours made of two independent halves, its own noise subtracted
 # (build/bench/smallvcm_compare rmse): SmallVCM and `--max-depth 10` against the
 # length-10 reference, our default (unbiased, no length limit) against the unlimited one.
@@ -46,6 +47,10 @@ REF_SPP=${REF_SPP:-128}
 VERIFY=${VERIFY:-1}
 OUT=${OUT:-out/smallvcm}
 readonly PIXELS=$((512 * 512)) MAX_PATH=10
+# Ours as SmallVCM's estimator is (roulette with the reflectance from the first hit, plain
+# random numbers), so that a path costs the same work on both sides; our defaults start
+# roulette at the third hit and draw Sobol points, longer and dearer paths of less noise.
+readonly AS_SMALLVCM=(--max-depth "$MAX_PATH" --min-depth 0 --sampler independent)
 mkdir -p "$OUT/ref"
 OUT=$(realpath "$OUT")
 
@@ -90,7 +95,7 @@ for entry in $SCENES; do
         base="$OUT/$name-t$t"
         # Back to back, so both see the same load.
         timed "$base-smallvcm" "$t" "$SMALLVCM" -s "$id" -a pt -i "$ITERATIONS" -o "$base-smallvcm.hdr"
-        timed "$base-ours10" "$t" "$RENDER" "$name" --max-depth "$MAX_PATH" --spp "$ITERATIONS" --threads "$t" --seed 1 -o "$base-ours10.pfm"
+        timed "$base-ours10" "$t" "$RENDER" "$name" "${AS_SMALLVCM[@]}" --spp "$ITERATIONS" --threads "$t" --seed 1 -o "$base-ours10.pfm"
         timed "$base-oursdef" "$t" "$RENDER" "$name" --spp "$ITERATIONS" --threads "$t" --seed 1 -o "$base-oursdef.pfm"
         grep -q "^Scene: " "$base-smallvcm.log" || die "$SMALLVCM printed no scene for -s $id (see $base-smallvcm.log)"
         tS=$(wallOf "$base-smallvcm") t10=$(wallOf "$base-ours10") tDef=$(wallOf "$base-oursdef")
@@ -123,7 +128,7 @@ echo "Columns: Mpaths/s = iterations x 512^2 / wall seconds of the process; rati
 echo "per CPU s: the same per CPU second of the process (user + system; on a loaded machine the fairer"
 echo "figure on 1 thread; on more it counts the threads' waiting too)."
 echo "\"s to it\": the seconds ours needs for SmallVCM's RMSE, from its own RMSE at $ITERATIONS spp"
-echo "(L10: --max-depth $MAX_PATH against the length-$MAX_PATH reference; default: no limit, against the unlimited"
+echo "(L10: ${AS_SMALLVCM[*]}, SmallVCM's estimator, against the length-$MAX_PATH reference; default: no limit, against the unlimited"
 echo "reference); ratio = that / SmallVCM's seconds (goal: at most 0.2)."
 [ "$VERIFY" = 1 ] && echo "Verification: ours default rendered at the predicted spp (rounded up): its seconds and RMSE."
 echo "CPU use = CPU seconds / (wall seconds x threads): below about 0.9 the run shared its cores."
