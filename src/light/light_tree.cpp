@@ -197,29 +197,37 @@ RT_LIGHT_TREE_INLINE void LightTree::childWeights(uint32_t c, const Vec3& p, flo
     w1 = nodes_[c + 1].power;
 }
 
-bool LightTree::sample(const Vec3& p, float u, uint32_t& light, float& pmf) const {
-    if (nodes_.empty()) return false;
+template <class GoRight>
+uint32_t LightTree::descend(const Vec3& p, float& prob, GoRight goRight) const {
     uint32_t i = 0;
-    float prob = 1.0f;
     while (!nodes_[i].leaf()) {
         const uint32_t c = nodes_[i].index();
         float w0, w1;
         childWeights(c, p, w0, w1);
-        // The first child with probability w0 / (w0 + w1): u (w0 + w1) < w0, without
-        // waiting for the division, which only the probability needs; u is rescaled into
-        // the chosen child's interval and used again below.
         const float p0 = w0 / (w0 + w1);
-        const float x = u * (w0 + w1);
-        if (x < w0) {
-            u = std::min(x / w0, kOneBelow);
-            prob *= p0;
-            i = c;
-        } else {
-            u = std::min((x - w0) / w1, kOneBelow);
+        if (goRight(w0, w1)) {
             prob *= 1.0f - p0;
             i = c + 1;
+        } else {
+            prob *= p0;
+            i = c;
         }
     }
+    return i;
+}
+
+bool LightTree::sample(const Vec3& p, float u, uint32_t& light, float& pmf) const {
+    if (nodes_.empty()) return false;
+    float prob = 1.0f;
+    // The first child with probability w0 / (w0 + w1): u (w0 + w1) < w0, without waiting
+    // for the division, which only the probability needs; u is rescaled into the chosen
+    // child's interval and used again below.
+    const uint32_t i = descend(p, prob, [&u](float w0, float w1) {
+        const float x = u * (w0 + w1);
+        const bool right = !(x < w0);
+        u = right ? std::min((x - w0) / w1, kOneBelow) : std::min(x / w0, kOneBelow);
+        return right;
+    });
     if (nodes_[i].cluster()) {
         const Cluster& k = clusters_[nodes_[i].index()];
         const float* first = cdf_.data() + k.first;
@@ -235,24 +243,13 @@ bool LightTree::sample(const Vec3& p, float u, uint32_t& light, float& pmf) cons
 
 float LightTree::pmf(const Vec3& p, uint32_t light) const {
     if (nodes_.empty()) return 0.0f;
-    uint64_t trail = trails_[light];
-    uint32_t i = 0;
+    uint64_t trail = trails_[light];  // the light's own path, a bit a level
     float prob = 1.0f;
-    // The same arithmetic as sample(), along the light's own path.
-    while (!nodes_[i].leaf()) {
-        const uint32_t c = nodes_[i].index();
-        float w0, w1;
-        childWeights(c, p, w0, w1);
-        const float p0 = w0 / (w0 + w1);
-        if (trail & 1) {
-            prob *= 1.0f - p0;
-            i = c + 1;
-        } else {
-            prob *= p0;
-            i = c;
-        }
+    const uint32_t i = descend(p, prob, [&trail](float, float) {
+        const bool right = trail & 1;
         trail >>= 1;
-    }
+        return right;
+    });
     if (nodes_[i].cluster()) prob *= slotProbability(clusters_[nodes_[i].index()], slotOf_[light]);
     return prob;
 }

@@ -71,6 +71,11 @@ private:
     };
     // Children c and c + 1 are taken from p in proportion to w0 and w1 (sample() and pmf()).
     void childWeights(uint32_t c, const Vec3& p, float& w0, float& w1) const;
+    // From the root to a leaf (returned), the second child wherever goRight(w0, w1) says,
+    // each step's probability multiplied into prob: sample() and pmf() share it, so the
+    // probability of a light is the same bits both ways.
+    template <class GoRight>
+    uint32_t descend(const Vec3& p, float& prob, GoRight goRight) const;
     void build(std::vector<Item>& items, size_t begin, size_t end, uint32_t node, uint64_t trail, int depth);
 
     // A leaf of several lights: slots [first, first + count), chosen by cdf_ over them.
