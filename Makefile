@@ -163,9 +163,16 @@ bench-cycles: $(BUILD)/bench/converge
 	fi
 	bash bench/cycles/run.sh $(CYCLES_SCENE) $(CYCLES_SIZE) $(CYCLES_SPP) $(CYCLES_THREADS) $(CYCLES_OUT) $(CYCLES_SAMPLE_OFFSET)
 	$(CYCLES_CONVERGE) --out $(CYCLES_OUT)/report
+
 # SmallVCM side by side (bench/README.md): its path tracer against ours on its Cornell
 # scenes, Mpaths/s and time to equal error. SmallVCM is not part of this repository: pass
 # its binary, SMALLVCM=/path/to/smallvcm. Never a dependency of the renderer or of make test.
+.PHONY: bench-smallvcm
+bench-smallvcm: $(BUILD)/render $(BUILD)/bench/smallvcm_compare
+	@if [ -z "$(SMALLVCM)" ]; then \
+	  echo "bench-smallvcm: set SMALLVCM=/path/to/smallvcm (bench/README.md, \"SmallVCM side by side\")"; exit 2; fi
+	SMALLVCM="$(SMALLVCM)" RENDER=$(BUILD)/render COMPARE=$(BUILD)/bench/smallvcm_compare bash bench/smallvcm.sh
+
 # Every figure of the convergence goal in one command (bench/README.md, "The goal against
 # Cycles and SmallVCM"): make bench-cycles on the Cornell box, then make bench-smallvcm
 # (SMALLVCM=/path/to/smallvcm) on SmallVCM's scenes, one after the other.
@@ -173,12 +180,6 @@ bench-cycles: $(BUILD)/bench/converge
 bench-goal:
 	$(MAKE) bench-cycles
 	$(MAKE) bench-smallvcm
-
-.PHONY: bench-smallvcm
-bench-smallvcm: $(BUILD)/render $(BUILD)/bench/smallvcm_compare
-	@if [ -z "$(SMALLVCM)" ]; then \
-	  echo "bench-smallvcm: set SMALLVCM=/path/to/smallvcm (bench/README.md, \"SmallVCM side by side\")"; exit 2; fi
-	SMALLVCM="$(SMALLVCM)" RENDER=$(BUILD)/render COMPARE=$(BUILD)/bench/smallvcm_compare bash bench/smallvcm.sh
 
 # Convergence report (bench/converge): error against time of every method (the path
 # tracers with both samplers) on cornell and a glossy scene, into out/report/
