@@ -79,4 +79,20 @@ inline float atan2NonNegative(float y, float x) {
     return x < 0.0f ? (kPiHi - firstQuadrant) + kPiLo : firstQuadrant;
 }
 
+// sin and cos of any angle x (radians) of moderate size, through sinCosTurns: x / (2 pi)
+// reduced to its fraction of a turn, which rounds to about 1e-7 absolute: for the light
+// tree's build, where the angles only shape the tree, not for the warps.
+inline SinCos sinCosAngle(float x) {
+    float turns = x * (0.5f / kPi);
+    turns -= float(int(turns));
+    if (turns < 0.0f) turns += 1.0f;
+    return sinCosTurns(turns);
+}
+
+// acos x for x in [-1, 1] (clamped), as atan2(sqrt((1 - x)(1 + x)), x).
+inline float acosClamped(float x) {
+    const float c = x < -1.0f ? -1.0f : (x > 1.0f ? 1.0f : x);
+    return atan2NonNegative(std::sqrt((1.0f - c) * (1.0f + c)), c);
+}
+
 }  // namespace rt

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "core/math.h"
+#include "core/trig.h"
 
 namespace rt {
 
@@ -28,7 +29,7 @@ inline LightCone unite(const LightCone& a, const LightCone& b) {
     const LightCone& wide = a.theta >= b.theta ? a : b;
     const LightCone& narrow = a.theta >= b.theta ? b : a;
     const float cosD = std::clamp(glm::dot(wide.axis, narrow.axis), -1.0f, 1.0f);
-    const float thetaD = std::acos(cosD);
+    const float thetaD = acosClamped(cosD);
     if (std::min(thetaD + narrow.theta, kPi) <= wide.theta) return wide;
     const float theta = 0.5f * (wide.theta + thetaD + narrow.theta);
     if (theta >= kPi) return LightCone::around(wide.axis, kPi);
@@ -37,7 +38,8 @@ inline LightCone unite(const LightCone& a, const LightCone& b) {
     const float len = glm::length(ortho);
     if (!(len > 1e-7f)) return LightCone::around(wide.axis, kPi);  // opposite axes
     const float turn = theta - wide.theta;
-    const Vec3 axis = glm::normalize(std::cos(turn) * wide.axis + std::sin(turn) * (ortho / len));
+    const SinCos t = sinCosAngle(turn);
+    const Vec3 axis = glm::normalize(t.cos * wide.axis + t.sin * (ortho / len));
     // Rounding of the turned axis: widen by a little so both cones stay inside.
     return LightCone::around(axis, std::min(kPi, theta + 1e-5f));
 }
@@ -67,9 +69,9 @@ inline LightBounds unite(const LightBounds& a, const LightBounds& b) {
 // the cone's emission can reach, cosine weighted past theta_o. The build's cost.
 inline float orientationMeasure(const LightCone& c) {
     const float thetaO = c.theta, thetaW = std::min(thetaO + 0.5f * kPi, kPi);
-    const float sinO = std::sin(thetaO), cosO = std::cos(thetaO);
-    return 2.0f * kPi * (1.0f - cosO) +
-           0.5f * kPi * (2.0f * thetaW * sinO - std::cos(thetaO - 2.0f * thetaW) - 2.0f * thetaO * sinO + cosO);
+    const SinCos o = sinCosAngle(thetaO);
+    return 2.0f * kPi * (1.0f - o.cos) +
+           0.5f * kPi * (2.0f * thetaW * o.sin - sinCosAngle(thetaO - 2.0f * thetaW).cos - 2.0f * thetaO * o.sin + o.cos);
 }
 
 }  // namespace rt

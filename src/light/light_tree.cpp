@@ -61,8 +61,9 @@ void LightTree::build(std::vector<Item>& items, size_t begin, size_t end, uint32
         n.radius = 0.5f * glm::length(diag) * (1.0f + 1e-5f) + 1e-6f * maxComponent(glm::abs(n.center));
         n.axis = all.cone.axis;
         // theta_o = pi gives -1 exactly; rounding of cos only matters at the edge of the cone.
-        n.cosTheta = all.cone.theta >= kPi ? -1.0f : std::cos(all.cone.theta);
-        n.sinTheta = all.cone.theta >= kPi ? 0.0f : std::sin(all.cone.theta);
+        const SinCos theta = sinCosAngle(all.cone.theta);
+        n.cosTheta = all.cone.theta >= kPi ? -1.0f : theta.cos;
+        n.sinTheta = all.cone.theta >= kPi ? 0.0f : theta.sin;
         n.power = all.power;
         n.word = all.twoSided ? Node::kTwoSided : 0u;
     }
