@@ -166,16 +166,17 @@ LightSet::LightSet(const Scene& scene, LightSelection selection, TriangleSamplin
         const uint32_t mat = prim < scene.triangles.size()
                                  ? scene.triangles[prim].material
                                  : scene.spheres[prim - scene.triangles.size()].material;
-        const double phi = areaLightPower(scene.materials[mat], primitiveArea(scene, prim));
+        const float area = primitiveArea(scene, prim);
+        const double phi = areaLightPower(scene.materials[mat], area);
         if (!(phi > 0.0)) continue;
         const auto [it, added] = emitters.emplace(geometryKey(scene, prim), uint32_t(lights_.size()));
         if (added) {
             Light light{Kind::Area, prim};
+            light.area = area;
             if (prim < scene.triangles.size()) {
                 const Triangle& tri = scene.triangles[prim];
                 const Vec3& p0 = scene.positions[tri.v[0]];
                 light.normal = glm::normalize(glm::cross(scene.positions[tri.v[1]] - p0, scene.positions[tri.v[2]] - p0));
-                light.area = primitiveArea(scene, prim);
             }
             lights_.push_back(light);
             power.push_back(phi);
@@ -275,9 +276,9 @@ void LightSet::buildTree(const std::vector<double>& power) {
             b.lo = glm::min(p0, glm::min(p1, p2));
             b.hi = glm::max(p0, glm::max(p1, p2));
             // The emitting front, as sampleArea and emittedRadiance take it.
-            b.cone = LightCone::around(glm::normalize(glm::cross(p1 - p0, p2 - p0)), 0.0f);
+            b.cone = LightCone::around(light.normal, 0.0f);
             b.twoSided = scene_.materials[tri.material].twoSidedEmission;
-            b.area = primitiveArea(scene_, light.index);
+            b.area = light.area;
         } else {
             const Sphere& s = scene_.spheres[light.index - scene_.triangles.size()];
             b.lo = s.center - Vec3(s.radius);
@@ -452,8 +453,7 @@ bool LightSet::sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample
     if (isBlack(out.emitted) || !(cosLight > 0.0f)) return false;
     out.target = offsetRayOrigin(q, qError, n, -out.wi);
     out.finite = true;
-    const float area = light.index < scene_.triangles.size() ? light.area : primitiveArea(scene_, light.index);
-    out.pdf = solidAnglePdf > 0.0f ? solidAnglePdf : dist2 / (cosLight * area);
+    out.pdf = solidAnglePdf > 0.0f ? solidAnglePdf : dist2 / (cosLight * light.area);
     out.delta = false;
     return true;
 }

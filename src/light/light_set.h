@@ -99,8 +99,9 @@ private:
     struct Light {
         Kind kind;
         uint32_t index;  // primitive id, or index into the scene's point/directional lists
-        // A triangle light's unit normal and area, which every light sample needs: the
-        // same values surfaceAt and primitiveArea compute, kept (zero for other lights).
+        // An area light's area and a triangle light's unit normal, which every light
+        // sample needs: the values primitiveArea and surfaceAt compute, kept (zero where
+        // they do not apply).
         Vec3 normal{0.0f};
         float area = 0.0f;
     };
