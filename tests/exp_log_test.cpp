@@ -19,8 +19,8 @@ double ulpError(float got, double exact) {
     return std::fabs(double(got) - exact) / ulp;
 }
 
-float fromBits(uint32_t b) { return detail::bitsToFloat(b); }
-uint32_t toBits(float f) { return detail::floatToBits(f); }
+float fromBits(uint32_t b) { return bitsToFloat(b); }
+uint32_t toBits(float f) { return floatToBits(f); }
 
 // The largest error of f against exact over the floats of [lo, hi] of one sign, every
 // step-th bit pattern and both ends.

@@ -4,7 +4,6 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <memory>
 #include <optional>
 #include <string>
@@ -64,14 +63,8 @@ public:
     static PacketMask queryableLanes(const RayPacket& rays, PacketMask active);
 
     // The float just below tMax > 0 (+inf: the largest finite one): any-hit queries
-    // are open at tMax. std::nextafter without its library call.
-    static float openEnd(float tMax) {
-        uint32_t bits;
-        std::memcpy(&bits, &tMax, sizeof bits);
-        --bits;
-        std::memcpy(&tMax, &bits, sizeof bits);
-        return tMax;
-    }
+    // are open at tMax.
+    static float openEnd(float tMax) { return nextFloatDown(tMax); }
 
 protected:
     // The layouts' kernels, called with queryable rays only.

@@ -4,7 +4,6 @@
 // against double precision.
 #pragma once
 #include <cstdint>
-#include <cstring>
 
 #include "core/math.h"
 
@@ -15,17 +14,6 @@ namespace detail {
 // is exact for |k| < 2^8 and the reduction x - k ln 2 loses nothing to it.
 constexpr float kLn2Hi = 0.693145751953125f;
 constexpr float kLn2Lo = 1.428606765330187e-6f;
-
-inline float bitsToFloat(uint32_t b) {
-    float f;
-    std::memcpy(&f, &b, sizeof f);
-    return f;
-}
-inline uint32_t floatToBits(float f) {
-    uint32_t b;
-    std::memcpy(&b, &f, sizeof b);
-    return b;
-}
 
 // e^r - 1 for |r| <= ln(2)/2: Taylor through r^8, whose first omitted term is below
 // 0.347^9 / 9! = 2.0e-10 of a result of at least |r| / 2.
@@ -49,7 +37,7 @@ inline ExpReduction reduceExp(float x) {
 }
 
 // 2^k for -126 <= k <= 127, from the bits.
-inline float powerOfTwo(int k) { return bitsToFloat(uint32_t(127 + k) << 23); }
+inline float powerOfTwo(int k) { return rt::bitsToFloat(uint32_t(127 + k) << 23); }
 
 }  // namespace detail
 
@@ -85,9 +73,9 @@ inline float flog(float x) {
         e = -23;
     }
     // x = 2^e m with m in [sqrt(1/2), sqrt(2)): exact, from the bits.
-    const uint32_t bits = detail::floatToBits(x);
+    const uint32_t bits = floatToBits(x);
     e += int(bits >> 23) - 127;
-    float m = detail::bitsToFloat((bits & 0x007fffffu) | 0x3f800000u);
+    float m = bitsToFloat((bits & 0x007fffffu) | 0x3f800000u);
     if (m > 1.41421356f) {
         m *= 0.5f;
         ++e;

@@ -30,16 +30,25 @@ inline bool isFinite(const Vec3& v) {
 }
 inline float sqr(float x) { return x * x; }
 
+// A float's bits and back.
+inline uint32_t floatToBits(float f) {
+    uint32_t b;
+    std::memcpy(&b, &f, sizeof b);
+    return b;
+}
+inline float bitsToFloat(uint32_t b) {
+    float f;
+    std::memcpy(&f, &b, sizeof f);
+    return f;
+}
+
 // std::nextafter(x, +-infinity) without its library call (pbrt-v3 sec. 3.9.1): the
 // neighbouring float above or below x; infinities toward themselves stay.
 inline float nextFloatUp(float x) {
     if (x == kInfinity) return x;
     if (x == 0.0f) x = 0.0f;  // -0 steps up as +0
-    uint32_t bits;
-    std::memcpy(&bits, &x, sizeof bits);
-    bits = x >= 0.0f ? bits + 1 : bits - 1;
-    std::memcpy(&x, &bits, sizeof bits);
-    return x;
+    const uint32_t bits = floatToBits(x);
+    return bitsToFloat(x >= 0.0f ? bits + 1 : bits - 1);
 }
 inline float nextFloatDown(float x) { return -nextFloatUp(-x); }
 

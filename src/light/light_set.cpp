@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cstring>
 #include <map>
 
 #include "core/spawn.h"
@@ -35,25 +34,19 @@ float sceneRadius(const Scene& scene) {
 // centre and radius.
 using GeometryKey = std::array<uint32_t, 10>;
 
-uint32_t bitsOf(float x) {
-    uint32_t b;
-    std::memcpy(&b, &x, sizeof b);
-    return b;
-}
-
 GeometryKey geometryKey(const Scene& scene, uint32_t prim) {
     GeometryKey key{};
     if (prim < scene.triangles.size()) {
         std::array<std::array<uint32_t, 3>, 3> corners;
         for (int i = 0; i < 3; ++i) {
             const Vec3& p = scene.positions[scene.triangles[prim].v[i]];
-            corners[i] = {bitsOf(p.x), bitsOf(p.y), bitsOf(p.z)};
+            corners[i] = {floatToBits(p.x), floatToBits(p.y), floatToBits(p.z)};
         }
         const int first = int(std::min_element(corners.begin(), corners.end()) - corners.begin());
         for (int i = 0; i < 9; ++i) key[i] = corners[(first + i / 3) % 3][i % 3];
     } else {
         const Sphere& s = scene.spheres[prim - scene.triangles.size()];
-        key = {bitsOf(s.center.x), bitsOf(s.center.y), bitsOf(s.center.z), bitsOf(s.radius), 0, 0, 0, 0, 0, 1};
+        key = {floatToBits(s.center.x), floatToBits(s.center.y), floatToBits(s.center.z), floatToBits(s.radius), 0, 0, 0, 0, 0, 1};
     }
     return key;
 }
