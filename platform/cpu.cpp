@@ -2,7 +2,10 @@
 #include "platform/simd.h"
 
 #if defined(__linux__)
+#include <unistd.h>
+
 #include <fstream>
+#include <sstream>
 #endif
 
 namespace platform {
@@ -25,6 +28,27 @@ std::string cpuName() {
     }
 #endif
     return "unknown";
+}
+
+MachineCpuTime machineCpuTime() {
+    MachineCpuTime t;
+#if defined(__linux__)
+    std::ifstream in("/proc/stat");
+    const long ticksPerSecond = sysconf(_SC_CLK_TCK);
+    for (std::string line; std::getline(in, line) && line.compare(0, 3, "cpu") == 0;) {
+        if (line.size() > 3 && line[3] >= '0' && line[3] <= '9') {
+            ++t.cpus;
+            continue;
+        }
+        // cpu user nice system idle iowait irq softirq steal: all but idle and iowait.
+        std::istringstream fields(line.substr(3));
+        double ticks[8] = {};
+        for (double& v : ticks) fields >> v;
+        if (!fields || ticksPerSecond <= 0) return {};
+        t.busySeconds = (ticks[0] + ticks[1] + ticks[2] + ticks[5] + ticks[6] + ticks[7]) / double(ticksPerSecond);
+    }
+#endif
+    return t;
 }
 
 }  // namespace platform

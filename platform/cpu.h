@@ -14,4 +14,13 @@ int simdWidthFloats();
 // The "model name" of /proc/cpuinfo on Linux; "unknown" where there is none.
 std::string cpuName();
 
+// The busy processor time of the whole machine so far, every program's, summed over its
+// processors (a virtual machine's stolen time counts as busy), and how many processors
+// that is. Linux: /proc/stat; cpus is 0 where unknown.
+struct MachineCpuTime {
+    double busySeconds = 0.0;
+    int cpus = 0;
+};
+MachineCpuTime machineCpuTime();
+
 }  // namespace platform

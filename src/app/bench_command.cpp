@@ -1,8 +1,12 @@
-// render --bench [--bench-scale F] [--threads N] [--results DIR] [--quiet]: the fixed
-// benchmark workload of perf/bench_workload.h, a table on stdout and the same figures
-// as JSON in DIR (default bench/results) under a UTC timestamped name. Exit 0; 1 when
-// a checksum or ray answer differs between thread counts or kernels; 2 for bad
-// arguments; 128 + signal when Ctrl-C or SIGTERM stops it (no JSON is written then).
+// render --bench [--bench-scale F] [--threads N] [--results DIR] [--baseline OLD.json]
+// [--quiet]: the fixed benchmark workload of perf/bench_workload.h, a table on stdout and
+// the same figures as JSON in DIR (default bench/results) under a UTC timestamped name;
+// with --baseline, each figure against OLD.json's and a verdict (perf/bench_compare.h).
+// Exit 0; 1 when a checksum or ray answer differs between thread counts or kernels; 2
+// for bad arguments or a baseline that cannot be read or compared; 3 for a figure slower
+// than the baseline's beyond the noise, 4 for a checksum that differs from the
+// baseline's; 128 + signal when Ctrl-C or SIGTERM stops it (no JSON is written then).
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdarg>
@@ -17,6 +21,7 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "app/summary.h"
+#include "perf/bench_compare.h"
 #include "perf/bench_workload.h"
 #include "platform/cpu.h"
 #include "platform/image.h"
@@ -35,6 +40,7 @@ struct BenchOptions {
     double scale = 1.0;
     int threads = 0;  // the "all threads" count; 0: every hardware thread
     std::string resultsDir = "bench/results";
+    std::string baseline;  // an earlier run's JSON to compare with; empty: none
     bool help = false;
 };
 
@@ -64,13 +70,14 @@ BenchOptions parseBenchOptions(int argc, char** argv) {
             o.help = true;
             continue;
         }
-        if ((arg == "--bench-scale" || arg == "--threads" || arg == "--results") && !hasValue)
+        if ((arg == "--bench-scale" || arg == "--threads" || arg == "--results" || arg == "--baseline") && !hasValue)
             throw InputError(arg + " needs a value (see render --help)");
         if (arg == "--bench-scale") o.scale = numberArgument(arg, argv[++i], 1e-4, 100.0);
         else if (arg == "--threads") o.threads = integerArgument(arg, argv[++i], 1, 4096);
         else if (arg == "--results") o.resultsDir = argv[++i];
-        else throw InputError("--bench runs a fixed workload and takes only --bench-scale, --threads, --results "
-                              "and --quiet, not '" + arg + "' (see render --help)");
+        else if (arg == "--baseline") o.baseline = argv[++i];
+        else throw InputError("--bench runs a fixed workload and takes only --bench-scale, --threads, --results, "
+                              "--baseline and --quiet, not '" + arg + "' (see render --help)");
     }
     return o;
 }
@@ -92,6 +99,13 @@ std::string hex(uint64_t v) { return formatted("%016llx", static_cast<unsigned l
 std::string jsonList(const std::vector<double>& values) {
     std::string out = "[";
     for (size_t i = 0; i < values.size(); ++i) out += formatted("%s%.4f", i ? ", " : "", values[i]);
+    return out + "]";
+}
+
+// "[[a, b], [c]]": a list per thread count.
+std::string jsonLists(const std::vector<std::vector<double>>& lists) {
+    std::string out = "[";
+    for (size_t i = 0; i < lists.size(); ++i) out += (i ? ", " : "") + jsonList(lists[i]);
     return out + "]";
 }
 
@@ -120,6 +134,23 @@ constexpr const char* kCompiler = "clang " __clang_version__;
 #else
 constexpr const char* kCompiler = "g++ " __VERSION__;
 #endif
+
+// What other programs took of the machine's processors from construction on.
+class OtherCpuMeter {
+public:
+    // Their share of the machine's processor time over wallSeconds; 0 where unknown.
+    double share(double wallSeconds) const {
+        const platform::MachineCpuTime machine = platform::machineCpuTime();
+        if (machine.cpus == 0 || start_.cpus == 0 || !(wallSeconds > 0.0)) return 0.0;
+        const double self = double(std::clock() - selfStart_) / CLOCKS_PER_SEC;
+        const double others = machine.busySeconds - start_.busySeconds - self;
+        return std::clamp(others / (wallSeconds * machine.cpus), 0.0, 1.0);
+    }
+
+private:
+    platform::MachineCpuTime start_ = platform::machineCpuTime();
+    std::clock_t selfStart_ = std::clock();  // this process's processor time, every thread's
+};
 
 // What one run of the benchmark measured, printed as it goes and saved at the end.
 class BenchReport {
@@ -152,6 +183,9 @@ public:
             const RayKindResult& k = r.kinds[kind];
             std::vector<double> mrays;
             for (double s : k.seconds) mrays.push_back(double(k.rays) / s * 1e-6);
+            std::vector<std::vector<double>> passMrays(k.passSeconds.size());
+            for (size_t t = 0; t < k.passSeconds.size(); ++t)
+                for (double s : k.passSeconds[t]) passMrays[t].push_back(double(k.rays) / s * 1e-6);
             const double scaling = mrays.back() / mrays.front();
             rayMrays_.push_back(mrays);
             std::printf("| %s | %zu | %s | %s |", r.spec.scene.c_str(), r.triangles, r.layout.c_str(),
@@ -161,11 +195,12 @@ public:
             std::fflush(stdout);
             json_ += formatted(
                           "%s    {\"scene\": %s, \"triangles\": %zu, \"layout\": %s, \"camera_size\": %d, "
-                          "\"kind\": %s, \"rays\": %zu, \"mrays_per_second\": %s, \"scaling\": %.4f, "
+                          "\"kind\": %s, \"rays\": %zu, \"mrays_per_second\": %s, \"pass_mrays_per_second\": %s, "
+                          "\"scaling\": %.4f, "
                           "\"load\": %s, \"checksum\": \"%s\", \"mismatches\": %zu}",
                           rayRows_++ ? ",\n" : "", jsonString(r.spec.scene).c_str(), r.triangles,
                           jsonString(r.layout).c_str(), r.spec.size, jsonString(kRayKindNames[kind]).c_str(), k.rays,
-                          jsonList(mrays).c_str(), scaling, jsonList(k.load).c_str(), hex(k.checksum).c_str(),
+                          jsonList(mrays).c_str(), jsonLists(passMrays).c_str(), scaling, jsonList(k.load).c_str(), hex(k.checksum).c_str(),
                           k.mismatches);
             if (k.mismatches) problems_.push_back(r.spec.scene + ", " + kRayKindNames[kind] + ": " +
                                                   std::to_string(k.mismatches) + " ray answers differ");
@@ -183,8 +218,10 @@ public:
 
     void addRender(const RenderCase& c, const std::vector<RenderRun>& runs) {
         std::vector<double> mpaths, mrays, cpuUse;
+        std::vector<std::vector<double>> passMpaths;
         bool agree = true;
         for (const RenderRun& run : runs) {
+            passMpaths.push_back(run.passMpaths);
             mpaths.push_back(double(run.stats.paths) / run.stats.seconds * 1e-6);
             mrays.push_back(double(run.stats.rays) / run.stats.seconds * 1e-6);
             cpuUse.push_back(run.cpuUse);
@@ -201,11 +238,12 @@ public:
         std::fflush(stdout);
         json_ += formatted(
                       "%s    {\"scene\": %s, \"integrator\": %s, \"sampler\": \"%s\", \"seed\": %llu, \"width\": %d, "
-                      "\"height\": %d, \"spp\": %d, \"mpaths_per_second\": %s, \"mrays_per_second\": %s, "
+                      "\"height\": %d, \"spp\": %d, \"mpaths_per_second\": %s, \"pass_mpaths_per_second\": %s, "
+                      "\"mrays_per_second\": %s, "
                       "\"scaling\": %.4f, \"cpu_use\": %s, \"checksum\": \"%s\", \"checksums_agree\": %s}",
                       renderRows_++ ? ",\n" : "", jsonString(c.scene).c_str(), jsonString(c.integrator).c_str(),
                       samplerName(c.sampler), static_cast<unsigned long long>(c.seed), c.size, c.size, c.spp,
-                      jsonList(mpaths).c_str(), jsonList(mrays).c_str(), scaling, jsonList(cpuUse).c_str(),
+                      jsonList(mpaths).c_str(), jsonLists(passMpaths).c_str(), jsonList(mrays).c_str(), scaling, jsonList(cpuUse).c_str(),
                       hex(runs.front().checksum).c_str(),
                       agree ? "true" : "false");
         if (!agree)
@@ -213,7 +251,7 @@ public:
     }
 
     // The summary table and line; returns the JSON document.
-    std::string finish(double seconds) {
+    std::string finish(double seconds, double otherCpuShare) {
         const std::vector<double> paths = columnMeans(renderMpaths_), rays = columnMeans(rayMrays_);
         const double peakMiB = double(platform::peakResidentBytes()) / (1024.0 * 1024.0);
         std::printf("\n### Summary (geometric means)\n\n| figure |");
@@ -222,14 +260,15 @@ public:
         printCells(paths, " %.3f |");
         std::printf(" %.2f |\n| Mrays/s (kernels) |", paths.back() / paths.front());
         printCells(rays, " %.2f |");
-        std::printf(" %.2f |\n\npeak memory %.1f MiB, %.1f s in all\n", rays.back() / rays.front(), peakMiB, seconds);
+        std::printf(" %.2f |\n\npeak memory %.1f MiB, %.1f s in all, other programs took %.0f%% of the processors\n",
+                    rays.back() / rays.front(), peakMiB, seconds, 100.0 * otherCpuShare);
         for (const std::string& p : problems_) std::printf("MISMATCH: %s\n", p.c_str());
         return json_ + formatted(
                       "\n  ],\n  \"summary\": {\"mpaths_per_second\": %s, \"path_scaling\": %.4f, "
                       "\"mrays_per_second\": %s, \"ray_scaling\": %.4f, \"peak_memory_bytes\": %zu, "
-                      "\"seconds\": %.3f, \"checksums_agree\": %s}\n}\n",
+                      "\"seconds\": %.3f, \"other_cpu_share\": %.4f, \"checksums_agree\": %s}\n}\n",
                       jsonList(paths).c_str(), paths.back() / paths.front(), jsonList(rays).c_str(),
-                      rays.back() / rays.front(), platform::peakResidentBytes(), seconds,
+                      rays.back() / rays.front(), platform::peakResidentBytes(), seconds, otherCpuShare,
                       problems_.empty() ? "true" : "false");
     }
 
@@ -262,6 +301,31 @@ private:
     std::vector<std::string> problems_;
 };
 
+// The baseline in path, refused unless it ran this workload (the same scale).
+BenchRecord readBaseline(const std::string& path, double scale) {
+    const BenchRecord b = readBenchRecord(path);
+    if (std::fabs(b.scale - scale) > 1e-6 * scale)
+        throw InputError(path, 0, formatted("ran --bench-scale %g, this run %g: no checksum or figure compares "
+                                            "(run with --bench-scale %g)", b.scale, scale, b.scale));
+    return b;
+}
+
+std::string runText(const BenchRecord& r) {
+    return r.utc + ", " + r.cpu + ", SIMD " + r.simd + ", " + r.compiler +
+           formatted(", other programs took %.0f%% of the processors", 100.0 * r.otherCpuShare);
+}
+
+// This run (json, as written to jsonPath) against the baseline: the table, then the
+// verdict as the last line; returns the verdict's exit status.
+int printComparison(const std::string& baselinePath, const BenchRecord& baseline, const std::string& json,
+                        const std::string& jsonPath) {
+    const BenchRecord now = parseBenchRecord(json, jsonPath);
+    const BaselineComparison c = compareWithBaseline(baseline, now);
+    std::printf("\n### Against the baseline %s\n\nbaseline: %s\nthis run: %s\n\n%s\n%s\n", baselinePath.c_str(),
+                runText(baseline).c_str(), runText(now).c_str(), c.table().c_str(), c.verdict().c_str());
+    return c.exitStatus();
+}
+
 int stopped() {
     std::fflush(stdout);
     std::fprintf(stderr, "render: benchmark stopped by signal %d; no results written\n", platform::stopSignal());
@@ -277,6 +341,7 @@ int benchCommand(int argc, char** argv) {
         return 0;
     }
     defaultAccelLayout();  // a bad RT_BVH_LAYOUT fails here, before any output
+    const BenchRecord baseline = o.baseline.empty() ? BenchRecord{} : readBaseline(o.baseline, o.scale);
     std::error_code error;
     std::filesystem::create_directories(o.resultsDir, error);
     const std::string jsonPath = (std::filesystem::path(o.resultsDir) / ("bench-" + utcStamp() + ".json")).string();
@@ -288,6 +353,7 @@ int benchCommand(int argc, char** argv) {
     const Workload workload = benchWorkload(o.scale);
     platform::installStopHandlers();
     const platform::Timer timer;
+    const OtherCpuMeter otherCpu;
     BenchReport report(o, threads);
 
     report.beginRays();
@@ -305,14 +371,16 @@ int benchCommand(int argc, char** argv) {
         }
         report.addRender(c, runs);
     }
-    const std::string json = report.finish(timer.seconds());
+    const double seconds = timer.seconds();
+    const std::string json = report.finish(seconds, otherCpu.share(seconds));
     const std::string written = platform::replaceFileContents(jsonPath, json);
     if (!written.empty()) {
         std::fprintf(stderr, "render: %s\n", written.c_str());
         return 1;
     }
     std::printf("results: %s\n", jsonPath.c_str());
-    return report.agreed() ? 0 : 1;
+    const int verdict = o.baseline.empty() ? 0 : printComparison(o.baseline, baseline, json, jsonPath);
+    return report.agreed() ? verdict : 1;
 }
 
 }  // namespace rt

@@ -17,6 +17,6 @@ struct SampleRendering {
 
 int renderCommand(int argc, char** argv, const SampleRendering& rendering = {});  // render [SCENE] [options]
 int mergeCommand(int argc, char** argv);  // render merge FILE.film... -o OUT...
-int benchCommand(int argc, char** argv);  // render --bench [--bench-scale F] [--threads N] [--results DIR]
+int benchCommand(int argc, char** argv);  // render --bench [--bench-scale F] [--threads N] [--results DIR] [--baseline F]
 
 }  // namespace rt

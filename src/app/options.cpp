@@ -64,7 +64,7 @@ const char* usageText() {
            "              [--checkpoint FILE] [--checkpoint-every S] [--resume FILE] [--shard K/N]\n"
            "              [--kernel auto|generic] [--explain] [--quiet] [--list-scenes] [--help]\n"
            "       render merge FILE.film... -o OUT...\n"
-           "       render --bench [--bench-scale F] [--threads N] [--results DIR]\n"
+           "       render --bench [--bench-scale F] [--threads N] [--results DIR] [--baseline OLD.json]\n"
            "\n"
            "  SCENE            a .scene file, an .obj file, or a built-in name (default: cornell)\n"
            "  -o FILE          output; repeatable; .png (sRGB 8-bit), .ppm (P6), .pfm (linear\n"
@@ -117,7 +117,9 @@ const char* usageText() {
            "  --list-scenes    print the built-in scenes\n"
            "  --bench          the benchmark: a fixed workload (about 25 s on 2 cores), a table on\n"
            "                   stdout, JSON in DIR (default bench/results); --bench-scale F scales\n"
-           "                   its work, --threads N the \"all threads\" runs (bench/README.md)\n";
+           "                   its work, --threads N the \"all threads\" runs (bench/README.md);\n"
+           "                   --baseline OLD.json: each figure's ratio to that run's, a verdict,\n"
+           "                   exit 3 if slower beyond the noise, 4 if a checksum changed\n";
 }
 
 Options parseOptions(int argc, const char* const* argv) {

@@ -69,6 +69,7 @@ RayCaseResult runRayCase(const RayCase& spec, const std::vector<int>& threadCoun
             }
             r.seconds.push_back(times.seconds());
             r.load.push_back(times.wall / times.seconds());
+            r.passSeconds.push_back(times.passes);
         }
     }
     return result;
@@ -89,8 +90,16 @@ RenderRun runRenderCase(const RenderCase& spec, int threads) {
     settings.sampler = spec.sampler;
     Film film(spec.size, spec.size);
     RenderRun run;
+    int passStart = 0;
+    double passStartSeconds = 0.0;
+    const ProgressFn timePass = [&](int done, int, double seconds) {
+        const double paths = double(done - passStart) * spec.size * spec.size;
+        run.passMpaths.push_back(paths / (seconds - passStartSeconds) * 1e-6);
+        passStart = done;
+        passStartSeconds = seconds;
+    };
     const std::clock_t cpuStart = std::clock();  // all threads' processor time
-    run.stats = render(view, *integrator, settings, film, nullptr);
+    run.stats = render(view, *integrator, settings, film, timePass);
     const double cpuSeconds = double(std::clock() - cpuStart) / CLOCKS_PER_SEC;
     run.cpuUse = cpuSeconds / (run.stats.seconds * threads);
     run.checksum = filmChecksum(film);

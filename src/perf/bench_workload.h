@@ -30,6 +30,7 @@ struct RayKindResult {
     size_t rays = 0;               // active rays of one pass
     std::vector<double> seconds;   // per thread count: PassTimes::seconds() over the passes
     std::vector<double> load;      // per thread count: the fastest wall-clock pass / seconds
+    std::vector<std::vector<double>> passSeconds;  // per thread count: PassTimes::passes, one per timed pass
     uint64_t checksum = 0;         // answersChecksum of the first pass
     size_t mismatches = 0;         // rays whose answer differed between passes, thread counts or kernels
 };
@@ -67,6 +68,7 @@ struct RenderRun {
     // Processor time of the whole process over stats.seconds x threads: about 1 when the
     // render had its cores to itself, less on a machine loaded with other work.
     double cpuUse = 0.0;
+    std::vector<double> passMpaths;  // per progressive pass: its paths / its seconds, in millions
 };
 
 RenderRun runRenderCase(const RenderCase& spec, int threads);

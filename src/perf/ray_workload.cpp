@@ -108,6 +108,7 @@ void tracePass(const Accel& accel, const RayWorkload& w, RayKind kind, RayAnswer
     out.prim.assign(set.rays.size(), kNoPrimitive);
     const int tasks = static_cast<int>((set.packets.size() + kPacketsPerTask - 1) / kPacketsPerTask);
     times.task.resize(tasks, 1e30);
+    std::vector<double> taskSeconds(tasks);
     const platform::Timer timer;
     platform::parallelFor(tasks, [&](int task, int) {
         const platform::Timer taskTimer;
@@ -144,9 +145,15 @@ void tracePass(const Accel& accel, const RayWorkload& w, RayKind kind, RayAnswer
                 }
             }
         }
-        times.task[task] = std::min(times.task[task], taskTimer.seconds());
+        taskSeconds[task] = taskTimer.seconds();
     });
     times.wall = std::min(times.wall, timer.seconds());
+    double sum = 0.0;
+    for (int task = 0; task < tasks; ++task) {
+        times.task[task] = std::min(times.task[task], taskSeconds[task]);
+        sum += taskSeconds[task];
+    }
+    times.passes.push_back(sum / platform::threadCount());
 }
 
 size_t mismatches(const RaySet& set, const RayAnswers& got, const RayAnswers& reference) {

@@ -46,10 +46,13 @@ struct RayAnswers {
     std::vector<uint32_t> prim;
 };
 
-// Seconds: each task's fastest run over the passes so far, and the fastest whole pass.
+// Seconds: each task's fastest run over the passes so far, the fastest whole pass, and
+// every pass's own sum of task times over the thread count (its spread is the noise
+// that render --bench --baseline judges a ratio against).
 struct PassTimes {
     std::vector<double> task;
     double wall = 1e30;
+    std::vector<double> passes;
 
     // The time a pass takes when no task is slowed by anything outside it: the sum
     // of the fastest task times over the thread count. On a machine shared with other
@@ -61,8 +64,7 @@ struct PassTimes {
 constexpr int kPacketsPerTask = 32;
 
 // Traces every active ray of the kind's set once on platform::threadCount() threads,
-// writing out and folding the task times into times. Allocates only when out or
-// times are still empty.
+// writing out and folding the task times into times.
 void tracePass(const Accel& accel, const RayWorkload& w, RayKind kind, RayAnswers& out, PassTimes& times);
 
 // Rays whose answer differs from the reference's: t (or occlusion) bit for bit. A

@@ -1,0 +1,215 @@
+// render --bench --baseline's judgement (perf/bench_compare.h) on synthetic pass lists,
+// no timing: equal runs pass, a slowdown beyond the passes' spread is flagged and one
+// within it is not, faster passes, a changed checksum fails; and the reader of the bench
+// JSON (perf/bench_record.h) refuses what is not one.
+#include <doctest/doctest.h>
+
+#include <string>
+#include <vector>
+
+#include "perf/bench_compare.h"
+#include "scene/input_error.h"
+
+namespace rt {
+namespace {
+
+using perf::BenchFigure;
+using perf::Judgement;
+
+// A figure of value whose 5 passes spread by +-spread around it.
+BenchFigure figure(double value, double spread, int threads = 1) {
+    BenchFigure f;
+    f.threads = threads;
+    f.value = value;
+    f.passes = {value * (1 - spread), value, value * (1 + spread), value * (1 - spread / 2), value};
+    return f;
+}
+
+perf::BenchRecord record(const std::vector<perf::BenchRow>& rows) {
+    perf::BenchRecord r;
+    r.cpu = "AMD EPYC";
+    r.scale = 1;
+    r.threads = {1, 2};
+    r.rows = rows;
+    return r;
+}
+
+perf::BenchRow row(const std::string& name, const std::string& checksum, double value, double spread) {
+    return {name, checksum, {figure(value, spread, 1), figure(2 * value, spread, 2)}};
+}
+
+TEST_CASE("bench baseline: the noise band is both runs' pass spreads, at least kMinNoise") {
+    // Passes of +-5% and +-10%: half-ranges 0.05 and 0.10.
+    CHECK(perf::noiseBand(figure(10, 0.05), figure(10, 0.10)) == doctest::Approx(0.15));
+    CHECK(perf::noiseBand(figure(10, 0.0), figure(10, 0.01)) == perf::kMinNoise);
+    // A render that had its cores 80% of the time against one that had them all: 25% more
+    // time for the same work, whatever the passes say; load both saw alike moves neither.
+    BenchFigure busy = figure(10, 0.0), idle = figure(10, 0.0);
+    busy.cpuUse = 0.8;
+    CHECK(perf::noiseBand(idle, busy) == doctest::Approx(0.25));
+    idle.cpuUse = 0.8;
+    CHECK(perf::noiseBand(idle, busy) == perf::kMinNoise);
+    busy.otherCpuShare = 0.3;
+    CHECK(perf::noiseBand(idle, busy) == doctest::Approx(0.3));
+}
+
+TEST_CASE("bench baseline: equal passes; 20% slower with small noise, with wide noise; faster; too few passes") {
+    const perf::FigureComparison equal = perf::compareFigure("r", figure(10, 0.02), figure(10, 0.02));
+    CHECK(equal.judgement == Judgement::Within);
+    CHECK(equal.ratio == 1.0);
+
+    const perf::FigureComparison slower = perf::compareFigure("r", figure(10, 0.02), figure(8, 0.02));
+    CHECK(slower.judgement == Judgement::Slower);
+    CHECK(slower.ratio == doctest::Approx(0.8));
+    CHECK(slower.noise == perf::kMinNoise);
+
+    // Passes of +-12% on both sides: a band of 0.24, wider than the 20%.
+    const perf::FigureComparison noisy = perf::compareFigure("r", figure(10, 0.12), figure(8, 0.12));
+    CHECK(noisy.judgement == Judgement::Within);
+    CHECK(noisy.noise == doctest::Approx(0.24));
+
+    CHECK(perf::compareFigure("r", figure(10, 0.02), figure(13, 0.02)).judgement == Judgement::Faster);
+    CHECK(perf::compareFigure("r", figure(10, 0.02), figure(10.5, 0.02)).judgement == Judgement::Within);
+
+    BenchFigure short2 = figure(8, 0.0);
+    short2.passes.resize(perf::kMinPasses - 1);
+    CHECK(perf::compareFigure("r", figure(10, 0.0), short2).judgement == Judgement::NotJudged);
+}
+
+TEST_CASE("bench baseline: the verdict and exit status of whole runs") {
+    const perf::BenchRecord base = record({row("a", "11", 10, 0.02), row("b", "22", 5, 0.02)});
+
+    const perf::BaselineComparison same = perf::compareWithBaseline(base, base);
+    CHECK(same.exitStatus() == 0);
+    CHECK(same.verdict() == "baseline: PASS, 4 figures within noise, 2 checksums equal");
+    CHECK(same.figures.size() == 4);
+
+    const perf::BaselineComparison slower =
+        perf::compareWithBaseline(base, record({row("a", "11", 10, 0.02), row("b", "22", 4, 0.02)}));
+    CHECK(slower.exitStatus() == perf::kExitSlower);
+    CHECK(slower.verdict() == "baseline: SLOWER: 2 of 4 figures beyond noise: b, 1 thread: 0.800 (noise 0.10); "
+                              "b, 2 threads: 0.800 (noise 0.10)");
+
+    const perf::BaselineComparison noisy =
+        perf::compareWithBaseline(record({row("a", "11", 10, 0.12)}), record({row("a", "11", 8, 0.12)}));
+    CHECK(noisy.exitStatus() == 0);
+    CHECK(noisy.verdict() == "baseline: PASS, 2 figures within noise, 1 checksum equal");
+
+    const perf::BaselineComparison faster =
+        perf::compareWithBaseline(base, record({row("a", "11", 13, 0.02), row("b", "22", 5, 0.02)}));
+    CHECK(faster.exitStatus() == 0);
+    CHECK(faster.verdict() == "baseline: PASS, 2 figures within noise, 2 faster, 2 checksums equal");
+
+    // A changed checksum fails however fast the row is, and names the row; its timings
+    // are not judged (it no longer does the same work).
+    const perf::BaselineComparison changed =
+        perf::compareWithBaseline(base, record({row("a", "11", 10, 0.02), row("b", "23", 50, 0.02)}));
+    CHECK(changed.exitStatus() == perf::kExitChecksumChanged);
+    CHECK(changed.verdict().rfind("baseline: CHECKSUM CHANGED in 1 row (", 0) == 0);
+    CHECK(changed.verdict().find("): b: 22 -> 23") != std::string::npos);
+    CHECK(changed.figures.size() == 2);
+}
+
+TEST_CASE("bench baseline: another CPU, other thread counts, other rows") {
+    const perf::BenchRecord base = record({row("a", "11", 10, 0.02), row("b", "22", 5, 0.02)});
+    perf::BenchRecord elsewhere = record({row("a", "11", 5, 0.02), row("b", "22", 2, 0.02)});
+    elsewhere.cpu = "ARM Cortex-A76";
+    const perf::BaselineComparison cpu = perf::compareWithBaseline(base, elsewhere);
+    CHECK(cpu.exitStatus() == 0);
+    CHECK(cpu.figures.empty());
+    CHECK(cpu.verdict() == "baseline: PASS, 2 checksums equal; timings not compared (another CPU)");
+    elsewhere.rows[1].checksum = "99";
+    CHECK(perf::compareWithBaseline(base, elsewhere).exitStatus() == perf::kExitChecksumChanged);
+
+    // This run on 1 and 4 threads, with a row the baseline lacks: the 1-thread figures of
+    // the rows both have are compared, and the rest is named.
+    perf::BenchRecord wider = record({row("a", "11", 10, 0.02), row("c", "33", 5, 0.02)});
+    wider.threads = {1, 4};
+    wider.rows[0].figures[1].threads = 4;
+    const perf::BaselineComparison threads = perf::compareWithBaseline(base, wider);
+    CHECK(threads.exitStatus() == 0);
+    REQUIRE(threads.figures.size() == 1);
+    CHECK(threads.figures[0].threads == 1);
+    REQUIRE(threads.notes.size() == 3);
+    CHECK(threads.notes[0] == "not in the baseline, not compared: c");
+    CHECK(threads.notes[1] == "in the baseline, not run here: b");
+    CHECK(threads.notes[2] == "the baseline has no 4 threads figures, not compared");
+
+    const perf::BaselineComparison none = perf::compareWithBaseline(base, record({row("c", "33", 5, 0.02)}));
+    CHECK(none.exitStatus() == 2);
+    CHECK(none.verdict() == "baseline: NOT COMPARED: none of its rows ran here");
+}
+
+// A bench JSON of one ray row and one render row, as render --bench writes it, with
+// `edit` replacing its first occurrence of `from`.
+std::string benchJson(const std::string& from = "", const std::string& to = "") {
+    std::string text =
+        "{\n  \"benchmark\": \"render --bench\",\n  \"utc\": \"20261219T000000Z\",\n  \"scale\": 0.001,\n"
+        "  \"cpu\": \"AMD EPYC\",\n  \"simd\": \"avx512\",\n  \"simd_lanes\": 16,\n  \"hardware_threads\": 2,\n"
+        "  \"thread_backend\": \"openmp\",\n  \"compiler\": \"g++ 12.2.0\",\n  \"threads\": [1, 2],\n"
+        "  \"rays\": [\n    {\"scene\": \"cornell\", \"triangles\": 32, \"layout\": \"float\", \"camera_size\": 16, "
+        "\"kind\": \"camera, single\", \"rays\": 256, \"mrays_per_second\": [11.0, 22.0], "
+        "\"pass_mrays_per_second\": [[10.5, 11.0, 10.8], [21.0, 22.0, 21.5]], \"scaling\": 2.0, \"load\": [1.0, 2.0], "
+        "\"checksum\": \"8b0b24a135b81efa\", \"mismatches\": 0}\n  ],\n"
+        "  \"renders\": [\n    {\"scene\": \"cornell\", \"integrator\": \"pt-mis\", \"sampler\": \"sobol\", \"seed\": 1, "
+        "\"width\": 256, \"height\": 256, \"spp\": 1, \"mpaths_per_second\": [0.6, 1.1], "
+        "\"pass_mpaths_per_second\": [[0.6], [1.1]], \"mrays_per_second\": [3.0, 5.5], \"scaling\": 1.8, "
+        "\"cpu_use\": [1.02, 0.9], \"checksum\": \"5fc27769d687804c\", \"checksums_agree\": true}\n  ],\n"
+        "  \"summary\": {\"mpaths_per_second\": [0.6, 1.1], \"path_scaling\": 1.8, \"mrays_per_second\": [11.0, 22.0], "
+        "\"ray_scaling\": 2.0, \"peak_memory_bytes\": 45000000, \"seconds\": 1.5, \"other_cpu_share\": 0.25, "
+        "\"checksums_agree\": true}\n}\n";
+    if (!from.empty()) text.replace(text.find(from), from.size(), to);
+    return text;
+}
+
+std::string refusal(const std::string& text) {
+    try {
+        perf::parseBenchRecord(text, "old.json");
+    } catch (const InputError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+TEST_CASE("bench baseline: the bench JSON reads back to its rows; a file of another shape is refused") {
+    const perf::BenchRecord r = perf::parseBenchRecord(benchJson(), "old.json");
+    CHECK(r.scale == 0.001);
+    CHECK(r.cpu == "AMD EPYC");
+    CHECK(r.threads == std::vector<int>{1, 2});
+    CHECK(r.otherCpuShare == 0.25);
+    REQUIRE(r.rows.size() == 2);
+    CHECK(r.rows[0].name == "cornell rays: camera, single (float, 16x16)");
+    CHECK(r.rows[0].checksum == "8b0b24a135b81efa");
+    REQUIRE(r.rows[0].figures.size() == 2);
+    CHECK(r.rows[0].figures[1].threads == 2);
+    CHECK(r.rows[0].figures[1].value == 22.0);
+    CHECK(r.rows[0].figures[1].passes == std::vector<double>{21.0, 22.0, 21.5});
+    CHECK(r.rows[0].figures[1].cpuUse == 1.0);
+    CHECK(r.rows[0].figures[1].otherCpuShare == 0.25);
+    CHECK(r.rows[1].name == "cornell pt-mis sobol (256x256, 1 spp, seed 1)");
+    CHECK(r.rows[1].figures[0].cpuUse == 1.0);  // at most 1: the clock's granularity
+    CHECK(r.rows[1].figures[1].cpuUse == 0.9);
+
+    const std::string old = " (not a render --bench result of this version)";
+    CHECK(refusal("[1, 2]") == "old.json:1: the file is not a JSON object" + old);
+    CHECK(refusal(benchJson("render --bench\"", "render --stats\"")) ==
+          "old.json:2: \"benchmark\" is \"render --stats\", not \"render --bench\"" + old);
+    CHECK(refusal(benchJson("\"pass_mrays_per_second\"", "\"passes\"")) ==
+          "old.json:13: rays[0] has no \"pass_mrays_per_second\"" + old);
+    CHECK(refusal(benchJson("\"scale\": 0.001", "\"scale\": \"0.001\"")) == "old.json:4: \"scale\" is not a number" + old);
+    CHECK(refusal(benchJson("[11.0, 22.0]", "[11.0]")) == "old.json:13: rays[0] mrays_per_second is not a list of 2 numbers" + old);
+    CHECK(refusal(benchJson("[[0.6], [1.1]]", "[[0.6]]")) ==
+          "old.json:16: renders[0] pass_mpaths_per_second has not one list per thread count" + old);
+    CHECK(refusal(benchJson("[[0.6], [1.1]]", "[[0.6], []]")) ==
+          "old.json:16: renders[0] pass_mpaths_per_second is not a list of some numbers" + old);
+    CHECK(refusal(benchJson("[10.5, 11.0, 10.8]", "[10.5, 0, 10.8]")) ==
+          "old.json:13: rays[0] pass_mrays_per_second holds something not a number above 0" + old);
+    CHECK(refusal(benchJson("\"spp\": 1", "\"spp\": 1.5")) == "old.json:16: renders[0] \"spp\" is not an integer" + old);
+    CHECK(refusal(benchJson("\"other_cpu_share\": 0.25", "\"other_cpu_share\": 2")) ==
+          "old.json:18: \"summary\" \"other_cpu_share\" is not in [0, 1]" + old);
+    CHECK(refusal(benchJson("\"threads\": [1, 2]", "\"threads\": []")) == "old.json:11: \"threads\" is empty" + old);
+    CHECK(refusal(benchJson("}\n}\n", "}\n}\n,")) == "old.json:20: unexpected text after the JSON value");
+}
+
+}  // namespace
+}  // namespace rt
