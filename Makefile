@@ -1,5 +1,5 @@
 # Plain GNU make. Targets: all (build/render), render, test, bench, bench-tools, bench-embree, bench-smallvcm,
-# bench-cycles, bench-goal, report, stability, fuzz, deps, clean.
+# bench-cycles, bench-goal, report, stability, fuzz, footprint, deps, clean.
 # Options: OPENMP=0|1  SIMD=auto|scalar|sse4|avx2|avx512  DEBUG=1
 #          SANITIZE=address,undefined  CXX=clang++  MPI=1 (also build/render-mpi)  FUZZ_SECONDS=60
 #          KERNEL_FEATURES=MASK (path-tracing kernels with only these features, src/integrator/kernel.h)
@@ -121,6 +121,15 @@ bench: $(BUILD)/render
 	$(BUILD)/render --bench --bench-scale $(BENCH_SCALE)
 
 bench-tools: $(BENCH_BIN)
+
+# The footprint table of README.md (bench/footprint.sh): binary sizes of the full build and
+# of the smallest one (KERNEL_FEATURES=0, built in $(BUILD)-kernel0), peak memory of the
+# Cornell box at 512x512, film bytes a pixel, scene bytes a triangle of FOOTPRINT_MESH.
+FOOTPRINT_MESH ?= ../shared/meshes/bunny.obj
+.PHONY: footprint
+footprint: $(BUILD)/render
+	@$(MAKE) --no-print-directory BUILD=$(BUILD)-kernel0 KERNEL_FEATURES=0 $(BUILD)-kernel0/render >/dev/null
+	@CXX="$(CXX)" bash bench/footprint.sh $(BUILD)/render $(BUILD)-kernel0/render $(FOOTPRINT_MESH)
 
 # Embree comparison (bench/README.md, "Ray kernels"): installs Debian's libembree-dev
 # where it is missing (as root), then builds bench/rays with Embree 3 beside our

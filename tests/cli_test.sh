@@ -197,6 +197,41 @@ for scene in cornell-area-spheres cornell; do
     if [ -n "$want" ] && [ "$(field film_checksum <n.json)" = "$want" ]; then ok
     else bad "--bench $scene checksum $want, normal render $(field film_checksum <n.json)"; fi
 done
+# --baseline: against the run just made, PASS; against copies of its JSON with a checksum
+# changed (exit 4, the row named) and with every figure 1.25 times as high (the baseline
+# 25% faster: this run is 20% slower, exit 3); bad baselines exit 2 before running.
+baseline() {  # baseline NAME FILE: the run's exit status in rc, its verdict (last line) in verdict
+    "$render" --bench --bench-scale 0.001 --results "b$1" --baseline "$2" >"$1.txt" 2>stderr.txt
+    rc=$?
+    verdict=$(tail -1 "$1.txt")
+}
+baseline same "$json"
+if [ $rc -eq 0 ] && echo "$verdict" | grep -q '^baseline: PASS, .*15 checksums equal$'; then ok
+else bad "--baseline same build: rc $rc, $verdict $(cat stderr.txt)"; fi
+sed '/"cornell-sun"/s/"checksum": "[0-9a-f]*"/"checksum": "0123456789abcdef"/' "$json" >changed.json
+baseline changed changed.json
+if [ $rc -eq 4 ] && echo "$verdict" | grep -q '^baseline: CHECKSUM CHANGED in 1 row .*: cornell-sun pt-mis independent (256x256, 1 spp, seed 1): 0123456789abcdef -> '
+then ok; else bad "--baseline changed checksum: rc $rc, $verdict"; fi
+perl -pe 's{("(?:pass_)?m(?:rays|paths)_per_second": )(\[[-0-9.eE, \[\]]*\])}
+           {my ($key, $list) = ($1, $2); $key . ($list =~ s/([0-9.]+)/sprintf("%.4f", $1 * 1.25)/ger)}ge' \
+    "$json" >faster.json
+baseline slower faster.json
+# Too busy a machine gives no figure a band narrow enough to see 20% (the run says so): then a
+# PASS with every judged band at least 0.2 is the right answer.
+if [ $rc -eq 3 ] && echo "$verdict" | grep -q '^baseline: SLOWER: [0-9]* of 30 figures beyond noise: .* 0\.[678][0-9]* (noise'; then ok
+elif [ $rc -eq 0 ] && awk -F' [|] ' '$7 ~ /within noise/ && $6 < 0.2 { narrow = 1 } END { exit narrow }' slower.txt; then
+    ok; echo "cli: --baseline 20% slower not flagged: the machine was too busy ($(grep 'other programs' slower.txt | tail -1))"
+else bad "--baseline 20% slower: rc $rc, $verdict"; fi
+"$render" --bench --bench-scale 0.001 --results bnone --baseline missing.json >/dev/null 2>stderr.txt
+if [ $? -eq 2 ] && [ "$(cat stderr.txt)" = "render: missing.json: no such file" ] && [ ! -e bnone ]; then ok
+else bad "--baseline missing file: $(cat stderr.txt)"; fi
+head -c 300 "$json" >cut.json
+"$render" --bench --bench-scale 0.001 --results bnone --baseline cut.json >/dev/null 2>stderr.txt
+if [ $? -eq 2 ] && [ "$(wc -l <stderr.txt)" -eq 1 ] && grep -q "^render: cut.json:[0-9]*: " stderr.txt; then ok
+else bad "--baseline cut file: $(cat stderr.txt)"; fi
+"$render" --bench --bench-scale 0.002 --results bnone --baseline "$json" >/dev/null 2>stderr.txt
+if [ $? -eq 2 ] && [ "$(wc -l <stderr.txt)" -eq 1 ] && grep -q "ran --bench-scale 0.001, this run 0.002" stderr.txt; then ok
+else bad "--baseline other scale: $(cat stderr.txt)"; fi
 "$render" --bench --bench-scale 0 >/dev/null 2>stderr.txt
 if [ $? -eq 2 ] && [ "$(wc -l <stderr.txt)" -eq 1 ] && grep -q -- "--bench-scale" stderr.txt; then ok
 else bad "--bench bad scale: $(cat stderr.txt)"; fi
