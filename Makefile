@@ -12,6 +12,7 @@ DEBUG ?= 0
 SANITIZE ?=
 MPI ?= 0
 KERNEL_FEATURES ?=
+OPT ?= -O2
 
 BUILD := build
 SCENE ?= cornell
@@ -42,7 +43,7 @@ LDLIBS := -ltinyobjloader -lpthread
 ifeq ($(DEBUG),1)
   CXXFLAGS += -O0 -g
 else
-  CXXFLAGS += -O2 -g0 -DNDEBUG
+  CXXFLAGS += $(OPT) -g0 -DNDEBUG
 endif
 
 ifneq ($(SANITIZE),)

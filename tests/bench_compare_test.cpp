@@ -42,15 +42,15 @@ TEST_CASE("bench baseline: the noise band is both runs' pass spreads, at least k
     // Passes of +-5% and +-10%: half-ranges 0.05 and 0.10.
     CHECK(perf::noiseBand(figure(10, 0.05), figure(10, 0.10)) == doctest::Approx(0.15));
     CHECK(perf::noiseBand(figure(10, 0.0), figure(10, 0.01)) == perf::kMinNoise);
-    // A render that had its cores 80% of the time against one that had them all: 25% more
-    // time for the same work, whatever the passes say; load both saw alike moves neither.
-    BenchFigure busy = figure(10, 0.0), idle = figure(10, 0.0);
+    // A render whose threads ran 80% of the time, whatever its passes say: 0.2 more; other
+    // programs' share of the processors the same way, the larger of the two per run.
+    BenchFigure busy = figure(10, 0.05), idle = figure(10, 0.05);
     busy.cpuUse = 0.8;
-    CHECK(perf::noiseBand(idle, busy) == doctest::Approx(0.25));
-    idle.cpuUse = 0.8;
-    CHECK(perf::noiseBand(idle, busy) == perf::kMinNoise);
-    busy.otherCpuShare = 0.3;
     CHECK(perf::noiseBand(idle, busy) == doctest::Approx(0.3));
+    busy.otherCpuShare = 0.3;
+    CHECK(perf::noiseBand(idle, busy) == doctest::Approx(0.4));
+    idle.otherCpuShare = 0.1;
+    CHECK(perf::noiseBand(idle, busy) == doctest::Approx(0.5));
 }
 
 TEST_CASE("bench baseline: equal passes; 20% slower with small noise, with wide noise; faster; too few passes") {

@@ -1,7 +1,6 @@
 #include "perf/bench_compare.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 
 namespace rt::perf {
@@ -14,10 +13,10 @@ double median(std::vector<double> v) {
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// Half the relative spread of one run's passes.
-double passNoise(const BenchFigure& f) {
+// Half the relative spread of one run's passes plus its contention.
+double runNoise(const BenchFigure& f) {
     const auto [lo, hi] = std::minmax_element(f.passes.begin(), f.passes.end());
-    return (*hi - *lo) / (2.0 * median(f.passes));
+    return (*hi - *lo) / (2.0 * median(f.passes)) + std::max(1.0 - f.cpuUse, f.otherCpuShare);
 }
 
 std::string printed(const char* format, double a, double b = 0.0) {
@@ -59,9 +58,7 @@ std::string joined(const std::vector<std::string>& items) {
 }  // namespace
 
 double noiseBand(const BenchFigure& old, const BenchFigure& now) {
-    const double cpuUse = std::max(old.cpuUse, now.cpuUse) / std::min(old.cpuUse, now.cpuUse) - 1.0;
-    const double others = std::fabs(old.otherCpuShare - now.otherCpuShare);
-    return std::max(kMinNoise, passNoise(old) + passNoise(now) + cpuUse + others);
+    return std::max(kMinNoise, runNoise(old) + runNoise(now));
 }
 
 FigureComparison compareFigure(const std::string& row, const BenchFigure& old, const BenchFigure& now) {

@@ -21,9 +21,10 @@ constexpr double kMinNoise = 0.10;
 constexpr size_t kMinPasses = 3;
 
 // The relative change that old and now may show by noise alone: for each run half the
-// spread of its passes ((max - min) / 2 / median), plus what differed in how much of the
-// machine the runs had: the ratio of their CPU use (max / min - 1) and the difference of
-// their otherCpuShare; at least kMinNoise. Load that both runs saw alike moves neither.
+// spread of its passes ((max - min) / 2 / median) plus its contention, the larger of
+// 1 - cpuUse and otherCpuShare (what the passes cannot show: another program sharing the
+// cores or their caches slows every pass alike), summed over both runs; at least
+// kMinNoise. A machine busy with other work thus judges nothing: it cannot.
 double noiseBand(const BenchFigure& old, const BenchFigure& now);
 
 enum class Judgement { Within, Faster, Slower, NotJudged };

@@ -13,8 +13,8 @@ struct BenchFigure {
     double value = 0.0;          // the row's figure on that many threads: Mrays/s or Mpaths/s
     std::vector<double> passes;  // the same figure for each timed pass (bench/README.md)
     // What the passes' spread cannot show: the share of the wall time the render's threads
-    // ran (its CPU use, at most 1; 1 for the ray rows, whose figure counts each task's
-    // fastest run), and the run's otherCpuShare.
+    // ran (its CPU use, at most 1; 1 for the ray rows, whose figure takes each task's
+    // fastest run and so does not see a thread descheduled), and the run's otherCpuShare.
     double cpuUse = 1.0;
     double otherCpuShare = 0.0;
 };
