@@ -12,7 +12,6 @@ DEBUG ?= 0
 SANITIZE ?=
 MPI ?= 0
 KERNEL_FEATURES ?=
-OPT ?= -O2
 
 BUILD := build
 SCENE ?= cornell
@@ -43,7 +42,7 @@ LDLIBS := -ltinyobjloader -lpthread
 ifeq ($(DEBUG),1)
   CXXFLAGS += -O0 -g
 else
-  CXXFLAGS += $(OPT) -g0 -DNDEBUG
+  CXXFLAGS += -O2 -g0 -DNDEBUG
 endif
 
 ifneq ($(SANITIZE),)
