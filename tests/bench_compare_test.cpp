@@ -140,8 +140,8 @@ TEST_CASE("bench baseline: another CPU, other thread counts, other rows") {
     CHECK(none.verdict() == "baseline: NOT COMPARED: none of its rows ran here");
 }
 
-// A bench JSON of one ray row and one render row, as render --bench writes it, with
-// `edit` replacing its first occurrence of `from`.
+// A bench JSON of one ray row and one render row, as render --bench writes it, with its
+// first `from` replaced by `to`.
 std::string benchJson(const std::string& from = "", const std::string& to = "") {
     std::string text =
         "{\n  \"benchmark\": \"render --bench\",\n  \"utc\": \"20261219T000000Z\",\n  \"scale\": 0.001,\n"
@@ -149,8 +149,8 @@ std::string benchJson(const std::string& from = "", const std::string& to = "") 
         "  \"thread_backend\": \"openmp\",\n  \"compiler\": \"g++ 12.2.0\",\n  \"threads\": [1, 2],\n"
         "  \"rays\": [\n    {\"scene\": \"cornell\", \"triangles\": 32, \"layout\": \"float\", \"camera_size\": 16, "
         "\"kind\": \"camera, single\", \"rays\": 256, \"mrays_per_second\": [11.0, 22.0], "
-        "\"pass_mrays_per_second\": [[10.5, 11.0, 10.8], [21.0, 22.0, 21.5]], \"scaling\": 2.0, \"load\": [1.0, 2.0], "
-        "\"checksum\": \"8b0b24a135b81efa\", \"mismatches\": 0}\n  ],\n"
+        "\"pass_mrays_per_second\": [[10.5, 11.0, 10.8], [21.0, 22.0, 21.5]], \"scaling\": 2.0, "
+        "\"load\": [1.0, 2.0], \"checksum\": \"8b0b24a135b81efa\", \"mismatches\": 0}\n  ],\n"
         "  \"renders\": [\n    {\"scene\": \"cornell\", \"integrator\": \"pt-mis\", \"sampler\": \"sobol\", \"seed\": 1, "
         "\"width\": 256, \"height\": 256, \"spp\": 1, \"mpaths_per_second\": [0.6, 1.1], "
         "\"pass_mpaths_per_second\": [[0.6], [1.1]], \"mrays_per_second\": [3.0, 5.5], \"scaling\": 1.8, "
@@ -196,18 +196,22 @@ TEST_CASE("bench baseline: the bench JSON reads back to its rows; a file of anot
           "old.json:2: \"benchmark\" is \"render --stats\", not \"render --bench\"" + old);
     CHECK(refusal(benchJson("\"pass_mrays_per_second\"", "\"passes\"")) ==
           "old.json:13: rays[0] has no \"pass_mrays_per_second\"" + old);
-    CHECK(refusal(benchJson("\"scale\": 0.001", "\"scale\": \"0.001\"")) == "old.json:4: \"scale\" is not a number" + old);
-    CHECK(refusal(benchJson("[11.0, 22.0]", "[11.0]")) == "old.json:13: rays[0] mrays_per_second is not a list of 2 numbers" + old);
+    CHECK(refusal(benchJson("\"scale\": 0.001", "\"scale\": \"0.001\"")) ==
+          "old.json:4: \"scale\" is not a number" + old);
+    CHECK(refusal(benchJson("[11.0, 22.0]", "[11.0]")) ==
+          "old.json:13: rays[0] mrays_per_second is not a list of 2 numbers" + old);
     CHECK(refusal(benchJson("[[0.6], [1.1]]", "[[0.6]]")) ==
           "old.json:16: renders[0] pass_mpaths_per_second has not one list per thread count" + old);
     CHECK(refusal(benchJson("[[0.6], [1.1]]", "[[0.6], []]")) ==
           "old.json:16: renders[0] pass_mpaths_per_second is not a list of some numbers" + old);
     CHECK(refusal(benchJson("[10.5, 11.0, 10.8]", "[10.5, 0, 10.8]")) ==
           "old.json:13: rays[0] pass_mrays_per_second holds something not a number above 0" + old);
-    CHECK(refusal(benchJson("\"spp\": 1", "\"spp\": 1.5")) == "old.json:16: renders[0] \"spp\" is not an integer" + old);
+    CHECK(refusal(benchJson("\"spp\": 1", "\"spp\": 1.5")) ==
+          "old.json:16: renders[0] \"spp\" is not an integer" + old);
     CHECK(refusal(benchJson("\"other_cpu_share\": 0.25", "\"other_cpu_share\": 2")) ==
           "old.json:18: \"summary\" \"other_cpu_share\" is not in [0, 1]" + old);
-    CHECK(refusal(benchJson("\"threads\": [1, 2]", "\"threads\": []")) == "old.json:11: \"threads\" is empty" + old);
+    CHECK(refusal(benchJson("\"threads\": [1, 2]", "\"threads\": []")) ==
+          "old.json:11: \"threads\" is empty" + old);
     CHECK(refusal(benchJson("}\n}\n", "}\n}\n,")) == "old.json:20: unexpected text after the JSON value");
 }
 

@@ -196,12 +196,11 @@ public:
             json_ += formatted(
                           "%s    {\"scene\": %s, \"triangles\": %zu, \"layout\": %s, \"camera_size\": %d, "
                           "\"kind\": %s, \"rays\": %zu, \"mrays_per_second\": %s, \"pass_mrays_per_second\": %s, "
-                          "\"scaling\": %.4f, "
-                          "\"load\": %s, \"checksum\": \"%s\", \"mismatches\": %zu}",
+                          "\"scaling\": %.4f, \"load\": %s, \"checksum\": \"%s\", \"mismatches\": %zu}",
                           rayRows_++ ? ",\n" : "", jsonString(r.spec.scene).c_str(), r.triangles,
                           jsonString(r.layout).c_str(), r.spec.size, jsonString(kRayKindNames[kind]).c_str(), k.rays,
-                          jsonList(mrays).c_str(), jsonLists(passMrays).c_str(), scaling, jsonList(k.load).c_str(), hex(k.checksum).c_str(),
-                          k.mismatches);
+                          jsonList(mrays).c_str(), jsonLists(passMrays).c_str(), scaling, jsonList(k.load).c_str(),
+                          hex(k.checksum).c_str(), k.mismatches);
             if (k.mismatches) problems_.push_back(r.spec.scene + ", " + kRayKindNames[kind] + ": " +
                                                   std::to_string(k.mismatches) + " ray answers differ");
         }
@@ -239,13 +238,12 @@ public:
         json_ += formatted(
                       "%s    {\"scene\": %s, \"integrator\": %s, \"sampler\": \"%s\", \"seed\": %llu, \"width\": %d, "
                       "\"height\": %d, \"spp\": %d, \"mpaths_per_second\": %s, \"pass_mpaths_per_second\": %s, "
-                      "\"mrays_per_second\": %s, "
-                      "\"scaling\": %.4f, \"cpu_use\": %s, \"checksum\": \"%s\", \"checksums_agree\": %s}",
+                      "\"mrays_per_second\": %s, \"scaling\": %.4f, \"cpu_use\": %s, \"checksum\": \"%s\", "
+                      "\"checksums_agree\": %s}",
                       renderRows_++ ? ",\n" : "", jsonString(c.scene).c_str(), jsonString(c.integrator).c_str(),
                       samplerName(c.sampler), static_cast<unsigned long long>(c.seed), c.size, c.size, c.spp,
-                      jsonList(mpaths).c_str(), jsonLists(passMpaths).c_str(), jsonList(mrays).c_str(), scaling, jsonList(cpuUse).c_str(),
-                      hex(runs.front().checksum).c_str(),
-                      agree ? "true" : "false");
+                      jsonList(mpaths).c_str(), jsonLists(passMpaths).c_str(), jsonList(mrays).c_str(), scaling,
+                      jsonList(cpuUse).c_str(), hex(runs.front().checksum).c_str(), agree ? "true" : "false");
         if (!agree)
             problems_.push_back(c.scene + " (" + samplerName(c.sampler) + "): the film differs between thread counts");
     }
@@ -318,10 +316,10 @@ std::string runText(const BenchRecord& r) {
 // This run (json, as written to jsonPath) against the baseline: the table, then the
 // verdict as the last line; returns the verdict's exit status.
 int printComparison(const std::string& baselinePath, const BenchRecord& baseline, const std::string& json,
-                        const std::string& jsonPath) {
+                    const std::string& jsonPath) {
     const BenchRecord now = parseBenchRecord(json, jsonPath);
     const BaselineComparison c = compareWithBaseline(baseline, now);
-    std::printf("\n### Against the baseline %s\n\nbaseline: %s\nthis run: %s\n\n%s\n%s\n", baselinePath.c_str(),
+    std::printf("\n### Against the baseline %s\n\nthat run: %s\nthis run: %s\n\n%s\n%s\n", baselinePath.c_str(),
                 runText(baseline).c_str(), runText(now).c_str(), c.table().c_str(), c.verdict().c_str());
     return c.exitStatus();
 }

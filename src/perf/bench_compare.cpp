@@ -45,7 +45,8 @@ std::vector<std::string> figuresJudged(const std::vector<FigureComparison>& figu
     std::vector<std::string> out;
     for (const FigureComparison& f : figures)
         if (f.judgement == j)
-            out.push_back(f.row + ", " + threadsText(f.threads) + ": " + printed("%.3f (noise %.2f)", f.ratio, f.noise));
+            out.push_back(f.row + ", " + threadsText(f.threads) + ": " +
+                          printed("%.3f (noise %.2f)", f.ratio, f.noise));
     return out;
 }
 
@@ -149,7 +150,8 @@ std::string BaselineComparison::verdict() const {
 }
 
 std::string BaselineComparison::table() const {
-    std::string out = "| row | threads | baseline | now | ratio | noise | verdict |\n|---|---:|---:|---:|---:|---:|---|\n";
+    std::string out = "| row | threads | baseline | now | ratio | noise | verdict |\n"
+                      "|---|---:|---:|---:|---:|---:|---|\n";
     for (const FigureComparison& f : figures)
         out += "| " + f.row + " | " + std::to_string(f.threads) + printed(" | %.4g | %.4g", f.old, f.now) +
                printed(" | %.3f | ", f.ratio) + (f.judgement == Judgement::NotJudged ? "" : printed("%.2f", f.noise)) +

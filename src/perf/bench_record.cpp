@@ -22,7 +22,8 @@ public:
     Members(const JsonValue& object, std::string what, const std::string& file)
         : object_(object), what_(std::move(what)), file_(file) {
         if (object.kind != Kind::Object)
-            throw InputError(file_, object.line, (what_.empty() ? "the file" : what_) + " is not a JSON object" + kNotOurs);
+            throw InputError(file_, object.line,
+                             (what_.empty() ? "the file" : what_) + " is not a JSON object" + kNotOurs);
     }
 
     const JsonValue& get(const char* key, Kind kind, const char* kindName) const {
@@ -35,7 +36,8 @@ public:
     double number(const char* key) const { return get(key, Kind::Number, "a number").number; }
     int integer(const char* key) const {
         const double v = number(key);
-        if (v != std::floor(v) || std::fabs(v) > 1e9) fail(*object_.find(key), std::string("\"") + key + "\" is not an integer");
+        if (v != std::floor(v) || std::fabs(v) > 1e9)
+            fail(*object_.find(key), std::string("\"") + key + "\" is not an integer");
         return int(v);
     }
     const std::vector<JsonValue>& array(const char* key) const { return get(key, Kind::Array, "an array").items; }
@@ -43,7 +45,7 @@ public:
     // A list of count numbers above 0; count 0: any length from 1 on.
     std::vector<double> numbers(const JsonValue& list, const std::string& name, size_t count) const {
         if (list.kind != Kind::Array || list.items.empty() || (count && list.items.size() != count))
-            fail(list, name + " is not a list of " + (count ? std::to_string(count) : std::string("some")) + " numbers");
+            fail(list, name + " is not a list of " + (count ? std::to_string(count) : "some") + " numbers");
         std::vector<double> out;
         for (const JsonValue& v : list.items) {
             if (v.kind != Kind::Number || !(v.number > 0.0))
@@ -114,7 +116,8 @@ BenchRecord parseBenchRecord(const std::string& text, const std::string& file) {
         r.rows.push_back({row.string("scene") + " rays: " + row.string("kind") + " (" + row.string("layout") + ", " +
                               size(camera, camera) + ")",
                           row.string("checksum"),
-                          figures(row, "mrays_per_second", "pass_mrays_per_second", nullptr, r.threads, r.otherCpuShare)});
+                          figures(row, "mrays_per_second", "pass_mrays_per_second", nullptr, r.threads,
+                                  r.otherCpuShare)});
     }
     const std::vector<JsonValue>& renders = top.array("renders");
     for (size_t i = 0; i < renders.size(); ++i) {
@@ -124,7 +127,8 @@ BenchRecord parseBenchRecord(const std::string& text, const std::string& file) {
                               std::to_string(row.integer("spp")) + " spp, seed " + std::to_string(row.integer("seed")) +
                               ")",
                           row.string("checksum"),
-                          figures(row, "mpaths_per_second", "pass_mpaths_per_second", "cpu_use", r.threads, r.otherCpuShare)});
+                          figures(row, "mpaths_per_second", "pass_mpaths_per_second", "cpu_use", r.threads,
+                                  r.otherCpuShare)});
     }
     return r;
 }
