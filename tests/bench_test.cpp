@@ -47,6 +47,12 @@ TEST_CASE("bench: every render case's checksum equals a normal render's, on 1 an
     }
 }
 
+TEST_CASE("bench: a render case times each progressive pass (1, 2, 4, ... samples)") {
+    const perf::RenderRun run = perf::runRenderCase({"cornell", "pt-mis", SamplerKind::Independent, 1, 32, 12}, 1);
+    REQUIRE(run.passMpaths.size() == 4);  // 1 + 2 + 4 + 5 samples
+    for (double mpaths : run.passMpaths) CHECK(mpaths > 0.0);
+}
+
 TEST_CASE("bench: ray kernels give the same answers on 1 and 2 threads, single rays and packets") {
     for (const perf::RayCase& c : perf::benchWorkload(0.001).rays) {
         INFO(c.scene);
@@ -57,6 +63,10 @@ TEST_CASE("bench: ray kernels give the same answers on 1 and 2 threads, single r
             CHECK(r.kinds[kind].mismatches == 0);
             CHECK(r.kinds[kind].rays > 0);
             CHECK(r.kinds[kind].seconds.size() == 2);
+            // One timed pass per thread count, each its own figure for --baseline's noise.
+            REQUIRE(r.kinds[kind].passSeconds.size() == 2);
+            CHECK(r.kinds[kind].passSeconds[1].size() == 1);
+            CHECK(r.kinds[kind].passSeconds[1][0] > 0.0);
         }
         CHECK(r.kinds[perf::kCameraPacket].checksum == r.kinds[perf::kCameraSingle].checksum);
         CHECK(r.kinds[perf::kShadowPacket].checksum == r.kinds[perf::kShadowSingle].checksum);
