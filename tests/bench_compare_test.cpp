@@ -81,7 +81,7 @@ TEST_CASE("bench baseline: the verdict and exit status of whole runs") {
 
     const perf::BaselineComparison same = perf::compareWithBaseline(base, base);
     CHECK(same.exitStatus() == 0);
-    CHECK(same.verdict() == "baseline: PASS, 4 figures within noise, 2 checksums equal");
+    CHECK(same.verdict() == "baseline: PASS, 4 figures within noise (bands 0.10 to 0.10), 2 checksums equal");
     CHECK(same.figures.size() == 4);
 
     const perf::BaselineComparison slower =
@@ -93,12 +93,12 @@ TEST_CASE("bench baseline: the verdict and exit status of whole runs") {
     const perf::BaselineComparison noisy =
         perf::compareWithBaseline(record({row("a", "11", 10, 0.12)}), record({row("a", "11", 8, 0.12)}));
     CHECK(noisy.exitStatus() == 0);
-    CHECK(noisy.verdict() == "baseline: PASS, 2 figures within noise, 1 checksum equal");
+    CHECK(noisy.verdict() == "baseline: PASS, 2 figures within noise (bands 0.24 to 0.24), 1 checksum equal");
 
     const perf::BaselineComparison faster =
         perf::compareWithBaseline(base, record({row("a", "11", 13, 0.02), row("b", "22", 5, 0.02)}));
     CHECK(faster.exitStatus() == 0);
-    CHECK(faster.verdict() == "baseline: PASS, 2 figures within noise, 2 faster, 2 checksums equal");
+    CHECK(faster.verdict() == "baseline: PASS, 2 figures within noise (bands 0.10 to 0.10), 2 faster, 2 checksums equal");
 
     // A changed checksum fails however fast the row is, and names the row; its timings
     // are not judged (it no longer does the same work).

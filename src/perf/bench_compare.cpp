@@ -141,7 +141,15 @@ std::string BaselineComparison::verdict() const {
     };
     const size_t faster = count(Judgement::Faster), unjudged = count(Judgement::NotJudged);
     const size_t within = figures.size() - faster - unjudged;
+    // The bands say how small a slowdown this pair of runs could have shown.
+    double narrowest = 0.0, widest = 0.0;
+    for (const FigureComparison& f : figures) {
+        if (f.judgement == Judgement::NotJudged) continue;
+        narrowest = narrowest == 0.0 ? f.noise : std::min(narrowest, f.noise);
+        widest = std::max(widest, f.noise);
+    }
     return "baseline: PASS, " + counted(within, "figure") + " within noise" +
+           (widest > 0.0 ? printed(" (bands %.2f to %.2f)", narrowest, widest) : "") +
            (faster ? ", " + std::to_string(faster) + " faster" : "") +
            (unjudged ? ", " + std::to_string(unjudged) + " not judged (fewer than " + std::to_string(kMinPasses) +
                            " timed passes)"
