@@ -130,10 +130,11 @@ TEST_CASE("bench baseline: another CPU, other thread counts, other rows") {
     CHECK(threads.exitStatus() == 0);
     REQUIRE(threads.figures.size() == 1);
     CHECK(threads.figures[0].threads == 1);
-    REQUIRE(threads.notes.size() == 3);
+    REQUIRE(threads.notes.size() == 4);
     CHECK(threads.notes[0] == "not in the baseline, not compared: c");
     CHECK(threads.notes[1] == "in the baseline, not run here: b");
-    CHECK(threads.notes[2] == "the baseline has no 4 threads figures, not compared");
+    CHECK(threads.notes[2] == "the baseline has no 4 threads figures");
+    CHECK(threads.notes[3] == "this run has no 2 threads figures");
 
     const perf::BaselineComparison none = perf::compareWithBaseline(base, record({row("c", "33", 5, 0.02)}));
     CHECK(none.exitStatus() == 2);

@@ -108,9 +108,13 @@ BaselineComparison compareWithBaseline(const BenchRecord& baseline, const BenchR
             onlyThere.push_back(row.name);
     if (!onlyHere.empty()) c.notes.push_back("not in the baseline, not compared: " + joined(onlyHere));
     if (!onlyThere.empty()) c.notes.push_back("in the baseline, not run here: " + joined(onlyThere));
+    const auto has = [](const std::vector<int>& threads, int t) {
+        return std::find(threads.begin(), threads.end(), t) != threads.end();
+    };
     for (int t : now.threads)
-        if (std::find(baseline.threads.begin(), baseline.threads.end(), t) == baseline.threads.end())
-            c.notes.push_back("the baseline has no " + threadsText(t) + " figures, not compared");
+        if (!has(baseline.threads, t)) c.notes.push_back("the baseline has no " + threadsText(t) + " figures");
+    for (int t : baseline.threads)
+        if (!has(now.threads, t)) c.notes.push_back("this run has no " + threadsText(t) + " figures");
     return c;
 }
 
