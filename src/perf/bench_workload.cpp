@@ -44,32 +44,37 @@ RayCaseResult runRayCase(const RayCase& spec, const std::vector<int>& threadCoun
     // pass, thread count and packet kernel must reproduce bit for bit.
     RayAnswers reference[kRayKindCount];
     RayAnswers answers;
-    for (int kind = 0; kind < kRayKindCount; ++kind) {
-        const RayKind k = RayKind(kind);
-        const RaySet& set = raysOf(w, k);
-        const RayKind singleKind = k == kCameraPacket ? kCameraSingle : k == kShadowPacket ? kShadowSingle : k;
-        RayKindResult& r = result.kinds[kind];
-        r.rays = set.count;
-        for (size_t t = 0; t < threadCounts.size(); ++t) {
-            platform::setThreadCount(threadCounts[t]);
-            PassTimes warmUp, times;
-            tracePass(*accel, w, k, answers, warmUp);
-            if (t == 0) {
-                r.checksum = answersChecksum(set, answers);
-                if (k == singleKind) reference[k] = answers;
-            }
-            r.mismatches += mismatches(set, answers, reference[singleKind]);
-            for (int pass = 0; pass < passes && !platform::stopRequested(); ++pass) {
-                tracePass(*accel, w, k, answers, times);
-                r.mismatches += mismatches(set, answers, reference[singleKind]);
+    for (int kind = 0; kind < kRayKindCount; ++kind) result.kinds[kind].rays = raysOf(w, RayKind(kind)).count;
+    for (size_t t = 0; t < threadCounts.size(); ++t) {
+        platform::setThreadCount(threadCounts[t]);
+        // A warm-up pass (-1), then the timed passes, each through every kind in turn: a slow
+        // moment of the machine then falls on one pass of several kinds, which their spread
+        // shows (render --bench --baseline), not on every pass of one kind.
+        PassTimes times[kRayKindCount];
+        for (int pass = -1; pass < passes; ++pass) {
+            for (int kind = 0; kind < kRayKindCount; ++kind) {
+                const RayKind k = RayKind(kind);
+                const RaySet& set = raysOf(w, k);
+                const RayKind single = k == kCameraPacket ? kCameraSingle : k == kShadowPacket ? kShadowSingle : k;
+                RayKindResult& r = result.kinds[kind];
+                PassTimes warmUp;
+                tracePass(*accel, w, k, answers, pass < 0 ? warmUp : times[kind]);
+                if (t == 0 && pass < 0) {
+                    r.checksum = answersChecksum(set, answers);
+                    if (k == single) reference[k] = answers;  // the singles come before their packets
+                }
+                r.mismatches += mismatches(set, answers, reference[single]);
             }
             if (platform::stopRequested()) {
                 result.stopped = true;
                 return result;
             }
-            r.seconds.push_back(times.seconds());
-            r.load.push_back(times.wall / times.seconds());
-            r.passSeconds.push_back(times.passes);
+        }
+        for (int kind = 0; kind < kRayKindCount; ++kind) {
+            RayKindResult& r = result.kinds[kind];
+            r.seconds.push_back(times[kind].seconds());
+            r.load.push_back(times[kind].wall / times[kind].seconds());
+            r.passSeconds.push_back(times[kind].passes);
         }
     }
     return result;
