@@ -53,20 +53,26 @@ TEST_CASE("bench baseline: the noise band is both runs' pass spreads, at least k
     CHECK(perf::noiseBand(idle, busy) == doctest::Approx(0.5));
 }
 
-TEST_CASE("bench baseline: equal passes; 20% slower with small noise, with wide noise; faster; too few passes") {
+TEST_CASE("bench baseline: one figure: equal; 20% slower with small noise, with wide noise; halved; faster") {
     const perf::FigureComparison equal = perf::compareFigure("r", figure(10, 0.02), figure(10, 0.02));
     CHECK(equal.judgement == Judgement::Within);
     CHECK(equal.ratio == 1.0);
+    CHECK_FALSE(equal.fails);
 
+    // Beyond its band, but one figure alone fails the verdict only beyond kFigureFailure.
     const perf::FigureComparison slower = perf::compareFigure("r", figure(10, 0.02), figure(8, 0.02));
     CHECK(slower.judgement == Judgement::Slower);
     CHECK(slower.ratio == doctest::Approx(0.8));
     CHECK(slower.noise == perf::kMinNoise);
+    CHECK_FALSE(slower.fails);
+    CHECK(perf::compareFigure("r", figure(10, 0.02), figure(4, 0.02)).fails);
 
     // Passes of +-12% on both sides: a band of 0.24, wider than the 20%.
     const perf::FigureComparison noisy = perf::compareFigure("r", figure(10, 0.12), figure(8, 0.12));
     CHECK(noisy.judgement == Judgement::Within);
     CHECK(noisy.noise == doctest::Approx(0.24));
+    // Passes of +-30%: even a figure at 40% is within them.
+    CHECK_FALSE(perf::compareFigure("r", figure(10, 0.3), figure(4, 0.3)).fails);
 
     CHECK(perf::compareFigure("r", figure(10, 0.02), figure(13, 0.02)).judgement == Judgement::Faster);
     CHECK(perf::compareFigure("r", figure(10, 0.02), figure(10.5, 0.02)).judgement == Judgement::Within);
@@ -76,38 +82,83 @@ TEST_CASE("bench baseline: equal passes; 20% slower with small noise, with wide 
     CHECK(perf::compareFigure("r", figure(10, 0.0), short2).judgement == Judgement::NotJudged);
 }
 
+// The comparisons of figures of value 10 (passes +-spread) against ratio * 10, one per ratio.
+std::vector<perf::FigureComparison> figuresAt(const std::vector<double>& ratios, double spread) {
+    std::vector<perf::FigureComparison> out;
+    for (double r : ratios) out.push_back(perf::compareFigure("r", figure(10, spread), figure(10 * r, spread)));
+    return out;
+}
+
+TEST_CASE("bench baseline: the geometric mean: its band is the median band and how much the figures disagree") {
+    const perf::FigureComparison alike = perf::compareMean(figuresAt({0.8, 0.8, 0.8, 0.8, 0.8, 0.8}, 0.02));
+    CHECK(alike.ratio == doctest::Approx(0.8));
+    CHECK(alike.noise == doctest::Approx(perf::kMinNoise));
+    CHECK(alike.judgement == Judgement::Slower);
+    CHECK(alike.fails);
+    // The same mean from figures that disagree by +-40%: three standard errors of 0.19.
+    const perf::FigureComparison scattered = perf::compareMean(figuresAt({0.5, 1.2, 0.6, 1.1, 0.7, 1.0}, 0.02));
+    CHECK(scattered.ratio == doctest::Approx(0.815).epsilon(0.01));
+    CHECK(scattered.noise > 0.25);
+    CHECK(scattered.judgement == Judgement::Within);
+    // Alike, but each with passes of +-12%.
+    CHECK(perf::compareMean(figuresAt({0.8, 0.8, 0.8, 0.8, 0.8, 0.8}, 0.12)).judgement == Judgement::Within);
+    CHECK(perf::compareMean(figuresAt({1.3, 1.3, 1.3, 1.3, 1.3, 1.3}, 0.02)).judgement == Judgement::Faster);
+    const perf::FigureComparison few = perf::compareMean(figuresAt({0.5, 0.5, 0.5, 0.5}, 0.02));
+    CHECK(few.judgement == Judgement::NotJudged);
+    CHECK_FALSE(few.fails);
+}
+
 TEST_CASE("bench baseline: the verdict and exit status of whole runs") {
-    const perf::BenchRecord base = record({row("a", "11", 10, 0.02), row("b", "22", 5, 0.02)});
+    const perf::BenchRecord base =
+        record({row("a", "11", 10, 0.02), row("b", "22", 5, 0.02), row("c", "33", 2, 0.02)});
+    const auto run = [](double a, double b, double c, double spread) {
+        return record({row("a", "11", 10 * a, spread), row("b", "22", 5 * b, spread), row("c", "33", 2 * c, spread)});
+    };
 
     const perf::BaselineComparison same = perf::compareWithBaseline(base, base);
     CHECK(same.exitStatus() == 0);
-    CHECK(same.verdict() == "baseline: PASS, 4 figures within noise (bands 0.10 to 0.10), 2 checksums equal");
-    CHECK(same.figures.size() == 4);
+    CHECK(same.verdict() == "baseline: PASS, the geometric mean of 6 figures 1.000 (noise 0.10); 6 within their "
+                            "noise (bands 0.10 to 0.10); 3 checksums equal");
+    CHECK(same.figures.size() == 6);
 
-    const perf::BaselineComparison slower =
-        perf::compareWithBaseline(base, record({row("a", "11", 10, 0.02), row("b", "22", 4, 0.02)}));
+    // A build 20% slower in everything: the mean, with nothing to widen its band.
+    const perf::BaselineComparison slower = perf::compareWithBaseline(base, run(0.8, 0.8, 0.8, 0.02));
     CHECK(slower.exitStatus() == perf::kExitSlower);
-    CHECK(slower.verdict() == "baseline: SLOWER: 2 of 4 figures beyond noise: b, 1 thread: 0.800 (noise 0.10); "
-                              "b, 2 threads: 0.800 (noise 0.10)");
+    CHECK(slower.verdict().rfind("baseline: SLOWER: the geometric mean of 6 figures 0.800 (noise 0.10); slower "
+                                 "beyond their noise: a, 1 thread: 0.800 (noise 0.10); a, 2 threads: 0.800",
+                                 0) == 0);
 
-    const perf::BaselineComparison noisy =
-        perf::compareWithBaseline(record({row("a", "11", 10, 0.12)}), record({row("a", "11", 8, 0.12)}));
+    // 20% slower, but passes of +-12% on both sides: nothing to tell.
+    const perf::BaselineComparison noisy = perf::compareWithBaseline(run(1, 1, 1, 0.12), run(0.8, 0.8, 0.8, 0.12));
     CHECK(noisy.exitStatus() == 0);
-    CHECK(noisy.verdict() == "baseline: PASS, 2 figures within noise (bands 0.24 to 0.24), 1 checksum equal");
+    CHECK(noisy.verdict() == "baseline: PASS, the geometric mean of 6 figures 0.800 (noise 0.24); 6 within their "
+                             "noise (bands 0.24 to 0.24); 3 checksums equal");
 
-    const perf::BaselineComparison faster =
-        perf::compareWithBaseline(base, record({row("a", "11", 13, 0.02), row("b", "22", 5, 0.02)}));
+    // One row 20% slower: shown, but within what the figures disagree by; one row at 30%
+    // of the baseline: fails alone.
+    const perf::BaselineComparison oneRow = perf::compareWithBaseline(base, run(1, 0.8, 1, 0.02));
+    CHECK(oneRow.exitStatus() == 0);
+    CHECK(oneRow.verdict().find("; 4 within their noise (bands 0.10 to 0.10), 2 slower; 3 checksums equal") !=
+          std::string::npos);
+    const perf::BaselineComparison halved = perf::compareWithBaseline(base, run(1, 0.3, 1, 0.02));
+    CHECK(halved.exitStatus() == perf::kExitSlower);
+    CHECK(halved.verdict().find("; 2 figures under half the baseline's: b, 1 thread: 0.300 (noise 0.10); b, 2 "
+                                "threads: 0.300 (noise 0.10)") != std::string::npos);
+
+    const perf::BaselineComparison faster = perf::compareWithBaseline(base, run(1.3, 1, 1, 0.02));
     CHECK(faster.exitStatus() == 0);
-    CHECK(faster.verdict() == "baseline: PASS, 2 figures within noise (bands 0.10 to 0.10), 2 faster, 2 checksums equal");
+    CHECK(faster.verdict().find("; 4 within their noise (bands 0.10 to 0.10), 2 faster; 3 checksums equal") !=
+          std::string::npos);
 
     // A changed checksum fails however fast the row is, and names the row; its timings
     // are not judged (it no longer does the same work).
-    const perf::BaselineComparison changed =
-        perf::compareWithBaseline(base, record({row("a", "11", 10, 0.02), row("b", "23", 50, 0.02)}));
-    CHECK(changed.exitStatus() == perf::kExitChecksumChanged);
-    CHECK(changed.verdict().rfind("baseline: CHECKSUM CHANGED in 1 row (", 0) == 0);
-    CHECK(changed.verdict().find("): b: 22 -> 23") != std::string::npos);
-    CHECK(changed.figures.size() == 2);
+    perf::BenchRecord changed = run(1, 10, 1, 0.02);
+    changed.rows[1].checksum = "23";
+    const perf::BaselineComparison wrong = perf::compareWithBaseline(base, changed);
+    CHECK(wrong.exitStatus() == perf::kExitChecksumChanged);
+    CHECK(wrong.verdict().rfind("baseline: CHECKSUM CHANGED in 1 row (", 0) == 0);
+    CHECK(wrong.verdict().find("): b: 22 -> 23") != std::string::npos);
+    CHECK(wrong.figures.size() == 4);
 }
 
 TEST_CASE("bench baseline: another CPU, other thread counts, other rows") {

@@ -199,7 +199,8 @@ for scene in cornell-area-spheres cornell; do
 done
 # --baseline: against the run just made, PASS; against copies of its JSON with a checksum
 # changed (exit 4, the row named) and with every figure 1.25 times as high (the baseline
-# 25% faster: this run is 20% slower, exit 3); bad baselines exit 2 before running.
+# 25% faster: this run is 20% slower, exit 3); bad baselines exit 2 before running. Only the
+# ray rows are judged at this scale (the renders have one pass).
 baseline() {  # baseline NAME FILE: the run's exit status in rc, its verdict (last line) in verdict
     "$render" --bench --bench-scale 0.001 --results "b$1" --baseline "$2" >"$1.txt" 2>stderr.txt
     rc=$?
@@ -216,11 +217,13 @@ perl -pe 's{("(?:pass_)?m(?:rays|paths)_per_second": )(\[[-0-9.eE, \[\]]*\])}
            {my ($key, $list) = ($1, $2); $key . ($list =~ s/([0-9.]+)/sprintf("%.4f", $1 * 1.25)/ger)}ge' \
     "$json" >faster.json
 baseline slower faster.json
-# Too busy a machine gives no figure a band narrow enough to see 20% (the run says so): then a
-# PASS with every judged band at least 0.2 is the right answer.
-if [ $rc -eq 3 ] && echo "$verdict" | grep -q '^baseline: SLOWER: [0-9]* of 30 figures beyond noise: .* 0\.[678][0-9]* (noise'; then ok
-elif [ $rc -eq 0 ] && awk -F' [|] ' '$7 ~ /within noise/ && $6 < 0.2 { narrow = 1 } END { exit narrow }' slower.txt; then
-    ok; echo "cli: --baseline 20% slower not flagged: the machine was too busy ($(grep 'other programs' slower.txt | tail -1))"
+# A machine too busy to see 20% (the run says how busy) widens the mean's band past 0.2:
+# then a PASS is the right answer.
+mean_noise=$(echo "$verdict" | sed -n 's/.*geometric mean of [0-9]* figures [0-9.]* (noise \([0-9.]*\)).*/\1/p')
+if [ $rc -eq 3 ] && echo "$verdict" | grep -q '^baseline: SLOWER: the geometric mean of [0-9]* figures 0\.[678][0-9]* (noise'
+then ok
+elif [ $rc -eq 0 ] && [ -n "$mean_noise" ] && awk -v n="$mean_noise" 'BEGIN { exit !(n >= 0.2) }'; then
+    ok; echo "cli: --baseline 20% slower not flagged: the machine was too busy ($verdict)"
 else bad "--baseline 20% slower: rc $rc, $verdict"; fi
 "$render" --bench --bench-scale 0.001 --results bnone --baseline missing.json >/dev/null 2>stderr.txt
 if [ $? -eq 2 ] && [ "$(cat stderr.txt)" = "render: missing.json: no such file" ] && [ ! -e bnone ]; then ok

@@ -1,6 +1,7 @@
 #include "perf/bench_compare.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace rt::perf {
@@ -19,6 +20,14 @@ double runNoise(const BenchFigure& f) {
     return (*hi - *lo) / (2.0 * median(f.passes)) + std::max(1.0 - f.cpuUse, f.otherCpuShare);
 }
 
+// Within, slower or faster by the band; failing when slower by more than failAt too.
+void judge(FigureComparison& c, double failAt) {
+    c.judgement = c.ratio < 1.0 - c.noise ? Judgement::Slower
+                  : c.ratio > 1.0 + c.noise ? Judgement::Faster
+                                            : Judgement::Within;
+    c.fails = c.ratio < 1.0 - std::max(c.noise, failAt);
+}
+
 std::string printed(const char* format, double a, double b = 0.0) {
     char buf[64];
     std::snprintf(buf, sizeof buf, format, a, b);
@@ -30,21 +39,22 @@ std::string counted(size_t n, const std::string& noun) { return std::to_string(n
 
 std::string threadsText(int threads) { return std::to_string(threads) + (threads == 1 ? " thread" : " threads"); }
 
-const char* judgementText(Judgement j) {
-    switch (j) {
+std::string judgementText(const FigureComparison& f) {
+    switch (f.judgement) {
         case Judgement::Within: return "within noise";
         case Judgement::Faster: return "faster";
-        case Judgement::Slower: return "**SLOWER**";
+        case Judgement::Slower: return f.fails ? "**SLOWER**" : "slower";
         case Judgement::NotJudged: break;
     }
-    return "not judged (too few passes)";
+    return f.threads ? "not judged (too few passes)" : "not judged (too few figures)";
 }
 
-// Each figure of one judgement: "ROW, N threads: RATIO (noise BAND)".
-std::vector<std::string> figuresJudged(const std::vector<FigureComparison>& figures, Judgement j) {
+// "ROW, N threads: RATIO (noise BAND)" of each figure that passes the test.
+template <class Test>
+std::vector<std::string> figuresWhere(const std::vector<FigureComparison>& figures, Test test) {
     std::vector<std::string> out;
     for (const FigureComparison& f : figures)
-        if (f.judgement == j)
+        if (test(f))
             out.push_back(f.row + ", " + threadsText(f.threads) + ": " +
                           printed("%.3f (noise %.2f)", f.ratio, f.noise));
     return out;
@@ -71,9 +81,28 @@ FigureComparison compareFigure(const std::string& row, const BenchFigure& old, c
     c.ratio = now.value / old.value;
     if (old.passes.size() < kMinPasses || now.passes.size() < kMinPasses) return c;
     c.noise = noiseBand(old, now);
-    c.judgement = c.ratio < 1.0 - c.noise ? Judgement::Slower
-                  : c.ratio > 1.0 + c.noise ? Judgement::Faster
-                                            : Judgement::Within;
+    judge(c, kFigureFailure);
+    return c;
+}
+
+FigureComparison compareMean(const std::vector<FigureComparison>& figures) {
+    std::vector<double> logRatios, bands;
+    for (const FigureComparison& f : figures) {
+        if (f.judgement == Judgement::NotJudged) continue;
+        logRatios.push_back(std::log(f.ratio));
+        bands.push_back(f.noise);
+    }
+    FigureComparison c;
+    c.row = "geometric mean";
+    const size_t n = logRatios.size();
+    double mean = 0.0, squares = 0.0;
+    for (double l : logRatios) mean += l / double(std::max<size_t>(n, 1));
+    for (double l : logRatios) squares += (l - mean) * (l - mean);
+    c.ratio = std::exp(mean);
+    if (n < kMinFiguresForMean) return c;
+    const double standardError = std::sqrt(squares / double(n - 1) / double(n));
+    c.noise = median(bands) + 3.0 * standardError;
+    judge(c, 0.0);
     return c;
 }
 
@@ -115,14 +144,15 @@ BaselineComparison compareWithBaseline(const BenchRecord& baseline, const BenchR
         if (!has(baseline.threads, t)) c.notes.push_back("the baseline has no " + threadsText(t) + " figures");
     for (int t : baseline.threads)
         if (!has(now.threads, t)) c.notes.push_back("this run has no " + threadsText(t) + " figures");
+    c.mean = compareMean(c.figures);
     return c;
 }
 
 int BaselineComparison::exitStatus() const {
     if (!changedChecksums.empty()) return kExitChecksumChanged;
     if (equalChecksums == 0) return 2;
-    for (const FigureComparison& f : figures)
-        if (f.judgement == Judgement::Slower) return kExitSlower;
+    if (mean.fails || std::any_of(figures.begin(), figures.end(), [](const FigureComparison& f) { return f.fails; }))
+        return kExitSlower;
     return 0;
 }
 
@@ -132,33 +162,37 @@ std::string BaselineComparison::verdict() const {
                " (wrong answers, unless the image was meant to change: then record a new baseline): " +
                joined(changedChecksums);
     if (equalChecksums == 0) return "baseline: NOT COMPARED: none of its rows ran here";
-    const std::vector<std::string> slower = figuresJudged(figures, Judgement::Slower);
-    const std::string counts = counted(size_t(equalChecksums), "checksum") + " equal";
-    if (!slower.empty())
-        return "baseline: SLOWER: " + std::to_string(slower.size()) + " of " + counted(figures.size(), "figure") +
-               " beyond noise: " + joined(slower);
-    if (!timingsCompared) return "baseline: PASS, " + counts + "; timings not compared (another CPU)";
-    const auto count = [&](Judgement j) {
-        return size_t(std::count_if(figures.begin(), figures.end(), [j](const FigureComparison& f) {
-            return f.judgement == j;
-        }));
-    };
-    const size_t faster = count(Judgement::Faster), unjudged = count(Judgement::NotJudged);
-    const size_t within = figures.size() - faster - unjudged;
-    // The bands say how small a slowdown this pair of runs could have shown.
-    double narrowest = 0.0, widest = 0.0;
+    const std::string checksums = counted(size_t(equalChecksums), "checksum") + " equal";
+    if (!timingsCompared) return "baseline: PASS, " + checksums + "; timings not compared (another CPU)";
+    const auto is = [](Judgement j) { return [j](const FigureComparison& f) { return f.judgement == j; }; };
+    const size_t unjudged = figuresWhere(figures, is(Judgement::NotJudged)).size();
+    const std::string meanText =
+        "the geometric mean of " + counted(figures.size() - unjudged, "figure") + " " +
+        (mean.judgement == Judgement::NotJudged ? printed("%.3f (not judged)", mean.ratio)
+                                                : printed("%.3f (noise %.2f)", mean.ratio, mean.noise));
+    const std::vector<std::string> failing = figuresWhere(figures, [](const FigureComparison& f) { return f.fails; });
+    const std::vector<std::string> slower = figuresWhere(figures, is(Judgement::Slower));
+    if (mean.fails || !failing.empty())
+        return "baseline: SLOWER: " + meanText + (failing.empty() ? "" : "; " + counted(failing.size(), "figure") +
+                                                                             " under half the baseline's: " +
+                                                                             joined(failing)) +
+               (slower.empty() ? "" : "; slower beyond their noise: " + joined(slower));
+    double narrowest = 0.0, widest = 0.0;  // how small a change this pair of runs could show
     for (const FigureComparison& f : figures) {
         if (f.judgement == Judgement::NotJudged) continue;
         narrowest = narrowest == 0.0 ? f.noise : std::min(narrowest, f.noise);
         widest = std::max(widest, f.noise);
     }
-    return "baseline: PASS, " + counted(within, "figure") + " within noise" +
+    const size_t faster = figuresWhere(figures, is(Judgement::Faster)).size();
+    const size_t within = figures.size() - faster - unjudged - slower.size();
+    return "baseline: PASS, " + meanText + "; " + std::to_string(within) + " within their noise" +
            (widest > 0.0 ? printed(" (bands %.2f to %.2f)", narrowest, widest) : "") +
+           (slower.empty() ? "" : ", " + std::to_string(slower.size()) + " slower") +
            (faster ? ", " + std::to_string(faster) + " faster" : "") +
            (unjudged ? ", " + std::to_string(unjudged) + " not judged (fewer than " + std::to_string(kMinPasses) +
                            " timed passes)"
                      : "") +
-           ", " + counts;
+           "; " + checksums;
 }
 
 std::string BaselineComparison::table() const {
@@ -167,7 +201,11 @@ std::string BaselineComparison::table() const {
     for (const FigureComparison& f : figures)
         out += "| " + f.row + " | " + std::to_string(f.threads) + printed(" | %.4g | %.4g", f.old, f.now) +
                printed(" | %.3f | ", f.ratio) + (f.judgement == Judgement::NotJudged ? "" : printed("%.2f", f.noise)) +
-               " | " + judgementText(f.judgement) + " |\n";
+               " | " + judgementText(f) + " |\n";
+    if (!figures.empty())
+        out += "| " + mean.row + " | | | " + printed("| %.3f | ", mean.ratio) +
+               (mean.judgement == Judgement::NotJudged ? "" : printed("%.2f", mean.noise)) + " | " +
+               judgementText(mean) + " |\n";
     for (const std::string& n : notes) out += "\n" + n;
     return out + (notes.empty() ? "" : "\n");
 }

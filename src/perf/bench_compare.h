@@ -1,6 +1,7 @@
 // render --bench --baseline OLD.json: this run's figures against an earlier run's, row
 // by row and thread count by thread count, each ratio judged against a noise band made
-// from both runs' timed passes, and one verdict line with an exit status for CI.
+// from both runs' timed passes; the run as a whole by the geometric mean of the ratios;
+// one verdict line with an exit status for CI.
 #pragma once
 #include <string>
 #include <vector>
@@ -11,14 +12,20 @@ namespace rt::perf {
 
 // Exit statuses of render --bench --baseline beside 0 (pass), 1 (this run's own
 // checksums disagree) and 2 (bad input, a baseline that cannot be compared included).
-constexpr int kExitSlower = 3;           // a figure slower beyond its noise band
+constexpr int kExitSlower = 3;           // slower beyond the noise (compareWithBaseline)
 constexpr int kExitChecksumChanged = 4;  // a row's checksum differs from the baseline's
 
-// Runs of one build on one quiet machine differ by less than this (bench/README.md),
-// so no smaller change is called slower or faster however tight the passes are.
+// No band is narrower than this, however tight the passes: below it lies what moves
+// between runs of one build on one quiet machine and no pass shows (bench/README.md).
 constexpr double kMinNoise = 0.10;
 // A figure with fewer timed passes on either side gives no spread to judge it by.
 constexpr size_t kMinPasses = 3;
+// One figure alone fails the verdict only when it lost more than this share (and more
+// than its band): single figures of one build move by up to 45% between quiet runs on
+// the development machine, while the mean of them all moves by about 10%.
+constexpr double kFigureFailure = 0.5;
+// The geometric mean is judged from this many judged figures on.
+constexpr size_t kMinFiguresForMean = 5;
 
 // The relative change that old and now may show by noise alone: for each run half the
 // spread of its passes ((max - min) / 2 / median) plus its contention, the larger of
@@ -30,20 +37,27 @@ double noiseBand(const BenchFigure& old, const BenchFigure& now);
 enum class Judgement { Within, Faster, Slower, NotJudged };
 
 struct FigureComparison {
-    std::string row;
-    int threads = 0;
+    std::string row;     // the row's name; "geometric mean" for the mean
+    int threads = 0;     // 0 for the mean
     double old = 0.0, now = 0.0;
     double ratio = 0.0;  // now / old: below 1 is slower
-    double noise = 0.0;  // noiseBand; 0 when not judged
+    double noise = 0.0;  // the band; 0 when not judged
     Judgement judgement = Judgement::NotJudged;
+    bool fails = false;  // slower beyond the noise by enough to fail the verdict
 };
 
 // Slower when ratio < 1 - noise, faster when ratio > 1 + noise; not judged with fewer
-// than kMinPasses passes on a side.
+// than kMinPasses passes on a side. It fails below 1 - max(noise, kFigureFailure).
 FigureComparison compareFigure(const std::string& row, const BenchFigure& old, const BenchFigure& now);
+
+// The geometric mean of the judged figures' ratios. Its band: the median of their bands
+// (what their passes show) plus three standard errors of the mean of their log ratios
+// (how much they disagree); judged, and failing when slower, from kMinFiguresForMean on.
+FigureComparison compareMean(const std::vector<FigureComparison>& figures);
 
 struct BaselineComparison {
     std::vector<FigureComparison> figures;       // of the rows whose checksums are equal
+    FigureComparison mean;                       // compareMean(figures)
     std::vector<std::string> changedChecksums;   // "ROW: OLD -> NEW"
     int equalChecksums = 0;
     bool timingsCompared = true;                 // false: the baseline ran on another CPU
@@ -51,7 +65,7 @@ struct BaselineComparison {
 
     int exitStatus() const;       // 0, kExitSlower, kExitChecksumChanged, or 2 when no row is in both
     std::string verdict() const;  // one line: "baseline: PASS, ...", "baseline: SLOWER: ...", ...
-    std::string table() const;    // the figures as a Markdown table
+    std::string table() const;    // the figures and their mean as a Markdown table
 };
 
 // Rows are matched by name, figures by thread count. A changed checksum is a wrong
