@@ -124,9 +124,8 @@ TEST_CASE("bench baseline: the verdict and exit status of whole runs") {
     // A build 20% slower in everything: the mean, with nothing to widen its band.
     const perf::BaselineComparison slower = perf::compareWithBaseline(base, run(0.8, 0.8, 0.8, 0.02));
     CHECK(slower.exitStatus() == perf::kExitSlower);
-    CHECK(slower.verdict().rfind("baseline: SLOWER: the geometric mean of 6 figures 0.800 (noise 0.10); slower "
-                                 "beyond their noise: a, 1 thread: 0.800 (noise 0.10); a, 2 threads: 0.800",
-                                 0) == 0);
+    CHECK(slower.verdict() == "baseline: SLOWER: the geometric mean of 6 figures 0.800 (noise 0.10); 6 slower "
+                              "beyond their noise, the slowest a, 1 thread: 0.800 (noise 0.10)");
 
     // 20% slower, but passes of +-12% on both sides: nothing to tell.
     const perf::BaselineComparison noisy = perf::compareWithBaseline(run(1, 1, 1, 0.12), run(0.8, 0.8, 0.8, 0.12));
@@ -142,8 +141,9 @@ TEST_CASE("bench baseline: the verdict and exit status of whole runs") {
           std::string::npos);
     const perf::BaselineComparison halved = perf::compareWithBaseline(base, run(1, 0.3, 1, 0.02));
     CHECK(halved.exitStatus() == perf::kExitSlower);
-    CHECK(halved.verdict().find("; 2 figures under half the baseline's: b, 1 thread: 0.300 (noise 0.10); b, 2 "
-                                "threads: 0.300 (noise 0.10)") != std::string::npos);
+    CHECK(halved.verdict() == "baseline: SLOWER: the geometric mean of 6 figures 0.669 (noise 0.86); 2 slower "
+                              "beyond their noise, the slowest b, 1 thread: 0.300 (noise 0.10); under half the "
+                              "baseline's: b, 1 thread: 0.300 (noise 0.10); b, 2 threads: 0.300 (noise 0.10)");
 
     const perf::BaselineComparison faster = perf::compareWithBaseline(base, run(1.3, 1, 1, 0.02));
     CHECK(faster.exitStatus() == 0);

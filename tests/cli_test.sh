@@ -198,13 +198,21 @@ for scene in cornell-area-spheres cornell; do
     else bad "--bench $scene checksum $want, normal render $(field film_checksum <n.json)"; fi
 done
 # --baseline: against the run just made, PASS; against copies of its JSON with a checksum
-# changed (exit 4, the row named) and with every figure 1.25 times as high (the baseline
-# 25% faster: this run is 20% slower, exit 3); bad baselines exit 2 before running. Only the
-# ray rows are judged at this scale (the renders have one pass).
+# changed (exit 4, the row named) and with every figure 1.25 and 2 times as high (the
+# baseline faster: this run is 20% and 50% slower); bad baselines exit 2 before running.
+# At this scale only the ray rows are judged (a render has one pass), and their bands are
+# about 0.25 wide on a quiet machine: 20% shows as a geometric mean of about 0.8, which
+# fails only where the band says it can be seen; 50% always fails.
 baseline() {  # baseline NAME FILE: the run's exit status in rc, its verdict (last line) in verdict
     "$render" --bench --bench-scale 0.001 --results "b$1" --baseline "$2" >"$1.txt" 2>stderr.txt
     rc=$?
     verdict=$(tail -1 "$1.txt")
+    mean=$(echo "$verdict" | sed -n 's/.*geometric mean of [0-9]* figures \([0-9.]*\) (noise \([0-9.]*\)).*/\1 \2/p')
+}
+# faster FACTOR: the bench JSON with every figure (and pass) FACTOR times as high.
+faster() {
+    perl -pe 's{("(?:pass_)?m(?:rays|paths)_per_second": )(\[[-0-9.eE, \[\]]*\])}
+               {my ($key, $list) = ($1, $2); $key . ($list =~ s/([0-9.]+)/sprintf("%.4f", $1 * '"$1"')/ger)}ge' "$json"
 }
 baseline same "$json"
 if [ $rc -eq 0 ] && echo "$verdict" | grep -q '^baseline: PASS, .*15 checksums equal$'; then ok
@@ -213,18 +221,20 @@ sed '/"cornell-sun"/s/"checksum": "[0-9a-f]*"/"checksum": "0123456789abcdef"/' "
 baseline changed changed.json
 if [ $rc -eq 4 ] && echo "$verdict" | grep -q '^baseline: CHECKSUM CHANGED in 1 row .*: cornell-sun pt-mis independent (256x256, 1 spp, seed 1): 0123456789abcdef -> '
 then ok; else bad "--baseline changed checksum: rc $rc, $verdict"; fi
-perl -pe 's{("(?:pass_)?m(?:rays|paths)_per_second": )(\[[-0-9.eE, \[\]]*\])}
-           {my ($key, $list) = ($1, $2); $key . ($list =~ s/([0-9.]+)/sprintf("%.4f", $1 * 1.25)/ger)}ge' \
-    "$json" >faster.json
+faster 1.25 >faster.json
 baseline slower faster.json
-# A machine too busy to see 20% (the run says how busy) widens the mean's band past 0.2:
-# then a PASS is the right answer.
-mean_noise=$(echo "$verdict" | sed -n 's/.*geometric mean of [0-9]* figures [0-9.]* (noise \([0-9.]*\)).*/\1/p')
-if [ $rc -eq 3 ] && echo "$verdict" | grep -q '^baseline: SLOWER: the geometric mean of [0-9]* figures 0\.[678][0-9]* (noise'
-then ok
-elif [ $rc -eq 0 ] && [ -n "$mean_noise" ] && awk -v n="$mean_noise" 'BEGIN { exit !(n >= 0.2) }'; then
-    ok; echo "cli: --baseline 20% slower not flagged: the machine was too busy ($verdict)"
+# The mean near 0.8; exit 3 exactly when it lies below 1 - its band or a figure fell under half.
+half=$(echo "$verdict" | grep -c "under half")
+if [ -n "$mean" ] && awk -v m="${mean% *}" -v n="${mean#* }" -v rc=$rc -v half="$half" \
+    'BEGIN { exit !(m > 0.6 && m < 0.95 && (rc == 3) == (m < 1 - n || half) && (rc == 3 || rc == 0)) }'; then ok
 else bad "--baseline 20% slower: rc $rc, $verdict"; fi
+faster 2 >twice.json
+baseline half twice.json
+# A machine so busy that the mean's band passes 0.5 (the run says how busy) cannot see even this.
+if [ $rc -eq 3 ] && echo "$verdict" | grep -q '^baseline: SLOWER: the geometric mean of 20 figures 0\.[3-6]'; then ok
+elif [ $rc -eq 0 ] && awk -v n="${mean#* }" 'BEGIN { exit !(n >= 0.5) }'; then
+    ok; echo "cli: --baseline 50% slower not flagged: the machine was too busy ($verdict)"
+else bad "--baseline 50% slower: rc $rc, $verdict"; fi
 "$render" --bench --bench-scale 0.001 --results bnone --baseline missing.json >/dev/null 2>stderr.txt
 if [ $? -eq 2 ] && [ "$(cat stderr.txt)" = "render: missing.json: no such file" ] && [ ! -e bnone ]; then ok
 else bad "--baseline missing file: $(cat stderr.txt)"; fi

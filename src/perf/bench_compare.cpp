@@ -172,11 +172,17 @@ std::string BaselineComparison::verdict() const {
                                                 : printed("%.3f (noise %.2f)", mean.ratio, mean.noise));
     const std::vector<std::string> failing = figuresWhere(figures, [](const FigureComparison& f) { return f.fails; });
     const std::vector<std::string> slower = figuresWhere(figures, is(Judgement::Slower));
-    if (mean.fails || !failing.empty())
-        return "baseline: SLOWER: " + meanText + (failing.empty() ? "" : "; " + counted(failing.size(), "figure") +
-                                                                             " under half the baseline's: " +
-                                                                             joined(failing)) +
-               (slower.empty() ? "" : "; slower beyond their noise: " + joined(slower));
+    if (mean.fails || !failing.empty()) {
+        // The table has every figure; the line names those that fail and the slowest.
+        const auto slowest = std::min_element(figures.begin(), figures.end(), [](const auto& a, const auto& b) {
+            return (a.judgement == Judgement::Slower ? a.ratio : 2.0) < (b.judgement == Judgement::Slower ? b.ratio : 2.0);
+        });
+        return "baseline: SLOWER: " + meanText +
+               (slower.empty() ? ""
+                               : "; " + std::to_string(slower.size()) + " slower beyond their noise, the slowest " +
+                                     figuresWhere({*slowest}, [](const FigureComparison&) { return true; })[0]) +
+               (failing.empty() ? "" : "; under half the baseline's: " + joined(failing));
+    }
     double narrowest = 0.0, widest = 0.0;  // how small a change this pair of runs could show
     for (const FigureComparison& f : figures) {
         if (f.judgement == Judgement::NotJudged) continue;
