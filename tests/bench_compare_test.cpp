@@ -34,8 +34,9 @@ perf::BenchRecord record(const std::vector<perf::BenchRow>& rows) {
     return r;
 }
 
-perf::BenchRow row(const std::string& name, const std::string& checksum, double value, double spread) {
-    return {name, checksum, {figure(value, spread, 1), figure(2 * value, spread, 2)}};
+perf::BenchRow row(const std::string& name, const std::string& checksum, double value, double spread,
+                   const char* section = perf::kRaySection) {
+    return {section, name, checksum, {figure(value, spread, 1), figure(2 * value, spread, 2)}};
 }
 
 TEST_CASE("bench baseline: the noise band is both runs' pass spreads, at least kMinNoise") {
@@ -82,28 +83,34 @@ TEST_CASE("bench baseline: one figure: equal; 20% slower with small noise, with 
     CHECK(perf::compareFigure("r", figure(10, 0.0), short2).judgement == Judgement::NotJudged);
 }
 
-// The comparisons of figures of value 10 (passes +-spread) against ratio * 10, one per ratio.
-std::vector<perf::FigureComparison> figuresAt(const std::vector<double>& ratios, double spread) {
-    std::vector<perf::FigureComparison> out;
-    for (double r : ratios) out.push_back(perf::compareFigure("r", figure(10, spread), figure(10 * r, spread)));
-    return out;
+// The mean of the comparisons of figures of value 10 (passes +-spread) against ratio * 10,
+// one per ratio, in one section.
+perf::FigureComparison meanAt(const std::vector<double>& ratios, double spread) {
+    std::vector<perf::FigureComparison> figures;
+    for (double r : ratios) {
+        figures.push_back(perf::compareFigure("r", figure(10, spread), figure(10 * r, spread)));
+        figures.back().section = "s";
+    }
+    figures.push_back(perf::compareFigure("r", figure(10, spread), figure(1, spread)));  // another section's
+    figures.back().section = "t";
+    return perf::compareMean(figures, "s");
 }
 
 TEST_CASE("bench baseline: the geometric mean: its band is the median band and how much the figures disagree") {
-    const perf::FigureComparison alike = perf::compareMean(figuresAt({0.8, 0.8, 0.8, 0.8, 0.8, 0.8}, 0.02));
+    const perf::FigureComparison alike = meanAt({0.8, 0.8, 0.8, 0.8, 0.8, 0.8}, 0.02);
     CHECK(alike.ratio == doctest::Approx(0.8));
     CHECK(alike.noise == doctest::Approx(perf::kMinNoise));
     CHECK(alike.judgement == Judgement::Slower);
     CHECK(alike.fails);
     // The same mean from figures that disagree by +-40%: three standard errors of 0.19.
-    const perf::FigureComparison scattered = perf::compareMean(figuresAt({0.5, 1.2, 0.6, 1.1, 0.7, 1.0}, 0.02));
+    const perf::FigureComparison scattered = meanAt({0.5, 1.2, 0.6, 1.1, 0.7, 1.0}, 0.02);
     CHECK(scattered.ratio == doctest::Approx(0.815).epsilon(0.01));
     CHECK(scattered.noise > 0.25);
     CHECK(scattered.judgement == Judgement::Within);
     // Alike, but each with passes of +-12%.
-    CHECK(perf::compareMean(figuresAt({0.8, 0.8, 0.8, 0.8, 0.8, 0.8}, 0.12)).judgement == Judgement::Within);
-    CHECK(perf::compareMean(figuresAt({1.3, 1.3, 1.3, 1.3, 1.3, 1.3}, 0.02)).judgement == Judgement::Faster);
-    const perf::FigureComparison few = perf::compareMean(figuresAt({0.5, 0.5, 0.5, 0.5}, 0.02));
+    CHECK(meanAt({0.8, 0.8, 0.8, 0.8, 0.8, 0.8}, 0.12).judgement == Judgement::Within);
+    CHECK(meanAt({1.3, 1.3, 1.3, 1.3, 1.3, 1.3}, 0.02).judgement == Judgement::Faster);
+    const perf::FigureComparison few = meanAt({0.5, 0.5, 0.5, 0.5}, 0.02);
     CHECK(few.judgement == Judgement::NotJudged);
     CHECK_FALSE(few.fails);
 }
@@ -117,21 +124,21 @@ TEST_CASE("bench baseline: the verdict and exit status of whole runs") {
 
     const perf::BaselineComparison same = perf::compareWithBaseline(base, base);
     CHECK(same.exitStatus() == 0);
-    CHECK(same.verdict() == "baseline: PASS, the geometric mean of 6 figures 1.000 (noise 0.10); 6 within their "
-                            "noise (bands 0.10 to 0.10); 3 checksums equal");
+    CHECK(same.verdict() == "baseline: PASS, the geometric means: ray kernels 1.000 (noise 0.10, 6 figures); 6 "
+                            "within their noise (bands 0.10 to 0.10); 3 checksums equal");
     CHECK(same.figures.size() == 6);
 
     // A build 20% slower in everything: the mean, with nothing to widen its band.
     const perf::BaselineComparison slower = perf::compareWithBaseline(base, run(0.8, 0.8, 0.8, 0.02));
     CHECK(slower.exitStatus() == perf::kExitSlower);
-    CHECK(slower.verdict() == "baseline: SLOWER: the geometric mean of 6 figures 0.800 (noise 0.10); 6 slower "
-                              "beyond their noise, the slowest a, 1 thread: 0.800 (noise 0.10)");
+    CHECK(slower.verdict() == "baseline: SLOWER: the geometric means: ray kernels 0.800 (noise 0.10, 6 figures); 6 "
+                              "slower beyond their noise, the slowest a, 1 thread: 0.800 (noise 0.10)");
 
     // 20% slower, but passes of +-12% on both sides: nothing to tell.
     const perf::BaselineComparison noisy = perf::compareWithBaseline(run(1, 1, 1, 0.12), run(0.8, 0.8, 0.8, 0.12));
     CHECK(noisy.exitStatus() == 0);
-    CHECK(noisy.verdict() == "baseline: PASS, the geometric mean of 6 figures 0.800 (noise 0.24); 6 within their "
-                             "noise (bands 0.24 to 0.24); 3 checksums equal");
+    CHECK(noisy.verdict() == "baseline: PASS, the geometric means: ray kernels 0.800 (noise 0.24, 6 figures); 6 "
+                             "within their noise (bands 0.24 to 0.24); 3 checksums equal");
 
     // One row 20% slower: shown, but within what the figures disagree by; one row at 30%
     // of the baseline: fails alone.
@@ -141,14 +148,32 @@ TEST_CASE("bench baseline: the verdict and exit status of whole runs") {
           std::string::npos);
     const perf::BaselineComparison halved = perf::compareWithBaseline(base, run(1, 0.3, 1, 0.02));
     CHECK(halved.exitStatus() == perf::kExitSlower);
-    CHECK(halved.verdict() == "baseline: SLOWER: the geometric mean of 6 figures 0.669 (noise 0.86); 2 slower "
-                              "beyond their noise, the slowest b, 1 thread: 0.300 (noise 0.10); under half the "
+    CHECK(halved.verdict() == "baseline: SLOWER: the geometric means: ray kernels 0.669 (noise 0.86, 6 figures); 2 "
+                              "slower beyond their noise, the slowest b, 1 thread: 0.300 (noise 0.10); under half the "
                               "baseline's: b, 1 thread: 0.300 (noise 0.10); b, 2 threads: 0.300 (noise 0.10)");
 
     const perf::BaselineComparison faster = perf::compareWithBaseline(base, run(1.3, 1, 1, 0.02));
     CHECK(faster.exitStatus() == 0);
     CHECK(faster.verdict().find("; 4 within their noise (bands 0.10 to 0.10), 2 faster; 3 checksums equal") !=
           std::string::npos);
+
+    // The ray kernels scattered by +-40%, the renderer 20% slower in every figure: the
+    // renderer's mean fails alone, as the mean of all twelve would not.
+    const auto sections = [](double a, double b, double c, double render) {
+        return record({row("a", "11", 10 * a, 0.02), row("b", "22", 5 * b, 0.02), row("c", "33", 2 * c, 0.02),
+                       row("d", "44", render, 0.02, perf::kRenderSection),
+                       row("e", "55", render, 0.02, perf::kRenderSection),
+                       row("f", "66", render, 0.02, perf::kRenderSection)});
+    };
+    const perf::BaselineComparison renderer =
+        perf::compareWithBaseline(sections(1, 1, 1, 1), sections(0.6, 1.4, 1, 0.8));
+    CHECK(renderer.exitStatus() == perf::kExitSlower);
+    REQUIRE(renderer.means.size() == 2);
+    CHECK(renderer.means[0].judgement == Judgement::Within);
+    CHECK(renderer.means[1].row == "geometric mean, renderer");
+    CHECK(renderer.means[1].fails);
+    CHECK(renderer.verdict().rfind("baseline: SLOWER: the geometric means: ray kernels 0.944 (noise ", 0) == 0);
+    CHECK(renderer.verdict().find(", 6 figures), renderer 0.800 (noise 0.10, 6 figures); ") != std::string::npos);
 
     // A changed checksum fails however fast the row is, and names the row; its timings
     // are not judged (it no longer does the same work).

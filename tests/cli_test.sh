@@ -207,7 +207,7 @@ baseline() {  # baseline NAME FILE: the run's exit status in rc, its verdict (la
     "$render" --bench --bench-scale 0.001 --results "b$1" --baseline "$2" >"$1.txt" 2>stderr.txt
     rc=$?
     verdict=$(tail -1 "$1.txt")
-    mean=$(echo "$verdict" | sed -n 's/.*geometric mean of [0-9]* figures \([0-9.]*\) (noise \([0-9.]*\)).*/\1 \2/p')
+    mean=$(echo "$verdict" | sed -n 's/.*geometric means: ray kernels \([0-9.]*\) (noise \([0-9.]*\),.*/\1 \2/p')
 }
 # faster FACTOR: the bench JSON with every figure (and pass) FACTOR times as high.
 faster() {
@@ -223,7 +223,8 @@ if [ $rc -eq 4 ] && echo "$verdict" | grep -q '^baseline: CHECKSUM CHANGED in 1 
 then ok; else bad "--baseline changed checksum: rc $rc, $verdict"; fi
 faster 1.25 >faster.json
 baseline slower faster.json
-# The mean near 0.8; exit 3 exactly when it lies below 1 - its band or a figure fell under half.
+# The ray kernels' mean near 0.8; exit 3 exactly when it lies below 1 - its band or a figure
+# fell under half (the renders are not judged at this scale).
 half=$(echo "$verdict" | grep -c "under half")
 if [ -n "$mean" ] && awk -v m="${mean% *}" -v n="${mean#* }" -v rc=$rc -v half="$half" \
     'BEGIN { exit !(m > 0.6 && m < 0.95 && (rc == 3) == (m < 1 - n || half) && (rc == 3 || rc == 0)) }'; then ok
@@ -231,7 +232,7 @@ else bad "--baseline 20% slower: rc $rc, $verdict"; fi
 faster 2 >twice.json
 baseline half twice.json
 # A machine so busy that the mean's band passes 0.5 (the run says how busy) cannot see even this.
-if [ $rc -eq 3 ] && echo "$verdict" | grep -q '^baseline: SLOWER: the geometric mean of 20 figures 0\.[3-6]'; then ok
+if [ $rc -eq 3 ] && echo "$verdict" | grep -q '^baseline: SLOWER: the geometric means: ray kernels 0\.[3-6]'; then ok
 elif [ $rc -eq 0 ] && awk -v n="${mean#* }" 'BEGIN { exit !(n >= 0.5) }'; then
     ok; echo "cli: --baseline 50% slower not flagged: the machine was too busy ($verdict)"
 else bad "--baseline 50% slower: rc $rc, $verdict"; fi

@@ -85,15 +85,16 @@ FigureComparison compareFigure(const std::string& row, const BenchFigure& old, c
     return c;
 }
 
-FigureComparison compareMean(const std::vector<FigureComparison>& figures) {
+FigureComparison compareMean(const std::vector<FigureComparison>& figures, const std::string& section) {
     std::vector<double> logRatios, bands;
     for (const FigureComparison& f : figures) {
-        if (f.judgement == Judgement::NotJudged) continue;
+        if (f.section != section || f.judgement == Judgement::NotJudged) continue;
         logRatios.push_back(std::log(f.ratio));
         bands.push_back(f.noise);
     }
     FigureComparison c;
-    c.row = "geometric mean";
+    c.section = section;
+    c.row = "geometric mean, " + section;
     const size_t n = logRatios.size();
     double mean = 0.0, squares = 0.0;
     for (double l : logRatios) mean += l / double(std::max<size_t>(n, 1));
@@ -128,7 +129,9 @@ BaselineComparison compareWithBaseline(const BenchRecord& baseline, const BenchR
         for (const BenchFigure& f : row.figures) {
             const auto same = std::find_if(old->figures.begin(), old->figures.end(),
                                            [&](const BenchFigure& o) { return o.threads == f.threads; });
-            if (c.timingsCompared && same != old->figures.end()) c.figures.push_back(compareFigure(row.name, *same, f));
+            if (!c.timingsCompared || same == old->figures.end()) continue;
+            c.figures.push_back(compareFigure(row.name, *same, f));
+            c.figures.back().section = row.section;
         }
     }
     std::vector<std::string> onlyThere;
@@ -144,14 +147,18 @@ BaselineComparison compareWithBaseline(const BenchRecord& baseline, const BenchR
         if (!has(baseline.threads, t)) c.notes.push_back("the baseline has no " + threadsText(t) + " figures");
     for (int t : baseline.threads)
         if (!has(now.threads, t)) c.notes.push_back("this run has no " + threadsText(t) + " figures");
-    c.mean = compareMean(c.figures);
+    for (const char* section : {kRaySection, kRenderSection})
+        if (std::any_of(c.figures.begin(), c.figures.end(),
+                        [&](const FigureComparison& f) { return f.section == section; }))
+            c.means.push_back(compareMean(c.figures, section));
     return c;
 }
 
 int BaselineComparison::exitStatus() const {
     if (!changedChecksums.empty()) return kExitChecksumChanged;
     if (equalChecksums == 0) return 2;
-    if (mean.fails || std::any_of(figures.begin(), figures.end(), [](const FigureComparison& f) { return f.fails; }))
+    const auto fails = [](const FigureComparison& f) { return f.fails; };
+    if (std::any_of(means.begin(), means.end(), fails) || std::any_of(figures.begin(), figures.end(), fails))
         return kExitSlower;
     return 0;
 }
@@ -166,16 +173,24 @@ std::string BaselineComparison::verdict() const {
     if (!timingsCompared) return "baseline: PASS, " + checksums + "; timings not compared (another CPU)";
     const auto is = [](Judgement j) { return [j](const FigureComparison& f) { return f.judgement == j; }; };
     const size_t unjudged = figuresWhere(figures, is(Judgement::NotJudged)).size();
-    const std::string meanText =
-        "the geometric mean of " + counted(figures.size() - unjudged, "figure") + " " +
-        (mean.judgement == Judgement::NotJudged ? printed("%.3f (not judged)", mean.ratio)
-                                                : printed("%.3f (noise %.2f)", mean.ratio, mean.noise));
+    std::string meanText;  // "the geometric means: ray kernels 0.761 (noise 0.23, 20 figures), ..."
+    for (const FigureComparison& m : means) {
+        const size_t n = size_t(std::count_if(figures.begin(), figures.end(), [&](const FigureComparison& f) {
+            return f.section == m.section && f.judgement != Judgement::NotJudged;
+        }));
+        meanText += (meanText.empty() ? "the geometric means: " : ", ") + m.section +
+                    (m.judgement == Judgement::NotJudged
+                         ? " not judged (" + counted(n, "figure") + ")"
+                         : printed(" %.3f (noise %.2f, ", m.ratio, m.noise) + counted(n, "figure") + ")");
+    }
     const std::vector<std::string> failing = figuresWhere(figures, [](const FigureComparison& f) { return f.fails; });
     const std::vector<std::string> slower = figuresWhere(figures, is(Judgement::Slower));
-    if (mean.fails || !failing.empty()) {
+    const bool meanFails = std::any_of(means.begin(), means.end(), [](const FigureComparison& m) { return m.fails; });
+    if (meanFails || !failing.empty()) {
         // The table has every figure; the line names those that fail and the slowest.
-        const auto slowest = std::min_element(figures.begin(), figures.end(), [](const auto& a, const auto& b) {
-            return (a.judgement == Judgement::Slower ? a.ratio : 2.0) < (b.judgement == Judgement::Slower ? b.ratio : 2.0);
+        const auto slowerRatio = [](const FigureComparison& f) { return f.judgement == Judgement::Slower ? f.ratio : 2.0; };
+        const auto slowest = std::min_element(figures.begin(), figures.end(), [&](const auto& a, const auto& b) {
+            return slowerRatio(a) < slowerRatio(b);
         });
         return "baseline: SLOWER: " + meanText +
                (slower.empty() ? ""
@@ -208,10 +223,10 @@ std::string BaselineComparison::table() const {
         out += "| " + f.row + " | " + std::to_string(f.threads) + printed(" | %.4g | %.4g", f.old, f.now) +
                printed(" | %.3f | ", f.ratio) + (f.judgement == Judgement::NotJudged ? "" : printed("%.2f", f.noise)) +
                " | " + judgementText(f) + " |\n";
-    if (!figures.empty())
-        out += "| " + mean.row + " | | | " + printed("| %.3f | ", mean.ratio) +
-               (mean.judgement == Judgement::NotJudged ? "" : printed("%.2f", mean.noise)) + " | " +
-               judgementText(mean) + " |\n";
+    for (const FigureComparison& m : means)
+        out += "| " + m.row + " | | | " + printed("| %.3f | ", m.ratio) +
+               (m.judgement == Judgement::NotJudged ? "" : printed("%.2f", m.noise)) + " | " + judgementText(m) +
+               " |\n";
     for (const std::string& n : notes) out += "\n" + n;
     return out + (notes.empty() ? "" : "\n");
 }

@@ -1,6 +1,6 @@
 // render --bench --baseline OLD.json: this run's figures against an earlier run's, row
 // by row and thread count by thread count, each ratio judged against a noise band made
-// from both runs' timed passes; the run as a whole by the geometric mean of the ratios;
+// from both runs' timed passes; each table as a whole by the geometric mean of its ratios;
 // one verdict line with an exit status for CI.
 #pragma once
 #include <string>
@@ -37,8 +37,9 @@ double noiseBand(const BenchFigure& old, const BenchFigure& now);
 enum class Judgement { Within, Faster, Slower, NotJudged };
 
 struct FigureComparison {
-    std::string row;     // the row's name; "geometric mean" for the mean
-    int threads = 0;     // 0 for the mean
+    std::string section; // the row's (BenchRow::section)
+    std::string row;     // the row's name; "geometric mean, SECTION" for a mean
+    int threads = 0;     // 0 for a mean
     double old = 0.0, now = 0.0;
     double ratio = 0.0;  // now / old: below 1 is slower
     double noise = 0.0;  // the band; 0 when not judged
@@ -50,14 +51,16 @@ struct FigureComparison {
 // than kMinPasses passes on a side. It fails below 1 - max(noise, kFigureFailure).
 FigureComparison compareFigure(const std::string& row, const BenchFigure& old, const BenchFigure& now);
 
-// The geometric mean of the judged figures' ratios. Its band: the median of their bands
-// (what their passes show) plus three standard errors of the mean of their log ratios
-// (how much they disagree); judged, and failing when slower, from kMinFiguresForMean on.
-FigureComparison compareMean(const std::vector<FigureComparison>& figures);
+// The geometric mean of the ratios of the judged figures of one section. Its band: the
+// median of their bands (what their passes show) plus three standard errors of the mean
+// of their log ratios (how much they disagree); judged, and failing when slower, from
+// kMinFiguresForMean figures on. A section apart: a build may slow the ray kernels
+// unevenly and the renderer evenly, and each then shows it more clearly alone.
+FigureComparison compareMean(const std::vector<FigureComparison>& figures, const std::string& section);
 
 struct BaselineComparison {
     std::vector<FigureComparison> figures;       // of the rows whose checksums are equal
-    FigureComparison mean;                       // compareMean(figures)
+    std::vector<FigureComparison> means;         // compareMean of each section that has figures
     std::vector<std::string> changedChecksums;   // "ROW: OLD -> NEW"
     int equalChecksums = 0;
     bool timingsCompared = true;                 // false: the baseline ran on another CPU
@@ -65,7 +68,7 @@ struct BaselineComparison {
 
     int exitStatus() const;       // 0, kExitSlower, kExitChecksumChanged, or 2 when no row is in both
     std::string verdict() const;  // one line: "baseline: PASS, ...", "baseline: SLOWER: ...", ...
-    std::string table() const;    // the figures and their mean as a Markdown table
+    std::string table() const;    // the figures and the means as a Markdown table
 };
 
 // Rows are matched by name, figures by thread count. A changed checksum is a wrong

@@ -113,7 +113,7 @@ BenchRecord parseBenchRecord(const std::string& text, const std::string& file) {
     for (size_t i = 0; i < rays.size(); ++i) {
         const Members row(rays[i], "rays[" + std::to_string(i) + "]", file);
         const int camera = row.integer("camera_size");
-        r.rows.push_back({row.string("scene") + " rays: " + row.string("kind") + " (" + row.string("layout") + ", " +
+        r.rows.push_back({kRaySection, row.string("scene") + " rays: " + row.string("kind") + " (" + row.string("layout") + ", " +
                               size(camera, camera) + ")",
                           row.string("checksum"),
                           figures(row, "mrays_per_second", "pass_mrays_per_second", nullptr, r.threads,
@@ -122,7 +122,7 @@ BenchRecord parseBenchRecord(const std::string& text, const std::string& file) {
     const std::vector<JsonValue>& renders = top.array("renders");
     for (size_t i = 0; i < renders.size(); ++i) {
         const Members row(renders[i], "renders[" + std::to_string(i) + "]", file);
-        r.rows.push_back({row.string("scene") + " " + row.string("integrator") + " " + row.string("sampler") + " (" +
+        r.rows.push_back({kRenderSection, row.string("scene") + " " + row.string("integrator") + " " + row.string("sampler") + " (" +
                               size(row.integer("width"), row.integer("height")) + ", " +
                               std::to_string(row.integer("spp")) + " spp, seed " + std::to_string(row.integer("seed")) +
                               ")",

@@ -19,7 +19,12 @@ struct BenchFigure {
     double otherCpuShare = 0.0;
 };
 
+// The bench's two tables, which --baseline judges apart.
+constexpr const char* kRaySection = "ray kernels";
+constexpr const char* kRenderSection = "renderer";
+
 struct BenchRow {
+    std::string section;   // kRaySection or kRenderSection
     std::string name;      // what identifies the row between runs: scene, kind, layout, sizes, ...
     std::string checksum;  // of the image or the rays' answers
     std::vector<BenchFigure> figures;
