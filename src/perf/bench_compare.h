@@ -15,14 +15,14 @@ namespace rt::perf {
 constexpr int kExitSlower = 3;           // slower beyond the noise (compareWithBaseline)
 constexpr int kExitChecksumChanged = 4;  // a row's checksum differs from the baseline's
 
-// No band is narrower than this, however tight the passes: below it lies what moves
-// between runs of one build on one quiet machine and no pass shows (bench/README.md).
+// No band is narrower than this, however tight the passes: two runs' passes can each
+// agree closely while the runs differ by more (bench/README.md).
 constexpr double kMinNoise = 0.10;
 // A figure with fewer timed passes on either side gives no spread to judge it by.
 constexpr size_t kMinPasses = 3;
 // One figure alone fails the verdict only when it lost more than this share (and more
-// than its band): single figures of one build move by up to 45% between quiet runs on
-// the development machine, while the mean of them all moves by about 10%.
+// than its band): single figures of one build moved by up to 45% between quiet runs on
+// the development machine, the means of the tables by up to 15% (bench/README.md).
 constexpr double kFigureFailure = 0.5;
 // The geometric mean is judged from this many judged figures on.
 constexpr size_t kMinFiguresForMean = 5;
