@@ -1,12 +1,13 @@
 # Plain GNU make. Targets: all (build/render), render, test, bench, bench-tools, bench-embree, bench-smallvcm,
 # bench-cycles, bench-goal, report, stability, fuzz, deps, clean.
-# Options: OPENMP=0|1  SIMD=auto|scalar|sse4|avx2|avx512  DEBUG=1
+# Options: OPENMP=0|1  SERIAL=1  SIMD=auto|scalar|sse4|avx2|avx512|neon  DEBUG=1
 #          SANITIZE=address,undefined  CXX=clang++  MPI=1 (also build/render-mpi)  FUZZ_SECONDS=60
 #          KERNEL_FEATURES=MASK (path-tracing kernels with only these features, src/integrator/kernel.h)
 #          CYCLES_SPP, CYCLES_THREADS, CYCLES_SIZE, CYCLES_SAMPLERS, CYCLES_REFERENCE_SPP,
 #          CYCLES_SAMPLE_OFFSET (make bench-cycles)
 CXX ?= g++
 OPENMP ?= 1
+SERIAL ?= 0
 SIMD ?= auto
 DEBUG ?= 0
 SANITIZE ?=
@@ -35,7 +36,9 @@ MPI_CXXFLAGS = $(shell mpicxx --showme:compile) -DOMPI_SKIP_MPICXX
 MPI_LDLIBS = $(shell mpicxx --showme:link)
 
 # --- flags -------------------------------------------------------------------
-CXXFLAGS := -std=c++17 -Wall -Wextra -Wshadow -ffp-contract=off -Isrc -I. -MMD -MP
+# -fno-math-errno: sqrt is the instruction alone, without a call into libm that only sets
+# errno for a negative argument (nothing here reads it; make math-check).
+CXXFLAGS := -std=c++17 -Wall -Wextra -Wshadow -ffp-contract=off -fno-math-errno -Isrc -I. -MMD -MP
 LDFLAGS :=
 LDLIBS := -ltinyobjloader -lpthread
 
@@ -64,8 +67,11 @@ ifneq ($(KERNEL_FEATURES),)
   CXXFLAGS += -DRT_KERNEL_FEATURES=$(KERNEL_FEATURES)
 endif
 
-# OpenMP when asked for and the compiler supports it; otherwise std::thread.
-ifeq ($(OPENMP),1)
+# OpenMP when asked for and the compiler supports it; otherwise std::thread. SERIAL=1: no
+# worker threads at all, for single-core boards and qemu-user (make test-cross).
+ifeq ($(SERIAL),1)
+  CXXFLAGS += -DRT_THREADS_SERIAL
+else ifeq ($(OPENMP),1)
   HAVE_OPENMP := $(shell printf 'int main(){}' | $(CXX) -fopenmp -x c++ - -o /dev/null 2>/dev/null && echo 1)
   ifeq ($(HAVE_OPENMP),1)
     CXXFLAGS += -fopenmp -DRT_THREADS_OPENMP
@@ -103,7 +109,7 @@ render: $(BUILD)/render
 	@mkdir -p out
 	$(BUILD)/render $(SCENE) --spp $(SPP) -o out/$(SCENE).png
 
-test: unit-test cli-test fuzz-smoke
+test: unit-test cli-test math-check fuzz-smoke
 
 unit-test: $(BUILD)/unit_tests
 	$(BUILD)/unit_tests
@@ -111,6 +117,25 @@ unit-test: $(BUILD)/unit_tests
 cli-test: $(BUILD)/render $(MPI_BIN)
 	bash tests/cli_test.sh $(BUILD)/render $(MPI_BIN)
 	bash tests/cli_corpus_test.sh $(BUILD)/render
+
+# Own math in the render loop (issue 15): the objects of what runs for every sample (camera
+# rays, film, warps and distributions, BSDFs, lights, traversal, the per-pixel integrators)
+# may call no libm function whose bits could differ between C libraries: no float one at
+# all (core/trig.h, core/exp_log.h and maxOf/minOf have their own) and no rounding double
+# one. Scene loading and set-up, BVH and light-tree builds outside these objects, the
+# radiosity solve, reports and the app keep libm. NM: the target's nm (make test-cross).
+NM ?= nm
+LOOP_OBJ := $(addprefix $(BUILD)/obj/src/,render/renderer.o render/camera.o render/film.o core/warp.o \
+    core/distribution.o material/bsdf.o light/light_set.o light/light_tree.o accel/accel.o accel/bvh.o \
+    accel/wide_bvh.o $(patsubst %,integrator/%.o,kernel path pt_uniform direct_light \
+    whitted local distributed radiosity))
+LIBM_ROUNDING := a?(sin|cos|tan)h?|atan2|sincos|exp2?|expm1|log(2|10|1p)?|pow|sqrt|cbrt|hypot|erfc?|[lt]gamma
+LIBM_FLOAT := ($(LIBM_ROUNDING)|fmod|remainder|f(max|min|dim)|floor|ceil|trunc|l?l?round|l?l?rint|nearbyint|ldexp|frexp|modf|nextafter|copysign|fabs)f
+.PHONY: math-check
+math-check: $(LOOP_OBJ)
+	@found=$$(for o in $^; do $(NM) -u $$o | awk -v o=$$o '$$NF ~ /^($(LIBM_FLOAT)|$(LIBM_ROUNDING))$$/ {print o ": " $$NF}'; done); \
+	if [ -n "$$found" ]; then echo "math-check: the render loop calls libm:"; echo "$$found"; exit 1; fi
+	@echo "math-check: no libm function in the $(words $^) objects of the render loop"
 
 # Benchmark mode (render --bench; bench/README.md): a fixed workload of about 25 s on 2 idle
 # cores, a table on stdout and JSON in bench/results/. BENCH_SCALE scales its work (and

@@ -1,4 +1,4 @@
-// The library-free sine and cosine (core/trig.h) against double precision, over their
+// The library-free trigonometry (core/trig.h) against double precision, over their
 // whole domains: every float in [-pi/4, pi/4] near zero and a dense sweep elsewhere,
 // and every 24-bit sample value u of a turn.
 #include <doctest/doctest.h>
@@ -102,4 +102,27 @@ TEST_CASE("atan2NonNegative is within 3 ulps of atan2 for y >= 0") {
     CHECK(worst <= 3.0);
     CHECK(atan2NonNegative(0.0f, 0.0f) == 0.0f);
     CHECK(atan2NonNegative(0.0f, -1.0f) == kPi);
+}
+
+TEST_CASE("tanUpToHalfPi is correctly rounded on [0, pi/2]") {
+    // Correctly rounded: within half an ulp of tan in double precision (whose own error,
+    // about 1e-16 relative, is a billionth of a float ulp). Every float from 2^-12 up to
+    // pi/2, 5 bit patterns at a time, the tiny ones where tan x = x, and the float just
+    // below pi/2, where tan is near its pole.
+    double worst = 0.0;
+    const auto add = [&worst](float x) { worst = std::fmax(worst, ulpError(tanUpToHalfPi(x), std::tan(double(x)))); };
+    uint32_t bits;
+    const float start = 0x1p-12f, limit = std::nextafter(kPi / 2.0f, 0.0f);
+    std::memcpy(&bits, &start, sizeof bits);
+    for (;; bits += 5) {
+        float x;
+        std::memcpy(&x, &bits, sizeof x);
+        if (x > limit) break;
+        add(x);
+    }
+    for (float x = 0x1p-30f; x < start; x *= 1.001f) add(x);
+    add(limit);
+    MESSAGE("largest error: " << worst << " ulp");
+    CHECK(worst <= 0.5 + 1e-6);
+    CHECK(tanUpToHalfPi(0.0f) == 0.0f);
 }

@@ -44,10 +44,13 @@ inline QuantizedAxis makeQuantizedAxis(float lo, float hi) {
     axis.origin = lo;
     const double extent = double(hi) - double(lo);
     if (extent > 0.0) {
-        int e = static_cast<int>(std::ceil(std::log2(extent / QuantizedAxis::kSteps)));
+        // extent / kSteps = m 2^e with m in [0.5, 1), exactly (frexp rounds nothing, so no
+        // libm can change it): 2^e is at most twice the step needed.
+        int e = 0;
+        std::frexp(extent / QuantizedAxis::kSteps, &e);
         axis.exponent = e < QuantizedAxis::kMinExponent ? QuantizedAxis::kMinExponent : e;
     }
-    // log2 and ceil in double may land one off: settle on the exact smallest.
+    // Settle on the exact smallest.
     while (axis.exponent > QuantizedAxis::kMinExponent) {
         QuantizedAxis smaller = axis;
         --smaller.exponent;

@@ -1,12 +1,13 @@
 #include "render/camera.h"
 
+#include "core/trig.h"
 #include "core/warp.h"
 
 namespace rt {
 
 CameraRays::CameraRays(const Camera& c)
     : eye_(c.eye), forward_(glm::normalize(c.forward)),
-      tanHalfY_(std::tan(0.5f * c.vfovDegrees * kPi / 180.0f)),
+      tanHalfY_(tanUpToHalfPi(0.5f * c.vfovDegrees * kPi / 180.0f)),
       invWidth_(1.0f / c.width), invHeight_(1.0f / c.height),
       lensRadius_(c.lensRadius), focusDistance_(c.focusDistance) {
     // Right-handed: right = forward x up, so +x of the image is to the viewer's right.
