@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 
+#include "core/trig.h"
 #include "scene/builtin.h"
 #include "scene/input_error.h"
 #include "scene/obj_loader.h"
@@ -52,11 +54,12 @@ void frameCamera(Scene& scene) {
     Camera& c = scene.camera;
     const Vec3 centre = 0.5f * (lo + hi);
     const float radius = 0.5f * glm::length(hi - lo);
-    const float tanHalfY = std::tan(0.5f * c.vfovDegrees * kPi / 180.0f);
+    const float tanHalfY = tanUpToHalfPi(0.5f * c.vfovDegrees * kPi / 180.0f);
     const float tanHalfX = tanHalfY * float(c.width) / float(c.height);
-    // The sphere fits a cone of half-angle a from distance radius / sin(a).
-    const float halfAngle = std::atan(std::fmin(tanHalfX, tanHalfY));
-    const float distance = (radius > 0.0f ? radius : 1.0f) / std::sin(halfAngle);
+    // The sphere fits a cone of half-angle a from distance radius / sin(a), and for
+    // t = tan a that is radius sqrt(1 + t^2) / t: no libm, the same eye everywhere.
+    const float t = minOf(tanHalfX, tanHalfY);
+    const float distance = (radius > 0.0f ? radius : 1.0f) * std::sqrt(1.0f + t * t) / t;
     c.eye = centre - Vec3(0.0f, 0.0f, distance);
     c.forward = Vec3(0.0f, 0.0f, 1.0f);
     c.up = Vec3(0.0f, 1.0f, 0.0f);
