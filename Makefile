@@ -1,5 +1,5 @@
 # Plain GNU make. Targets: all (build/render), render, test, bench, bench-tools, bench-embree, bench-smallvcm,
-# bench-cycles, bench-goal, report, stability, fuzz, deps, clean.
+# bench-cycles, bench-goal, report, stability, fuzz, test-cross, deps, deps-cross, clean.
 # Options: OPENMP=0|1  SERIAL=1  SIMD=auto|scalar|sse4|avx2|avx512|neon  DEBUG=1
 #          SANITIZE=address,undefined  CXX=clang++  MPI=1 (also build/render-mpi)  FUZZ_SECONDS=60
 #          KERNEL_FEATURES=MASK (path-tracing kernels with only these features, src/integrator/kernel.h)
@@ -63,6 +63,10 @@ ifeq ($(origin SIMD_FLAGS_$(SIMD)),undefined)
   $(error SIMD=$(SIMD) is not one of auto, scalar, sse4, avx2, avx512, neon)
 endif
 CXXFLAGS += $(SIMD_FLAGS_$(SIMD))
+# 32-bit ARM g++ notes that GCC 7.1 changed how some std::vector arguments are passed: noise.
+ifneq ($(filter arm-%,$(shell $(CXX) -dumpmachine 2>/dev/null)),)
+  CXXFLAGS += -Wno-psabi
+endif
 ifneq ($(KERNEL_FEATURES),)
   CXXFLAGS += -DRT_KERNEL_FEATURES=$(KERNEL_FEATURES)
 endif
@@ -243,6 +247,35 @@ report-test: $(BUILD)/bench/converge
 stability: $(BUILD)/bench/stability
 	$(BUILD)/bench/stability
 
+# Cross targets (README, "Raspberry Pi class boards"): aarch64 with NEON lanes and 32-bit armhf
+# with scalar ones, each cross-built by Debian's g++ into build-<arch> with the serial backend
+# (qemu-user hangs on a second thread here), then math-check with the target's nm, and the
+# unit tests and the benchmark's checksums under qemu-user, which must equal this machine's
+# build's (tests/cross_test.sh). deps-cross installs what it needs (as root).
+# Each target: arch:triple:SIMD:qemu:Debian arch.
+CROSS_TARGETS := aarch64:aarch64-linux-gnu:neon:qemu-aarch64:arm64 armhf:arm-linux-gnueabihf:scalar:qemu-arm:armhf
+cross_field = $(foreach t,$(CROSS_TARGETS),$(word $1,$(subst :, ,$t)))
+CROSS_PACKAGES := qemu-user $(addprefix g++-,$(call cross_field,2)) $(addprefix libtinyobjloader-dev:,$(call cross_field,5))
+CROSS_CHECKS := $(addprefix cross-,$(call cross_field,1))
+.PHONY: test-cross deps-cross $(CROSS_CHECKS)
+test-cross: $(CROSS_CHECKS)
+$(CROSS_CHECKS): cross-%: $(BUILD)/render | deps-cross
+	@set -e; set -- $(subst :, ,$(filter $*:%,$(CROSS_TARGETS))); \
+	$(MAKE) --no-print-directory BUILD=build-$$1 CXX=$$2-g++ NM=$$2-nm SIMD=$$3 SERIAL=1 \
+	    build-$$1/render build-$$1/unit_tests math-check; \
+	bash tests/cross_test.sh $(BUILD)/render build-$$1 $$4 -L /usr/$$2
+
+deps-cross:
+	@if [ "$$(dpkg-query -W -f='$${Status}\n' $(CROSS_PACKAGES) 2>/dev/null | grep -c 'ok installed')" = $(words $(CROSS_PACKAGES)) ]; then \
+	  echo "deps-cross: all present"; \
+	elif [ "$$(id -u)" = 0 ]; then \
+	  for a in $(call cross_field,5); do dpkg --add-architecture $$a; done; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(CROSS_PACKAGES); \
+	else \
+	  echo "deps-cross: as root: dpkg --add-architecture for $(call cross_field,5), then apt-get update;" \
+	       "apt-get install -y $(CROSS_PACKAGES)"; exit 1; \
+	fi
+
 deps:
 ifeq ($(MISSING_HEADERS),)
 	@echo "deps: all present ($(DEP_PACKAGES))"
@@ -315,6 +348,6 @@ fuzz-smoke:
 	else echo "fuzz-smoke: skipped: no $(FUZZ_CXX) with libFuzzer (apt-get install clang libclang-rt-dev)"; fi
 
 clean:
-	rm -rf $(BUILD) $(FUZZ_BUILD)
+	rm -rf $(BUILD) $(FUZZ_BUILD) $(addprefix build-,$(call cross_field,1))
 
 -include $(shell find $(BUILD)/obj $(BUILD)/bench -name '*.d' 2>/dev/null)
