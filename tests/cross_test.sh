@@ -17,17 +17,22 @@ name=$(basename "$build")
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
-# Statistical and sweep tests that take minutes under emulation and check no bits: they run
-# natively in make test. Every test that compares bits (films, checksums, kernels, thread
-# counts, resume, shards) still runs here. A renamed test just runs again.
-slow='closed icosphere: rays from inside never escape,bsdf: sample() matches pdf()*'
-slow+=',ztest on renders: *,flog is within 2 ulps*,BVH matches brute force on random soups'
-slow+=',light tree: renders of many lights converge*,light tree: picks follow the probabilities*'
+# The statistical tests that take half a minute or more under emulation (estimators
+# agreeing, chi-square, ulp sweeps, a loader's speed) and check no bits: they run natively
+# in make test, and the target's arithmetic is pinned down far more sharply by the bit
+# tests, which all run here (films, checksums, kernels, thread counts, resume, shards).
+# A renamed test just runs again.
+slow='closed icosphere: rays from inside never escape,bsdf: sample() matches pdf()*,ztest on renders: *'
+slow+=',flog is within 2 ulps*,BVH matches brute force on random soups,light tree: renders of many lights*'
+slow+=',light tree: picks follow the probabilities*,methods: pt-uniform agrees with pt-mis'
+slow+=',roulette and light-selection variants agree*,radiosity converges toward pt-mis*'
+slow+=',solid-angle light sampling: the image of area sampling*,bad input: a million-vertex face*'
+slow+=',estimator consistency: BSDF-only*'
 
 echo "test-cross: $name: unit tests under ${emulator[0]} (all but the slow statistical ones)"
-if ! timeout --kill-after=10 1200 "${emulator[@]}" "$build/unit_tests" --test-case-exclude="$slow" > "$tmp/unit.log" 2>&1; then
+if ! timeout --kill-after=10 2400 "${emulator[@]}" "$build/unit_tests" --test-case-exclude="$slow" > "$tmp/unit.log" 2>&1; then
     tail -n 40 "$tmp/unit.log"
-    echo "test-cross: $name: unit tests FAILED (or ran past 1200 s)"
+    echo "test-cross: $name: unit tests FAILED (or ran past 2400 s)"
     exit 1
 fi
 grep -E '^\[doctest\] (test cases|assertions)' "$tmp/unit.log"
@@ -37,10 +42,10 @@ grep -E '^\[doctest\] (test cases|assertions)' "$tmp/unit.log"
 checksums() {
     local label=$1
     shift
-    if ! timeout --kill-after=10 600 "$@" --bench --bench-scale 0.001 --threads 1 --results "$tmp/$label" \
+    if ! timeout --kill-after=10 900 "$@" --bench --bench-scale 0.001 --threads 1 --results "$tmp/$label" \
         > "$tmp/$label.log" 2>&1; then
         cat "$tmp/$label.log"
-        echo "test-cross: $name: the $label benchmark FAILED (or ran past 600 s)"
+        echo "test-cross: $name: the $label benchmark FAILED (or ran past 900 s)"
         exit 1
     fi
     awk -F'|' '$(NF-1) ~ /^ [0-9a-f]{16} $/ {print $2 "|" $3 "|" $4 "|" $5 "|" $(NF-1)}' "$tmp/$label.log"

@@ -78,6 +78,20 @@ TEST_CASE("tokens: strict, locale-free numbers") {
         CHECK(parseFloat(word, x) == NumberStatus::nonFinite);
     for (const char* word : {"1e39", "-1e39", "1e400", "3.5e38"})
         CHECK(parseFloat(word, x) == NumberStatus::overflow);
+    // Beyond double's range too: over it an error, under it zero, wherever long double is
+    // no wider than double (armhf, make test-cross).
+    using std::string;
+    const string ones400 = "1" + string(400, '0'), tiny400 = "0." + string(400, '0') + "1";
+    for (const string& word : {string("0.1e400"), string("-00012.5e+400"), string("1e99999999999999999999"), ones400}) {
+        CAPTURE(word);
+        CHECK(parseFloat(word, x) == NumberStatus::overflow);
+    }
+    for (const string& word : {string("-1e-400"), string("50e-330"), string(".001e-99999999999999999999"), tiny400}) {
+        CAPTURE(word);
+        x = 1.0f;
+        REQUIRE(parseFloat(word, x) == NumberStatus::ok);
+        CHECK((x == 0.0f && std::signbit(x) == (word[0] == '-')));
+    }
 
     long long i = 0;
     CHECK((parseInteger("-12", i) && i == -12));

@@ -1,5 +1,6 @@
 #include "scene/tokens.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <filesystem>
@@ -30,6 +31,26 @@ bool looksLikeText(const std::string& s) {
 std::string_view dropPlus(std::string_view w) {
     if (w.size() > 1 && w[0] == '+' && w[1] != '+' && w[1] != '-') w.remove_prefix(1);
     return w;
+}
+
+// For a number that from_chars found beyond double's range: whether its magnitude is
+// above 1 (it overflows) rather than below (it underflows to zero), from the decimal
+// position of its first nonzero digit plus its exponent. Not by parsing it as a long
+// double, which is no wider than double on 32-bit ARM (make test-cross) or with MSVC.
+bool aboveOne(std::string_view word) {
+    const size_t e = word.find_first_of("eE");
+    long long position = 0;  // of the first nonzero digit: 1 for "1", 0 for "0.5", -1 for ".05"
+    bool point = false, nonzero = false;
+    for (const char c : word.substr(0, e)) {
+        if (c == '.') point = true;
+        else if (c != '0' && c != '-') nonzero = true;
+        if (c >= '0' && c <= '9' && (nonzero ? !point : point)) position += nonzero ? 1 : -1;
+    }
+    const std::string_view exponentText = e == std::string_view::npos ? std::string_view() : word.substr(e + 1);
+    long long exponent = 0;  // saturated: a long run of digits must not wrap
+    for (const char c : exponentText)
+        if (c >= '0' && c <= '9') exponent = std::min(10 * exponent + (c - '0'), 1000000LL);
+    return position + (!exponentText.empty() && exponentText[0] == '-' ? -exponent : exponent) > 0;
 }
 
 std::string numberProblem(NumberStatus status, std::string_view word, const char* noun) {
@@ -97,11 +118,9 @@ NumberStatus parseFloat(std::string_view word, float& out) {
     const std::from_chars_result r = std::from_chars(word.data(), end, d);
     if (r.ptr != end || word.empty()) return NumberStatus::bad;
     if (r.ec == std::errc::result_out_of_range) {
-        // Beyond double: long double tells overflow (an error) from underflow (zero).
-        long double ld = 0.0L;
-        std::from_chars(word.data(), end, ld);
-        if (std::fabs(ld) > std::numeric_limits<float>::max()) return NumberStatus::overflow;
-        out = static_cast<float>(ld);
+        // Beyond double: an overflow is an error, an underflow zero.
+        if (aboveOne(word)) return NumberStatus::overflow;
+        out = word[0] == '-' ? -0.0f : 0.0f;
         return NumberStatus::ok;
     }
     if (r.ec != std::errc()) return NumberStatus::bad;
