@@ -63,8 +63,9 @@ ifeq ($(origin SIMD_FLAGS_$(SIMD)),undefined)
   $(error SIMD=$(SIMD) is not one of auto, scalar, sse4, avx2, avx512, neon)
 endif
 CXXFLAGS += $(SIMD_FLAGS_$(SIMD))
-# 32-bit ARM g++ notes that GCC 7.1 changed how some std::vector arguments are passed: noise.
-ifneq ($(filter arm-%,$(shell $(CXX) -dumpmachine 2>/dev/null)),)
+# ARM g++ notes where GCC 7.1 (32-bit) and 10.1 (64-bit) changed how some arguments are
+# passed: noise, as everything here is built by the same compiler.
+ifneq ($(filter arm-% aarch64-%,$(shell $(CXX) -dumpmachine 2>/dev/null)),)
   CXXFLAGS += -Wno-psabi
 endif
 ifneq ($(KERNEL_FEATURES),)

@@ -48,7 +48,7 @@ checksums() {
         echo "test-cross: $name: the $label benchmark FAILED (or ran past 900 s)"
         exit 1
     fi
-    awk -F'|' '$(NF-1) ~ /^ [0-9a-f]{16} $/ {print $2 "|" $3 "|" $4 "|" $5 "|" $(NF-1)}' "$tmp/$label.log"
+    awk -F'|' 'NF > 2 && $(NF-1) ~ /^ [0-9a-f]+ $/ && length($(NF-1)) == 18 {print $2 "|" $3 "|" $4 "|" $5 "|" $(NF-1)}' "$tmp/$label.log"
 }
 checksums native "$native" > "$tmp/native.txt"
 checksums "$name" "${emulator[@]}" "$build/render" > "$tmp/target.txt"
