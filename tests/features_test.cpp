@@ -2,6 +2,7 @@
 // what render --explain says is left out, and specialised against generic kernels.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -127,7 +128,7 @@ TEST_CASE("features: OBJ files with and without normals, texture coordinates and
 TEST_CASE("features: a smooth triangle after flat ones keeps the flat ones flat") {
     Scene s;
     s.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
-    s.normals = {Vec3(0, 0, 1)};
+    s.normals = {packNormal(Vec3(0, 0, 1))};
     s.addMaterial(Material{});
     s.addTriangle(Triangle{{0, 1, 2}});
     CHECK(!s.smoothShaded());
@@ -135,6 +136,63 @@ TEST_CASE("features: a smooth triangle after flat ones keeps the flat ones flat"
     REQUIRE(s.triangleNormals.size() == 2);
     CHECK(s.normalIndices(0) == kFlatNormals);
     CHECK(s.normalIndices(1) == NormalIndices{0, 0, 0});
+}
+
+// An octahedron with one normal per vertex (the direction of the vertex), lit by the
+// background and a point light, seen from -z: every triangle smooth.
+Scene smoothOctahedron(const test::ScratchDir& dir, const std::string& faces) {
+    Scene s;
+    std::vector<std::string> warnings;
+    loadObj(dir.write("octahedron.obj", "v 1 0 0\nv -1 0 0\nv 0 1 0\nv 0 -1 0\nv 0 0 1\nv 0 0 -1\n"
+                                        "vn 1 0 0\nvn -1 0 0\nvn 0 1 0\nvn 0 -1 0\nvn 0 0 1\nvn 0 0 -1\n" + faces),
+            s, warnings);
+    s.background = Spectrum(0.5f);
+    s.pointLights.push_back({Vec3(2.0f, 2.0f, -3.0f), Spectrum(10.0f)});
+    s.camera.eye = Vec3(0.3f, 0.4f, -4.0f);
+    s.camera.width = s.camera.height = 24;
+    return s;
+}
+
+TEST_CASE("normals indexed by vertex: the same film in fewer bytes, only where each vertex has one normal") {
+    test::ScratchDir dir;
+    const std::string perVertex = "f 1//1 3//3 5//5\nf 3//3 2//2 5//5\nf 2//2 4//4 5//5\nf 4//4 1//1 5//5\n"
+                                  "f 3//3 1//1 6//6\nf 2//2 3//3 6//6\nf 4//4 2//2 6//6\nf 1//1 4//4 6//6\n";
+    // Smooth only, and with a flat triangle of its own vertices beside it.
+    const std::string flatBeside = "v 1 1 0.5\nv 2 1 0.5\nv 1 2 0.5\nf 7 8 9\n";
+    for (const std::string& faces : {perVertex, perVertex + flatBeside}) {
+        CAPTURE(faces);
+        const Scene corners = smoothOctahedron(dir, faces);
+        Scene byVertex = corners;
+        byVertex.indexNormalsByVertex();
+        CHECK(byVertex.normalsByVertex);
+        CHECK(byVertex.triangleNormals.empty());
+        CHECK(byVertex.smoothShaded());
+        CHECK(sceneBytes(byVertex).normals < sceneBytes(corners).normals);
+        CHECK(mentions(storageOmissions(featuresOf(byVertex)), "per-triangle normal indices"));
+        CHECK(!mentions(storageOmissions(featuresOf(corners)), "per-triangle normal indices"));
+        for (size_t t = 0; t < corners.triangles.size(); ++t) {
+            const NormalIndices& was = corners.normalIndices(t);
+            const NormalIndices& now = byVertex.normalIndices(t);
+            CHECK((was == kFlatNormals) == (now == kFlatNormals));
+            if (was != kFlatNormals)
+                for (size_t j = 0; j < 3; ++j) CHECK(byVertex.normals[now[j]] == corners.normals[was[j]]);
+        }
+        test::RenderJob job;
+        job.spp = 4;
+        const test::Rendered a = test::renderScene(corners, job), b = test::renderScene(byVertex, job);
+        CHECK(a.film.rawSums() == b.film.rawSums());
+        CHECK(*std::max_element(a.film.rawSums().begin(), a.film.rawSums().end()) > 0);  // lit, not black
+    }
+
+    // The top vertex (5) with the normal of vertex 1 in one face: two normals, so the
+    // corners keep their indices; so do they beside a flat face.
+    for (const std::string& faces : {"f 1//1 3//3 5//1\n" + perVertex, "f 1 3 5\n" + perVertex}) {
+        Scene mixed = smoothOctahedron(dir, faces);
+        const std::vector<NormalIndices> before = mixed.triangleNormals;
+        mixed.indexNormalsByVertex();
+        CHECK(!mixed.normalsByVertex);
+        CHECK(mixed.triangleNormals == before);
+    }
 }
 
 TEST_CASE("explain: names what cornell and cornell-sun leave out") {

@@ -38,6 +38,13 @@ void checkColor(const Spectrum& got, const Spectrum& want) {
     CHECK(got.z == doctest::Approx(want.z));
 }
 
+// A packed vertex normal against the direction it should have: within the packing's bound.
+void checkNormal(PackedNormal got, const Vec3& want) {
+    const Vec3 n = unpackNormal(got);
+    CHECK(glm::length(glm::cross(n, want)) <= kPackedNormalMaxAngle);
+    CHECK(glm::dot(n, want) > 0.0f);
+}
+
 Vec3 geometricNormal(const Scene& s, const Triangle& t) {
     return glm::normalize(glm::cross(s.positions[t.v[1]] - s.positions[t.v[0]],
                                      s.positions[t.v[2]] - s.positions[t.v[0]]));
@@ -124,7 +131,7 @@ TEST_CASE("OBJ: negative (relative) indices, missing normals and texture coordin
     CHECK(s.normalIndices(1) == kFlatNormals);
     CHECK(s.normalIndices(2) == NormalIndices{0, 0, 0});
     REQUIRE(s.normals.size() == 1);
-    checkColor(s.normals[0], Vec3(0, 0, 1));
+    checkNormal(s.normals[0], Vec3(0, 0, 1));
     CHECK(warnings.empty());
 }
 
@@ -146,6 +153,18 @@ TEST_CASE("OBJ: a face missing normals on some corners is flat-shaded") {
     CHECK(s.normals.empty());  // no face refers to the one normal
 }
 
+TEST_CASE("OBJ: a face with a zero vertex normal is shaded with its geometric normal") {
+    ScratchDir dir;
+    Scene s;
+    std::vector<std::string> warnings;
+    loadObj(dir.write("zero.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0 0\n"
+                                  "f 1//1 2//2 3//1\nf 1//1 2//1 3//1\n"),
+            s, warnings);
+    REQUIRE(s.triangles.size() == 2);
+    CHECK(s.normalIndices(0) == kFlatNormals);
+    CHECK(s.normalIndices(1) == NormalIndices{0, 0, 0});
+}
+
 TEST_CASE("OBJ: transforms move positions and turn normals by the inverse transpose") {
     ScratchDir dir;
     // The plane x + y = 1 with its normal.
@@ -159,8 +178,8 @@ TEST_CASE("OBJ: transforms move positions and turn normals by the inverse transp
     loadObj(obj, s, warnings, stretch);
     checkColor(s.positions[0], Vec3(12, 0, 0));
     // The plane is now x/2 + y = 6: normal along (1/2, 1, 0).
-    checkColor(s.normals[0], glm::normalize(Vec3(0.5f, 1.0f, 0.0f)));
-    checkColor(geometricNormal(s, s.triangles[0]), s.normals[0]);
+    checkNormal(s.normals[0], glm::normalize(Vec3(0.5f, 1.0f, 0.0f)));
+    checkNormal(s.normals[0], geometricNormal(s, s.triangles[0]));
 }
 
 TEST_CASE("OBJ: a mirroring transform keeps each triangle's front side") {
@@ -174,7 +193,7 @@ TEST_CASE("OBJ: a mirroring transform keeps each triangle's front side") {
     loadObj(obj, s, warnings, mirror);
     REQUIRE(s.triangles.size() == 1);
     checkColor(geometricNormal(s, s.triangles[0]), Vec3(0, 0, 1));
-    checkColor(s.normals[0], Vec3(0, 0, 1));
+    checkNormal(s.normals[0], Vec3(0, 0, 1));
 }
 
 TEST_CASE("OBJ: vertex normals decide the front side; the winding is turned to follow them") {
@@ -192,7 +211,7 @@ TEST_CASE("OBJ: vertex normals decide the front side; the winding is turned to f
     REQUIRE(s.triangles.size() == 4);
     for (int i = 0; i < 2; ++i) {
         checkColor(geometricNormal(s, s.triangles[size_t(i)]), Vec3(0, 0, -1));
-        for (const uint32_t n : s.normalIndices(uint32_t(i))) checkColor(s.normals[n], Vec3(0, 0, -1));
+        for (const uint32_t n : s.normalIndices(uint32_t(i))) checkNormal(s.normals[n], Vec3(0, 0, -1));
     }
     CHECK(s.triangles[2].v == std::array<uint32_t, 3>{0, 1, 2});
     checkColor(geometricNormal(s, s.triangles[3]), Vec3(0, 0, 1));
@@ -646,7 +665,7 @@ TEST_CASE("scene file: every keyword, read back") {
     checkColor(s.positions[meshTri.v[0]], Vec3(1, 0, 0));
     checkColor(s.positions[meshTri.v[1]], Vec3(1, 2, 0));
     checkColor(s.positions[meshTri.v[2]], Vec3(-1, 0, 0));
-    checkColor(s.normals[s.normalIndices(0)[0]], Vec3(0, 0, 1));
+    checkNormal(s.normals[s.normalIndices(0)[0]], Vec3(0, 0, 1));
 
     REQUIRE(s.spheres.size() == 1);
     checkColor(s.spheres[0].center, Vec3(0, 1, 2));

@@ -32,6 +32,7 @@ Features detectFeatures(const Scene& scene, const LightSet& lights) {
     f.spheres = scene.spheres.size();
     f.thinLens = scene.camera.lensRadius > 0.0f;
     f.smoothNormals = scene.smoothShaded();
+    f.normalsByVertex = scene.normalsByVertex;
     // Only materials some primitive uses count: an MTL library may define many more.
     std::vector<bool> used(scene.materials.size(), false);
     const uint32_t primCount = static_cast<uint32_t>(scene.primitiveCount());
@@ -61,6 +62,8 @@ std::vector<Omission> storageOmissions(const Features& f) {
     if (!f.smoothNormals)
         out.push_back({"per-vertex normals and per-triangle normal indices",
                        "every triangle is flat-shaded (the faces name no vertex normals)"});
+    else if (f.normalsByVertex)
+        out.push_back({"per-triangle normal indices", "every vertex has one normal: normals are indexed by vertex"});
     out.push_back({"texture coordinates", "no material has a texture (the material model has none)"});
     if (f.spheres == 0) out.push_back({"sphere arrays (scene and BVH)", "the scene has no spheres"});
     if (f.triangles == 0) out.push_back({"triangle arrays (scene and BVH)", "the scene has no triangles"});

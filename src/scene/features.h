@@ -33,6 +33,7 @@ struct Features {
     size_t triangles = 0;
     size_t spheres = 0;
     bool smoothNormals = false;  // some triangle interpolates vertex normals
+    bool normalsByVertex = false;  // ... indexed by vertex (Scene::indexNormalsByVertex)
     bool thinLens = false;       // lens radius > 0 (else pinhole)
 
     bool deltaLights() const { return pointLights || directionalLights; }

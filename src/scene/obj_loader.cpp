@@ -58,18 +58,23 @@ private:
     uint32_t default_ = kNone;
 };
 
-void appendVertices(const tinyobj::attrib_t& attrib, const glm::mat4& transform, Scene& scene) {
+// Appends the positions and the unit normals; returns which normals are usable. A zero
+// normal (or one the transform turns to zero or overflows) names no direction: the
+// triangles that use it are shaded with their geometric normal.
+std::vector<bool> appendVertices(const tinyobj::attrib_t& attrib, const glm::mat4& transform, Scene& scene) {
     const glm::mat3 normalMatrix = glm::transpose(glm::inverse(glm::mat3(transform)));
     for (size_t i = 0; i + 2 < attrib.vertices.size(); i += 3) {
         const glm::vec4 p(attrib.vertices[i], attrib.vertices[i + 1], attrib.vertices[i + 2], 1.0f);
         scene.positions.emplace_back(transform * p);
     }
+    std::vector<bool> usable;
     for (size_t i = 0; i + 2 < attrib.normals.size(); i += 3) {
         const Vec3 n = normalMatrix * Vec3(attrib.normals[i], attrib.normals[i + 1], attrib.normals[i + 2]);
         const float length = glm::length(n);
-        // A zero normal stays zero: shading then falls back to the geometric normal.
-        scene.normals.push_back(length > 0.0f && std::isfinite(length) ? n / length : Vec3(0.0f));
+        usable.push_back(length > 0.0f && std::isfinite(length));
+        scene.normals.push_back(packNormal(usable.back() ? n / length : Vec3(0.0f, 0.0f, 1.0f)));
     }
+    return usable;
 }
 
 void warnUnknownMaterials(const ObjScan& scan, const std::vector<tinyobj::material_t>& mtl,
@@ -95,7 +100,9 @@ std::string untriangulable(size_t size) {
 bool windingAgainstNormals(const Scene& scene, const Triangle& tri, const NormalIndices& n) {
     const Vec3& p0 = scene.positions[tri.v[0]];
     const Vec3 ng = glm::cross(scene.positions[tri.v[1]] - p0, scene.positions[tri.v[2]] - p0);
-    return glm::dot(ng, scene.normals[n[0]] + scene.normals[n[1]] + scene.normals[n[2]]) < 0.0f;
+    const Vec3 sum = unpackNormal(scene.normals[n[0]]) + unpackNormal(scene.normals[n[1]]) +
+                     unpackNormal(scene.normals[n[2]]);
+    return glm::dot(ng, sum) < 0.0f;
 }
 
 [[noreturn]] void failDisagreement(const std::string& path) {
@@ -126,7 +133,7 @@ void loadObj(const std::string& path, Scene& scene, std::vector<std::string>& wa
 
     const auto vertexBase = uint32_t(scene.positions.size());
     const auto normalBase = uint32_t(scene.normals.size());
-    appendVertices(attrib, options.transform, scene);
+    const std::vector<bool> usableNormal = appendVertices(attrib, options.transform, scene);
     MaterialTable materialOf(scene, mtl, path, warnings, options.material);
     const bool mirrored = det < 0.0f;
     size_t turned = 0;  // triangles whose winding was turned to follow their normals
@@ -159,7 +166,8 @@ void loadObj(const std::string& path, Scene& scene, std::vector<std::string>& wa
                     const tinyobj::index_t& corner = idx[c[size_t(j)]];
                     tri.v[size_t(j)] = vertexBase + uint32_t(corner.vertex_index);
                     n[size_t(j)] = normalBase + uint32_t(corner.normal_index);
-                    haveNormals = haveNormals && corner.normal_index >= 0;
+                    if (corner.normal_index >= int(usableNormal.size())) failDisagreement(path);
+                    haveNormals = haveNormals && corner.normal_index >= 0 && usableNormal[size_t(corner.normal_index)];
                 }
                 if (!haveNormals) n = kFlatNormals;
                 if (mirrored) {

@@ -37,6 +37,29 @@ SceneBytes sceneBytes(const Scene& s) {
     return b;
 }
 
+void Scene::indexNormalsByVertex() {
+    if (triangleNormals.empty()) return;
+    // Each vertex's normal index, or kFlat where flat triangles use it.
+    constexpr uint32_t kUnused = kNoNormal, kFlat = kNoNormal - 1;
+    std::vector<uint32_t> normalOf(positions.size(), kUnused);
+    for (size_t t = 0; t < triangles.size(); ++t)
+        for (size_t j = 0; j < 3; ++j) {
+            const uint32_t n = triangleNormals[t][j] == kNoNormal ? kFlat : triangleNormals[t][j];
+            uint32_t& mine = normalOf[triangles[t].v[j]];
+            if (mine != kUnused && mine != n && (mine == kFlat || n == kFlat || !(normals[mine] == normals[n])))
+                return;  // two normals, or a normal and none, at one vertex
+            mine = n;
+        }
+    const size_t bytesNow = normals.size() * sizeof(PackedNormal) + triangleNormals.size() * sizeof(NormalIndices);
+    if (positions.size() * sizeof(PackedNormal) >= bytesNow) return;
+    std::vector<PackedNormal> byVertex(positions.size(), kNoPackedNormal);
+    for (size_t v = 0; v < positions.size(); ++v)
+        if (normalOf[v] < kFlat) byVertex[v] = normals[normalOf[v]];
+    normals = std::move(byVertex);
+    triangleNormals = {};
+    normalsByVertex = true;
+}
+
 void Scene::shrinkToFit() {
     materials.shrink_to_fit();
     positions.shrink_to_fit();

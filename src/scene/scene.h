@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/math.h"
+#include "core/packed_normal.h"
 
 namespace rt {
 
@@ -75,11 +76,14 @@ struct Scene {
     std::string name;
     std::vector<Material> materials;
     std::vector<Vec3> positions;
-    std::vector<Vec3> normals;
+    std::vector<PackedNormal> normals;  // unit vertex normals, 4 bytes each
     std::vector<Triangle> triangles;
     // Empty while every triangle is flat-shaded, so flat meshes store no normal indices;
     // from the first smooth triangle on, one entry per triangle.
     std::vector<NormalIndices> triangleNormals;
+    // Set by indexNormalsByVertex: normals[v] is vertex v's normal (kNoPackedNormal on the
+    // vertices of flat triangles), triangleNormals is empty.
+    bool normalsByVertex = false;
     std::vector<Sphere> spheres;
     std::vector<PointLight> pointLights;
     std::vector<DirectionalLight> directionalLights;
@@ -94,9 +98,17 @@ struct Scene {
     uint32_t addMaterial(const Material& m);
 
     const NormalIndices& normalIndices(size_t triangle) const {
+        if (normalsByVertex)
+            return normals[triangles[triangle].v[0]] == kNoPackedNormal ? kFlatNormals : triangles[triangle].v;
         return triangleNormals.empty() ? kFlatNormals : triangleNormals[triangle];
     }
-    bool smoothShaded() const { return !triangleNormals.empty(); }
+    bool smoothShaded() const { return normalsByVertex || !triangleNormals.empty(); }
+    // Once loading is done (no triangle is added after): where each vertex has one normal
+    // in all of its triangles (normals computed per vertex, as scanned and subdivided
+    // meshes have them) or belongs to flat triangles only, reorders the normals by vertex
+    // and drops the per-triangle indices, 12 bytes a triangle, if that is smaller. Same
+    // shading.
+    void indexNormalsByVertex();
     // Frees the arrays' spare capacity (loaders grow them by doubling), once loading is done.
     void shrinkToFit();
 

@@ -26,7 +26,7 @@ void addToFingerprint(Fingerprint& fp, const Scene& s) {
         fp.add(m.twoSidedEmission);
     }
     for (const Vec3& p : s.positions) addVec(fp, p);
-    for (const Vec3& n : s.normals) addVec(fp, n);
+    for (const PackedNormal& n : s.normals) fp.add(n.bits);
     for (size_t t = 0; t < s.triangles.size(); ++t) {
         for (int i = 0; i < 3; ++i) {
             fp.add(s.triangles[t].v[i]);

@@ -38,7 +38,8 @@ SurfacePoint triangleSurface(const Scene& scene, const Hit& hit) {
     sp.ns = sp.ng;
     const NormalIndices& ni = scene.normalIndices(hit.prim);
     if (ni[0] != kNoNormal) {
-        const Vec3 n = b0 * scene.normals[ni[0]] + hit.u * scene.normals[ni[1]] + hit.v * scene.normals[ni[2]];
+        const Vec3 n = b0 * unpackNormal(scene.normals[ni[0]]) + hit.u * unpackNormal(scene.normals[ni[1]]) +
+                       hit.v * unpackNormal(scene.normals[ni[2]]);
         const float len = glm::length(n);
         if (len > 0.0f && std::isfinite(len)) {
             sp.ns = n / len;
