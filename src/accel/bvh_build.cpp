@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cassert>
-#include <numeric>
 
+#include "platform/float4.h"
+#include "platform/simd.h"
 #include "platform/threads.h"
 
 namespace rt {
@@ -51,23 +52,62 @@ struct SahSplit {
     bool valid() const { return axis >= 0; }
 };
 
+// A box in four lanes (the fourth unused, 0): extending it is one vector min and max.
+// Trivial to construct, so the per-node bin arrays cost nothing until they are filled.
+struct Box4 {
+    platform::float4 lo, hi;
+
+    static Box4 of(const Vec3& lo, const Vec3& hi) {
+        Box4 box;
+        box.lo = platform::float4{lo.x, lo.y, lo.z, 0.0f};
+        box.hi = platform::float4{hi.x, hi.y, hi.z, 0.0f};
+        return box;
+    }
+    static Box4 of(const Aabb& box) { return of(box.lo, box.hi); }
+    static Box4 empty() { return of(Vec3(kInfinity), Vec3(-kInfinity)); }
+    void extend(const Box4& box) {
+        lo = platform::min4(lo, box.lo);
+        hi = platform::max4(hi, box.hi);
+    }
+    Aabb aabb() const { return Aabb{Vec3(lo[0], lo[1], lo[2]), Vec3(hi[0], hi[1], hi[2])}; }
+    // Aabb::halfArea of a box that is not empty.
+    double halfArea() const {
+        const double dx = double(hi[0]) - double(lo[0]), dy = double(hi[1]) - double(lo[1]),
+                     dz = double(hi[2]) - double(lo[2]);
+        return dx * dy + dy * dz + dz * dx;
+    }
+};
+
 struct Bin {
-    Aabb bounds;
-    uint32_t count = 0;
+    Box4 bounds;
+    uint32_t count;
+};
+
+// A primitive as the builder moves it: box, centroid and input index together, so
+// the passes over a node read one contiguous run of the array (partitioned in place)
+// rather than gathering through a permutation from all over the inputs.
+struct PrimRef {
+    Box4 box;
+    Vec3 centroid;
+    uint32_t id;
 };
 
 class Builder {
 public:
     Builder(const std::vector<Aabb>& primBounds, const std::vector<Vec3>& centroids,
             const BvhBuildConfig& config)
-        : primBounds_(primBounds), centroids_(centroids), config_(config) {}
+        : config_(config) {
+        refs_.reserve(primBounds.size());
+        for (size_t i = 0; i < primBounds.size(); ++i)
+            refs_.push_back({Box4::of(primBounds[i]), centroids[i], uint32_t(i)});
+    }
 
     Bvh build();
 
 private:
     struct Task {
         uint32_t node;
-        uint32_t begin, end;  // slots of primOrder
+        uint32_t begin, end;  // slots of refs_ (and of the Bvh's primOrder)
         int level;            // root = 1
         // Of the primitives in the slots: computed by the parent's split, not by a pass per node.
         Aabb bounds, centroidBounds;
@@ -80,67 +120,84 @@ private:
         double unweightedCost = 0.0;    // the same with every area ratio 1
     };
 
-    // Builds the subtree of `root` into nodes (root.node already there), primitives
-    // in primOrder. Nodes of at most deferBelow primitives (0: none) are not split
-    // but appended to `deferred`, in depth-first order.
-    void buildSubtree(const Task& root, std::vector<uint32_t>& primOrder, std::vector<BvhNode>& nodes,
-                      Totals& totals, uint32_t deferBelow, std::vector<Task>* deferred) const;
+    // Builds the subtree of `root` into nodes (root.node already there), reordering
+    // its slots of refs_. Nodes of at most deferBelow primitives (0: none) are not
+    // split but appended to `deferred`, in depth-first order.
+    void buildSubtree(const Task& root, std::vector<BvhNode>& nodes, Totals& totals, uint32_t deferBelow,
+                      std::vector<Task>* deferred);
 
-    SahSplit findSahSplit(const uint32_t* prims, uint32_t count,
-                          const std::array<AxisBinning, 3>& binnings, double nodeArea) const;
-    uint32_t* medianSplit(uint32_t* begin, uint32_t* end, const Aabb& centroidBounds) const;
+    SahSplit findSahSplit(const PrimRef* prims, uint32_t count, const std::array<AxisBinning, 3>& binnings,
+                          double nodeArea) const;
+    static PrimRef* medianSplit(PrimRef* begin, PrimRef* end, const Aabb& centroidBounds);
     // The boxes of the primitives and of their centroids in [begin, end).
-    void boundsOf(const uint32_t* begin, const uint32_t* end, Aabb& bounds, Aabb& centroidBounds) const;
+    static void boundsOf(const PrimRef* begin, const PrimRef* end, Aabb& bounds, Aabb& centroidBounds);
 
-    const std::vector<Aabb>& primBounds_;
-    const std::vector<Vec3>& centroids_;
+    std::vector<PrimRef> refs_;
     const BvhBuildConfig& config_;
 };
 
-// Bins the node's primitives along all usable axes in one pass, then sweeps the
-// K - 1 planes between bins on each axis and keeps the cheapest; ties go to the
-// lower axis and plane, so the result is deterministic.
-SahSplit Builder::findSahSplit(const uint32_t* prims, uint32_t count,
-                               const std::array<AxisBinning, 3>& binnings, double nodeArea) const {
+// Bins the node's primitives along all three axes in one pass (an axis that cannot be
+// binned puts everything in bin 0, and is not swept), then sweeps the K - 1 planes
+// between bins on each usable axis and keeps the cheapest; ties go to the lower axis
+// and plane, so the result is deterministic.
+SahSplit Builder::findSahSplit(const PrimRef* prims, uint32_t count, const std::array<AxisBinning, 3>& binnings,
+                               double nodeArea) const {
     const int binCount = config_.binCount;
-    std::array<std::array<Bin, kMaxBins>, 3> bins{};
+    std::array<std::array<Bin, kMaxBins>, 3> bins;  // only the first binCount of each axis are used
+    for (int axis = 0; axis < 3; ++axis) std::fill_n(bins[axis].begin(), binCount, Bin{Box4::empty(), 0});
+    // AxisBinning::binOf on three lanes at once: the same operations, so the same bins.
+    const platform::float4 origin{binnings[0].origin, binnings[1].origin, binnings[2].origin, 0.0f};
+    const platform::float4 scale{binnings[0].scale, binnings[1].scale, binnings[2].scale, 0.0f};
+    const platform::int4 lastBin{binCount - 1, binCount - 1, binCount - 1, 0};
+    std::array<uint32_t, 3> occupiedBins{};  // bit k: bin k has primitives
     for (uint32_t i = 0; i < count; ++i) {
-        const Aabb& box = primBounds_[prims[i]];
-        const Vec3& centroid = centroids_[prims[i]];
+        const Box4& box = prims[i].box;
+        const Vec3& c = prims[i].centroid;
+        const platform::int4 k =
+            platform::min4(platform::truncate4((platform::float4{c.x, c.y, c.z, 0.0f} - origin) * scale), lastBin);
         for (int axis = 0; axis < 3; ++axis) {
-            if (!binnings[axis].usable()) continue;
-            Bin& bin = bins[axis][binnings[axis].binOf(centroid[axis])];
+            Bin& bin = bins[axis][k[axis]];
             bin.bounds.extend(box);
             ++bin.count;
+            occupiedBins[axis] |= 1u << k[axis];
         }
     }
     SahSplit best;
     for (int axis = 0; axis < 3; ++axis) {
         if (!binnings[axis].usable()) continue;
         const std::array<Bin, kMaxBins>& axisBins = bins[axis];
-        // rightBox[k], rightCount[k]: the union of bins k .. K-1.
-        std::array<Aabb, kMaxBins> rightBox{};
-        std::array<uint32_t, kMaxBins> rightCount{};
-        Aabb right;
+        // Only the planes just above an occupied bin: a plane above an empty bin splits
+        // the primitives as the one below it does, at the same cost, and ties go to the
+        // lower plane, so leaving those out changes nothing (and small nodes have few).
+        std::array<int, kMaxBins> occupied;
+        int occupiedCount = 0;
+        for (uint32_t bits = occupiedBins[axis]; bits != 0; bits &= bits - 1)
+            occupied[occupiedCount++] = platform::lowestBit(bits);
+        // The right side of candidate j, whose left side is occupied[0 .. j]: the union
+        // of occupied[j + 1 ..].
+        std::array<Box4, kMaxBins> rightBox;
+        std::array<double, kMaxBins> rightArea;
+        std::array<uint32_t, kMaxBins> rightCount;
+        Box4 right = Box4::empty();
         uint32_t inRight = 0;
-        for (int k = binCount - 1; k > 0; --k) {
-            right.extend(axisBins[k].bounds);
-            inRight += axisBins[k].count;
-            rightBox[k] = right;
-            rightCount[k] = inRight;
+        for (int j = occupiedCount - 1; j > 0; --j) {
+            const Bin& bin = axisBins[occupied[j]];
+            right.extend(bin.bounds);
+            inRight += bin.count;
+            rightBox[j - 1] = right;
+            rightCount[j - 1] = inRight;
+            rightArea[j - 1] = right.halfArea();
         }
-        Aabb left;
+        Box4 left = Box4::empty();
         uint32_t inLeft = 0;
-        for (int k = 1; k < binCount; ++k) {
-            left.extend(axisBins[k - 1].bounds);
-            inLeft += axisBins[k - 1].count;
-            // Both end bins are occupied by construction of the map, but an empty
-            // side would make an empty leaf, so it is never a candidate.
-            if (inLeft == 0 || rightCount[k] == 0) continue;
-            const double cost =
-                config_.traversalCost * nodeArea +
-                config_.intersectionCost * (inLeft * left.halfArea() + rightCount[k] * rightBox[k].halfArea());
-            if (!best.valid() || cost < best.cost) best = SahSplit{axis, k, cost, left, rightBox[k]};
+        for (int j = 0; j + 1 < occupiedCount; ++j) {
+            const Bin& bin = axisBins[occupied[j]];
+            left.extend(bin.bounds);
+            inLeft += bin.count;
+            const double cost = config_.traversalCost * nodeArea +
+                                config_.intersectionCost * (inLeft * left.halfArea() + rightCount[j] * rightArea[j]);
+            if (!best.valid() || cost < best.cost)
+                best = SahSplit{axis, occupied[j] + 1, cost, left.aabb(), rightBox[j].aabb()};
         }
     }
     return best;
@@ -150,34 +207,34 @@ SahSplit Builder::findSahSplit(const uint32_t* prims, uint32_t count,
 // no plane (all centroids equal) or the depth budget is nearly spent. The left
 // side gets ceil(n / 2), as medianSplitLevels assumes. Ties are broken by index so
 // the result depends only on the set of primitives, not their incoming order.
-uint32_t* Builder::medianSplit(uint32_t* begin, uint32_t* end, const Aabb& centroidBounds) const {
+PrimRef* Builder::medianSplit(PrimRef* begin, PrimRef* end, const Aabb& centroidBounds) {
     const Vec3 extent = centroidBounds.hi - centroidBounds.lo;
     const int axis = (extent.x >= extent.y && extent.x >= extent.z) ? 0 : (extent.y >= extent.z ? 1 : 2);
-    uint32_t* mid = begin + (end - begin + 1) / 2;
-    std::nth_element(begin, mid, end, [&](uint32_t a, uint32_t b) {
-        const float ca = centroids_[a][axis], cb = centroids_[b][axis];
-        return ca < cb || (ca == cb && a < b);
+    PrimRef* mid = begin + (end - begin + 1) / 2;
+    std::nth_element(begin, mid, end, [&](const PrimRef& a, const PrimRef& b) {
+        const float ca = a.centroid[axis], cb = b.centroid[axis];
+        return ca < cb || (ca == cb && a.id < b.id);
     });
     return mid;
 }
 
-void Builder::boundsOf(const uint32_t* begin, const uint32_t* end, Aabb& bounds, Aabb& centroidBounds) const {
-    for (const uint32_t* p = begin; p != end; ++p) {
-        bounds.extend(primBounds_[*p]);
-        centroidBounds.extend(centroids_[*p]);
+void Builder::boundsOf(const PrimRef* begin, const PrimRef* end, Aabb& bounds, Aabb& centroidBounds) {
+    Box4 box = Box4::empty();
+    for (const PrimRef* p = begin; p != end; ++p) {
+        box.extend(p->box);
+        centroidBounds.extend(p->centroid);
     }
+    bounds.extend(box.aabb());
 }
 
 // The tree is the same whatever the thread count: the top levels are built first,
 // on the calling thread, down to the nodes of at most `grain` primitives (a fixed
 // function of the input), then those subtrees are built as independent tasks into
 // their own node arrays and spliced in, in depth-first order. Each subtree works on
-// its own slots of primOrder, and the totals are summed in the same order.
+// its own slots of refs_, and the totals are summed in the same order.
 Bvh Builder::build() {
     Bvh bvh;
-    const uint32_t primCount = static_cast<uint32_t>(primBounds_.size());
-    bvh.primOrder.resize(primCount);
-    std::iota(bvh.primOrder.begin(), bvh.primOrder.end(), 0u);
+    const uint32_t primCount = static_cast<uint32_t>(refs_.size());
     if (primCount == 0) return bvh;
     assert(1 + medianSplitLevels(primCount, config_.maxLeafSize) <= config_.maxDepth);
 
@@ -188,8 +245,8 @@ Bvh Builder::build() {
     Totals totals;
     std::vector<Task> subtrees;
     Task root{0, 0, primCount, 1, {}, {}};
-    boundsOf(bvh.primOrder.data(), bvh.primOrder.data() + primCount, root.bounds, root.centroidBounds);
-    buildSubtree(root, bvh.primOrder, bvh.nodes, totals, grain, &subtrees);
+    boundsOf(refs_.data(), refs_.data() + primCount, root.bounds, root.centroidBounds);
+    buildSubtree(root, bvh.nodes, totals, grain, &subtrees);
 
     struct Subtree {
         std::vector<BvhNode> nodes;  // [0] is the subtree's root; child indices local
@@ -201,7 +258,7 @@ Bvh Builder::build() {
         local.node = 0;
         built[i].nodes.reserve(2 * size_t(local.end - local.begin) - 1);
         built[i].nodes.emplace_back();
-        buildSubtree(local, bvh.primOrder, built[i].nodes, built[i].totals, 0, nullptr);
+        buildSubtree(local, built[i].nodes, built[i].totals, 0, nullptr);
     });
     for (size_t i = 0; i < subtrees.size(); ++i) {
         // Local node j > 0 goes to offset + j; leaves keep their primOrder slots.
@@ -222,6 +279,8 @@ Bvh Builder::build() {
         totals.areaWeightedCost += t.areaWeightedCost;
         totals.unweightedCost += t.unweightedCost;
     }
+    bvh.primOrder.reserve(primCount);
+    for (const PrimRef& ref : refs_) bvh.primOrder.push_back(ref.id);
     bvh.leafCount = totals.leafCount;
     bvh.depth = totals.depth;
     const double rootArea = bvh.nodes[0].bounds.halfArea();
@@ -229,15 +288,15 @@ Bvh Builder::build() {
     return bvh;
 }
 
-void Builder::buildSubtree(const Task& root, std::vector<uint32_t>& primOrder, std::vector<BvhNode>& nodes,
-                           Totals& totals, uint32_t deferBelow, std::vector<Task>* deferred) const {
+void Builder::buildSubtree(const Task& root, std::vector<BvhNode>& nodes, Totals& totals, uint32_t deferBelow,
+                           std::vector<Task>* deferred) {
     // Depth first, left child first; an explicit stack, since degenerate input
     // can make the tree as deep as maxDepth.
     std::vector<Task> tasks{root};
     while (!tasks.empty()) {
         const Task task = tasks.back();
         tasks.pop_back();
-        uint32_t* prims = primOrder.data() + task.begin;
+        PrimRef* prims = refs_.data() + task.begin;
         const uint32_t count = task.end - task.begin;
         if (count <= deferBelow && deferred != nullptr) {
             deferred->push_back(task);
@@ -269,14 +328,14 @@ void Builder::buildSubtree(const Task& root, std::vector<uint32_t>& primOrder, s
             continue;
         }
 
-        uint32_t* mid;
+        PrimRef* mid;
         Aabb leftBounds, rightBounds, leftCentroids, rightCentroids;
         if (split.valid()) {
             const AxisBinning& binning = binnings[split.axis];
             // The predicate also gathers each side's centroid box: extending by the
             // same point twice changes nothing, however often std::partition asks.
-            mid = std::partition(prims, prims + count, [&](uint32_t p) {
-                const Vec3& c = centroids_[p];
+            mid = std::partition(prims, prims + count, [&](const PrimRef& p) {
+                const Vec3& c = p.centroid;
                 const bool left = binning.binOf(c[split.axis]) < split.bin;
                 (left ? leftCentroids : rightCentroids).extend(c);
                 return left;
