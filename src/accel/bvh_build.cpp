@@ -136,32 +136,70 @@ private:
     const BvhBuildConfig& config_;
 };
 
-// Bins the node's primitives along all three axes in one pass (an axis that cannot be
-// binned puts everything in bin 0, and is not swept), then sweeps the K - 1 planes
+// The bins of some primitives along all three axes (an axis that cannot be binned
+// puts everything in bin 0). Only the first binCount of each axis are used.
+struct BinSet {
+    std::array<std::array<Bin, kMaxBins>, 3> bins;
+    std::array<uint32_t, 3> occupied{};  // bit k: bin k has primitives
+
+    explicit BinSet(int binCount) {
+        for (int axis = 0; axis < 3; ++axis) std::fill_n(bins[axis].begin(), binCount, Bin{Box4::empty(), 0});
+    }
+    void add(const PrimRef* prims, uint32_t count, const std::array<AxisBinning, 3>& binnings, int binCount) {
+        // AxisBinning::binOf on three lanes at once: the same operations, so the same bins.
+        const platform::float4 origin{binnings[0].origin, binnings[1].origin, binnings[2].origin, 0.0f};
+        const platform::float4 scale{binnings[0].scale, binnings[1].scale, binnings[2].scale, 0.0f};
+        const platform::int4 lastBin{binCount - 1, binCount - 1, binCount - 1, 0};
+        for (uint32_t i = 0; i < count; ++i) {
+            const Box4& box = prims[i].box;
+            const Vec3& c = prims[i].centroid;
+            const platform::int4 k = platform::min4(
+                platform::truncate4((platform::float4{c.x, c.y, c.z, 0.0f} - origin) * scale), lastBin);
+            for (int axis = 0; axis < 3; ++axis) {
+                Bin& bin = bins[axis][k[axis]];
+                bin.bounds.extend(box);
+                ++bin.count;
+                occupied[axis] |= 1u << k[axis];
+            }
+        }
+    }
+    // Unions and sums are exact, so merging in any order gives the bins of one pass.
+    void merge(const BinSet& other, int binCount) {
+        for (int axis = 0; axis < 3; ++axis) {
+            for (int k = 0; k < binCount; ++k) {
+                bins[axis][k].bounds.extend(other.bins[axis][k].bounds);
+                bins[axis][k].count += other.bins[axis][k].count;
+            }
+            occupied[axis] |= other.occupied[axis];
+        }
+    }
+};
+
+// Nodes of at least this many primitives are binned in chunks of kBinningChunk on the
+// platform threads (the top of the tree, built before its subtrees run in parallel).
+constexpr uint32_t kBinningChunk = 32768;
+
+// Bins the node's primitives along all three axes, then sweeps the K - 1 planes
 // between bins on each usable axis and keeps the cheapest; ties go to the lower axis
 // and plane, so the result is deterministic.
 SahSplit Builder::findSahSplit(const PrimRef* prims, uint32_t count, const std::array<AxisBinning, 3>& binnings,
                                double nodeArea) const {
     const int binCount = config_.binCount;
-    std::array<std::array<Bin, kMaxBins>, 3> bins;  // only the first binCount of each axis are used
-    for (int axis = 0; axis < 3; ++axis) std::fill_n(bins[axis].begin(), binCount, Bin{Box4::empty(), 0});
-    // AxisBinning::binOf on three lanes at once: the same operations, so the same bins.
-    const platform::float4 origin{binnings[0].origin, binnings[1].origin, binnings[2].origin, 0.0f};
-    const platform::float4 scale{binnings[0].scale, binnings[1].scale, binnings[2].scale, 0.0f};
-    const platform::int4 lastBin{binCount - 1, binCount - 1, binCount - 1, 0};
-    std::array<uint32_t, 3> occupiedBins{};  // bit k: bin k has primitives
-    for (uint32_t i = 0; i < count; ++i) {
-        const Box4& box = prims[i].box;
-        const Vec3& c = prims[i].centroid;
-        const platform::int4 k =
-            platform::min4(platform::truncate4((platform::float4{c.x, c.y, c.z, 0.0f} - origin) * scale), lastBin);
-        for (int axis = 0; axis < 3; ++axis) {
-            Bin& bin = bins[axis][k[axis]];
-            bin.bounds.extend(box);
-            ++bin.count;
-            occupiedBins[axis] |= 1u << k[axis];
-        }
+    BinSet set(binCount);
+    if (count < 2 * kBinningChunk) {
+        set.add(prims, count, binnings, binCount);
+    } else {
+        const int chunks = int((count + kBinningChunk - 1) / kBinningChunk);
+        const std::vector<BinSet>::size_type chunkCount = size_t(chunks);
+        std::vector<BinSet> partial(chunkCount, BinSet(binCount));
+        platform::parallelFor(chunks, [&](int chunk, int) {
+            const uint32_t begin = uint32_t(chunk) * kBinningChunk;
+            partial[size_t(chunk)].add(prims + begin, std::min(kBinningChunk, count - begin), binnings, binCount);
+        });
+        for (const BinSet& p : partial) set.merge(p, binCount);
     }
+    const auto& bins = set.bins;
+    const std::array<uint32_t, 3>& occupiedBins = set.occupied;
     SahSplit best;
     for (int axis = 0; axis < 3; ++axis) {
         if (!binnings[axis].usable()) continue;
