@@ -69,6 +69,11 @@ struct Box4 {
         lo = platform::min4(lo, box.lo);
         hi = platform::max4(hi, box.hi);
     }
+    void extend(const Vec3& p) {
+        const platform::float4 v{p.x, p.y, p.z, 0.0f};
+        lo = platform::min4(lo, v);
+        hi = platform::max4(hi, v);
+    }
     Aabb aabb() const { return Aabb{Vec3(lo[0], lo[1], lo[2]), Vec3(hi[0], hi[1], hi[2])}; }
     // Aabb::halfArea of a box that is not empty.
     double halfArea() const {
@@ -257,12 +262,13 @@ PrimRef* Builder::medianSplit(PrimRef* begin, PrimRef* end, const Aabb& centroid
 }
 
 void Builder::boundsOf(const PrimRef* begin, const PrimRef* end, Aabb& bounds, Aabb& centroidBounds) {
-    Box4 box = Box4::empty();
+    Box4 box = Box4::empty(), centroids = Box4::empty();
     for (const PrimRef* p = begin; p != end; ++p) {
         box.extend(p->box);
-        centroidBounds.extend(p->centroid);
+        centroids.extend(p->centroid);
     }
-    bounds.extend(box.aabb());
+    bounds = box.aabb();
+    centroidBounds = centroids.aabb();
 }
 
 // The tree is the same whatever the thread count: the top levels are built first,
@@ -372,12 +378,14 @@ void Builder::buildSubtree(const Task& root, std::vector<BvhNode>& nodes, Totals
             const AxisBinning& binning = binnings[split.axis];
             // The predicate also gathers each side's centroid box: extending by the
             // same point twice changes nothing, however often std::partition asks.
+            Box4 centroids[2] = {Box4::empty(), Box4::empty()};
             mid = std::partition(prims, prims + count, [&](const PrimRef& p) {
-                const Vec3& c = p.centroid;
-                const bool left = binning.binOf(c[split.axis]) < split.bin;
-                (left ? leftCentroids : rightCentroids).extend(c);
+                const bool left = binning.binOf(p.centroid[split.axis]) < split.bin;
+                centroids[left].extend(p.centroid);
                 return left;
             });
+            leftCentroids = centroids[1].aabb();
+            rightCentroids = centroids[0].aabb();
             leftBounds = split.left;
             rightBounds = split.right;
         } else {
