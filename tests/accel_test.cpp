@@ -796,6 +796,19 @@ TEST_CASE("BVH build: SAH splits, bin counts, determinism") {
         CHECK(one.depth == reference.depth);
         CHECK(one.sahCost == doctest::Approx(reference.sahCost).epsilon(1e-12));
     }
+    SUBCASE("nodes binned in chunks on the threads: the same tree on any thread count") {
+        const std::vector<Aabb> boxes = randomBoxes(8, 140000);  // over twice the 32768-primitive chunk
+        const int savedThreads = platform::threadCount();
+        platform::setThreadCount(1);
+        const Bvh one = buildFromBoxes(boxes);
+        checkTreeInvariants(one, boxes, BvhBuildConfig{});
+        for (int threads : {2, 3}) {
+            INFO(threads << " threads");
+            platform::setThreadCount(threads);
+            checkSameTree(one, buildFromBoxes(boxes));
+        }
+        platform::setThreadCount(savedThreads);
+    }
 }
 
 // ---- Accel against brute force ---------------------------------------------------
