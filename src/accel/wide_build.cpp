@@ -45,6 +45,26 @@ public:
         }
     }
 
+    // The triangle blocks emitNode(0) will make: one per leaf subtree with triangles
+    // that is not inside another leaf subtree. Reserved up front, as a block is 640
+    // bytes and growing by doubling would copy them all and touch twice the pages.
+    size_t triangleBlockCount() const {
+        // Parents come before their children in bvh.nodes: one forward pass marks the
+        // nodes emitNode(0) reaches (every inner subtree's children).
+        std::vector<bool> reached(bvh_.nodes.size(), false);
+        reached[0] = true;
+        size_t count = 0;
+        for (size_t i = 0; i < bvh_.nodes.size(); ++i) {
+            if (!reached[i]) continue;
+            if (subtrees_[i].leaf) {
+                count += subtrees_[i].triangles > 0;
+            } else {
+                reached[bvh_.nodes[i].first] = reached[bvh_.nodes[i].first + 1] = true;
+            }
+        }
+        return count;
+    }
+
     // The wide node holding binary node b's subtree (b itself when b is a leaf
     // subtree); returns its index. level: the wide node's, root = 1.
     uint32_t emitNode(uint32_t b, int level);
@@ -174,7 +194,10 @@ WideTree buildWideTree(const Scene& scene, const WideBvhConfig& config) {
     tree.sahCost = bvh.sahCost;
     if (bvh.nodes.empty()) return tree;
     tree.nodes.reserve(bvh.nodes.size() / 2 + 1);
-    Collapser(scene, prims, bvh, config, tree).emitNode(0, 1);
+    Collapser collapser(scene, prims, bvh, config, tree);
+    tree.blocks.reserve(collapser.triangleBlockCount());
+    collapser.emitNode(0, 1);
+    assert(tree.blocks.size() == tree.blocks.capacity());
     // Each wide level replaces at least one binary level.
     assert(tree.depth <= bvh.depth + 1);
     return tree;
