@@ -167,7 +167,7 @@ TEST_CASE("point, directional and background lights") {
             CHECK(ls.wi.z == doctest::Approx(1.0f));
         } else {
             ++background;
-            CHECK(ls.pdf == doctest::Approx(lights.pdfBackground()));
+            CHECK(ls.pdf == doctest::Approx(lights.pdfBackground(ls.wi)));
         }
     }
     CHECK(point > 0);

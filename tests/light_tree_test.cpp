@@ -299,7 +299,7 @@ TEST_CASE("light tree: with lights at infinity beside it, the same irradiance as
     s.background = Spectrum(0.05f);
     const LightSet tree(s, LightSelection::Tree), power(s, LightSelection::Power);
     REQUIRE(tree.selection() == LightSelection::Tree);
-    CHECK(tree.pdfBackground() == doctest::Approx(power.pdfBackground()).epsilon(1e-4));
+    CHECK(tree.pdfBackground(Vec3(0, 1, 0)) == doctest::Approx(power.pdfBackground(Vec3(0, 1, 0))).epsilon(1e-4));
     Rng rng(31, 0, 0);
     const Vec3 n(0, 1, 0);
     for (const Vec3& x : {Vec3(0.0f, -6.0f, 0.0f), Vec3(1.0f, 0.5f, -2.0f)}) {

@@ -58,7 +58,7 @@ const char* usageText() {
     return "usage: render [SCENE] [-o FILE]... [--spp N | --time S] [--threads N]\n"
            "              [--integrator NAME] [--max-depth N] [--min-depth N] [--mis balance|power]\n"
            "              [--rr reflectance|throughput|sampled] [--lights auto|tree|power|uniform|all] [--bounces K]\n"
-           "              [--triangle-lights adaptive|solid-angle|area]\n"
+           "              [--triangle-lights adaptive|solid-angle|area] [--environment-sampling importance|uniform]\n"
            "              [--width W] [--height H] [--seed S] [--tile N] [--stats FILE.json]\n"
            "              [--exposure E] [--eye x,y,z] [--target x,y,z] [--up x,y,z] [--fov DEG]\n"
            "              [--checkpoint FILE] [--checkpoint-every S] [--resume FILE] [--shard K/N]\n"
@@ -88,6 +88,8 @@ const char* usageText() {
            "  --triangle-lights T  points on triangle emitters for NEE: adaptive (default: uniform\n"
            "                   in solid angle where the triangle spans at least 0.1 sr, else by\n"
            "                   area), solid-angle (wherever stable, 3e-4 to 6.22 sr), or area\n"
+           "  --environment-sampling E  directions toward an environment map for NEE: importance\n"
+           "                   (default: by luminance, texel by texel) or uniform (over the sphere)\n"
            "  --bounces K      also write <out>.bounce<k>.pfm for k = 0..K (K: K and more bounces);\n"
            "                   they sum to the image (successive approximations)\n"
            "  --width, --height  image size (default: the scene's)\n"
@@ -159,6 +161,12 @@ Options parseOptions(int argc, const char* const* argv) {
             else if (t == "solid-angle") o.triangleSampling = TriangleSampling::SolidAngle;
             else if (t == "area") o.triangleSampling = TriangleSampling::Area;
             else usageError("--triangle-lights: '" + t + "' is not adaptive, solid-angle or area");
+        }
+        else if (arg == "--environment-sampling") {
+            const std::string e = value();
+            if (e == "importance") o.environmentSampling = EnvironmentSampling::Importance;
+            else if (e == "uniform") o.environmentSampling = EnvironmentSampling::Uniform;
+            else usageError("--environment-sampling: '" + e + "' is not importance or uniform");
         }
         else if (arg == "--mis") {
             const std::string h = value();

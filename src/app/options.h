@@ -22,6 +22,7 @@ struct Options {
     IntegratorSettings integratorSettings;
     LightSelection lightSelection = LightSelection::Auto;
     TriangleSampling triangleSampling = TriangleSampling::Adaptive;
+    EnvironmentSampling environmentSampling = EnvironmentSampling::Importance;
     int bounces = -1;  // >= 0: also write per-bounce images 0..bounces
     std::optional<int> width, height;
     uint64_t seed = 0;

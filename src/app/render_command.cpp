@@ -83,6 +83,7 @@ uint64_t renderFingerprint(const Scene& scene, const Options& o) {
     addToFingerprint(fp, o.integratorSettings);
     fp.add(int(o.lightSelection));
     fp.add(int(o.triangleSampling));
+    if (!scene.environment.empty()) fp.add(int(o.environmentSampling));  // other scenes keep their fingerprints
     fp.add(o.seed);
     fp.add(int(o.sampler));
     return fp.value();
@@ -155,7 +156,8 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     // its densities, which such a method never weighs, are all the choice changes.
     const IntegratorInfo* method = findIntegrator(o.integrator);
     const bool samplesLights = !method || method->samplesLights;
-    const LightSet lights(scene, samplesLights ? o.lightSelection : LightSelection::Uniform, o.triangleSampling);
+    const LightSet lights(scene, samplesLights ? o.lightSelection : LightSelection::Uniform, o.triangleSampling,
+                          o.environmentSampling);
     if (lights.empty()) warnings.push_back("the scene has no light and no background: the image will be black");
     if (rendering.reports)
         for (const std::string& w : warnings) std::fprintf(stderr, "render: warning: %s\n", w.c_str());

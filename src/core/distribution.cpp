@@ -24,4 +24,13 @@ size_t Distribution1D::sample(float u) const {
     return i < cdf_.size() ? i : cdf_.size() - 1;
 }
 
+size_t Distribution1D::sample(float u, float& within) const {
+    const size_t i = sample(u);
+    const double lo = i > 0 ? cdf_[i - 1] : 0.0;
+    const double width = cdf_[i] - lo;
+    within = width > 0.0 ? std::min(float((double(u) - lo) / width), 0x1.fffffep-1f) : 0.0f;
+    within = std::max(within, 0.0f);
+    return i;
+}
+
 }  // namespace rt

@@ -1,5 +1,6 @@
 // A discrete distribution over n items with given non-negative weights
-// (sampling by binary search over the CDF). Used to pick lights by power.
+// (sampling by binary search over the CDF). Used to pick lights by power, and as the
+// rows and columns of an environment map's piecewise-constant 2D distribution.
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -17,6 +18,9 @@ public:
     float pmf(size_t i) const { return pmf_[i]; }
     // Index whose CDF interval contains u in [0, 1); never an item of weight 0.
     size_t sample(float u) const;
+    // The same index, and where u lies within its CDF interval, in [0, 1): the number
+    // for a continuous position within the item (pbrt's PiecewiseConstant1D).
+    size_t sample(float u, float& within) const;
 
 private:
     std::vector<float> pmf_;

@@ -49,7 +49,7 @@ private:
         for (int segments = 1;; ++segments) {
             Hit hit;
             if (!segmentHit(view_.accel, ray, segments, first, hit, counters)) {
-                L += beta * scene.background * emissionWeight(prevPdfW, lights.pdfBackground());
+                L += beta * scene.escapedRadiance(ray.dir) * emissionWeight(prevPdfW, lights.pdfBackground(ray.dir));
                 break;
             }
             const SurfacePoint sp = surfaceAt(scene, ray, hit);

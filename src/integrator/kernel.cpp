@@ -23,7 +23,7 @@ const FeatureText kFeatureTexts[] = {
 unsigned kernelNeeds(const Features& f) {
     unsigned needs = 0;
     if (f.glossy || f.specular()) needs |= kKernelFullBsdf;
-    if (f.deltaLights() || f.background) needs |= kKernelDeltaOrBackground;
+    if (f.deltaLights() || f.background || f.environment) needs |= kKernelDeltaOrBackground;
     if (f.lightCount != 1) needs |= kKernelLightChoice;
     return needs;
 }

@@ -55,10 +55,13 @@ private:
         for (int segments = 1;; ++segments) {
             Hit hit;
             if (!segmentHit(view_.accel, ray, segments, first, hit, counters)) {
-                if (kDeltaOrBackground && !isBlack(scene.background))
-                    addContribution(L, beta * scene.background *
-                                           emissionWeight(prevDelta, prevPdfW, view_.lights.pdfBackground()),
-                                    segments - 1, counters);
+                if (kDeltaOrBackground) {
+                    const Spectrum Lb = scene.escapedRadiance(ray.dir);
+                    if (!isBlack(Lb))
+                        addContribution(L, beta * Lb *
+                                               emissionWeight(prevDelta, prevPdfW, view_.lights.pdfBackground(ray.dir)),
+                                        segments - 1, counters);
+                }
                 break;
             }
             const SurfacePoint sp = surfaceAt(scene, ray, hit);

@@ -43,7 +43,7 @@ private:
         for (int segments = 1;; ++segments) {
             Hit hit;
             if (!segmentHit(view_.accel, ray, segments, first, hit, counters)) {
-                L += beta * scene.background;
+                L += beta * scene.escapedRadiance(ray.dir);
                 break;
             }
             const SurfacePoint sp = surfaceAt(scene, ray, hit);

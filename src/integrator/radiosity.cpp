@@ -118,7 +118,7 @@ Spectrum RadiosityIntegrator::Li(const Ray& ray, Sampler&, PathCounters& counter
     const Scene& scene = view_.scene;
     Hit hit;
     ++counters.rays;
-    if (!view_.accel.intersect(ray, hit)) return scene.background;
+    if (!view_.accel.intersect(ray, hit)) return scene.escapedRadiance(ray.dir);
     const SurfacePoint sp = surfaceAt(scene, ray, hit);
     Spectrum L = emittedRadiance(scene.materials[sp.material], sp.ng, -ray.dir);
     if (glm::dot(ray.dir, sp.ng) >= 0.0f) return L;  // back side: reflects nothing

@@ -181,8 +181,8 @@ Spectrum cosineRayIrradiance(const SceneView& view, const LightSet& lights, cons
     Hit hit;
     ++counters.rays;
     if (!view.accel.intersect(ray, hit)) {
-        const Spectrum& Lb = view.scene.background;
-        return isBlack(Lb) ? Lb : kPi * Lb * misWeight(MisHeuristic::Balance, pdfCosine, lights.pdfBackground());
+        const Spectrum Lb = view.scene.escapedRadiance(ray.dir);
+        return isBlack(Lb) ? Lb : kPi * Lb * misWeight(MisHeuristic::Balance, pdfCosine, lights.pdfBackground(ray.dir));
     }
     const SurfacePoint light = surfaceAt(view.scene, ray, hit);
     const Material& m = view.scene.materials[light.material];

@@ -65,7 +65,7 @@ private:
         const Scene& scene = view_.scene;
         Hit hit;
         ++counters.rays;
-        if (!view_.accel.intersect(ray, hit)) return scene.background;
+        if (!view_.accel.intersect(ray, hit)) return scene.escapedRadiance(ray.dir);
         const SurfacePoint sp = surfaceAt(scene, ray, hit);
         const Material& material = scene.materials[sp.material];
         const Vec3 wo = -ray.dir;

@@ -142,8 +142,9 @@ double areaLightPower(const Material& m, float area) {
     return kPi * double(average(m.ke)) * area * (m.twoSidedEmission ? 2.0 : 1.0);
 }
 
-LightSet::LightSet(const Scene& scene, LightSelection selection, TriangleSampling triangles)
-    : scene_(scene), selection_(selection), triangleSampling_(triangles) {
+LightSet::LightSet(const Scene& scene, LightSelection selection, TriangleSampling triangles,
+                   EnvironmentSampling environment)
+    : scene_(scene), selection_(selection), triangleSampling_(triangles), environmentSampling_(environment) {
     std::vector<double> power;
     // An exact duplicate of an emitter already listed (the same corners in the same
     // winding, or the same sphere) is not a second light: rays see one surface there,
@@ -194,7 +195,15 @@ LightSet::LightSet(const Scene& scene, LightSelection selection, TriangleSamplin
             power.push_back(phi);
         }
     }
-    if (average(scene.background) > 0.0f) {
+    if (!scene.environment.empty()) {
+        EnvironmentLight light(scene.environment, environment);
+        if (light.meanRadiance() > 0.0) {
+            environment_ = std::move(light);
+            hasEnvironment_ = true;
+            lights_.push_back({Kind::Background, 0});
+            power.push_back(4.0 * kPi * kPi * double(r) * r * environment_.meanRadiance());
+        }
+    } else if (average(scene.background) > 0.0f) {
         lights_.push_back({Kind::Background, 0});
         power.push_back(4.0 * kPi * kPi * double(r) * r * average(scene.background));
     }
@@ -205,7 +214,10 @@ LightSet::LightSet(const Scene& scene, LightSelection selection, TriangleSamplin
     if (lights_.size() > 1 && selection_ == LightSelection::Power) select_ = Distribution1D(power);
     if (selection_ == LightSelection::Tree) buildTree(power);
     for (size_t i = 0; i < lights_.size(); ++i)
-        if (lights_[i].kind == Kind::Background) backgroundPdf_ = pickProbability(i) * uniformSpherePdfW();
+        if (lights_[i].kind == Kind::Background) {
+            backgroundPick_ = pickProbability(i);
+            backgroundPdf_ = backgroundPick_ * uniformSpherePdfW();
+        }
 }
 
 void LightSet::findCoplanarOverlaps() {
@@ -391,6 +403,11 @@ bool LightSet::sampleLight(size_t i, const Vec3& p, Vec2 u, LightSample& out) co
         return true;
     }
     case Kind::Background:
+        if (hasEnvironment_) {
+            out.finite = false;
+            out.delta = false;
+            return environment_.sample(u, out.wi, out.emitted, out.pdf);
+        }
         out.wi = sampleUniformSphere(u);
         out.finite = false;
         out.emitted = scene_.background;

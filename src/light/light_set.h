@@ -2,6 +2,8 @@
 // Area lights are the emitting primitives (one light per triangle or sphere);
 // point, directional and background lights come from the scene description.
 //
+// A background is a constant one or an environment map (light/environment_light.h).
+//
 // Every sampling density here includes the light-selection probability, so the
 // MIS weights see the density of the whole technique (Veach 1997, sec. 9.2).
 #pragma once
@@ -10,6 +12,7 @@
 
 #include "core/distribution.h"
 #include "core/math.h"
+#include "light/environment_light.h"
 #include "light/light_tree.h"
 #include "scene/scene.h"
 
@@ -56,14 +59,19 @@ constexpr float kAdaptiveMinSolidAngle = 0.1f;
 class LightSet {
 public:
     explicit LightSet(const Scene& scene, LightSelection selection = LightSelection::Auto,
-                      TriangleSampling triangles = TriangleSampling::Adaptive);
+                      TriangleSampling triangles = TriangleSampling::Adaptive,
+                      EnvironmentSampling environment = EnvironmentSampling::Importance);
 
     bool empty() const { return lights_.empty(); }
     size_t size() const { return lights_.size(); }
     // Bytes of the light list and the selection table (render --stats).
     size_t bytes() const {
-        return lights_.capacity() * sizeof(Light) + select_.size() * (sizeof(float) + sizeof(double)) + tree_.bytes();
+        return lights_.capacity() * sizeof(Light) + select_.size() * (sizeof(float) + sizeof(double)) + tree_.bytes() +
+               environment_.bytes();
     }
+    // Whether the environment map is one of the lights (it has power).
+    bool hasEnvironment() const { return hasEnvironment_; }
+    EnvironmentSampling environmentSampling() const { return environmentSampling_; }
     // The selection in use: never Auto (resolved by the constructor).
     LightSelection selection() const { return selection_; }
     // Nodes of the light tree (0 unless the selection is Tree).
@@ -87,8 +95,11 @@ public:
     // by solid angle from there, else 0 (by area, or not a triangle): the one choice that
     // sampleArea and pdfArea both make.
     float sphericalSolidAngle(uint32_t prim, const Vec3& p) const;
-    // Density with which sample() produces a given background direction.
-    float pdfBackground() const { return backgroundPdf_; }
+    // Density with which sample() produces background direction dir (unit): the same for
+    // every direction of a constant background, the map's density for an environment.
+    float pdfBackground(const Vec3& dir) const {
+        return hasEnvironment_ ? backgroundPick_ * environment_.pdfW(dir) : backgroundPdf_;
+    }
 
     // Selection probability of emitting primitive prim (which must be a light) by
     // sample() from `from` (only the tree's depends on it).
@@ -130,7 +141,11 @@ private:
     size_t areaLights_ = 0;   // lights_[0, areaLights_) are the area lights, by primitive id
     std::unordered_map<uint32_t, uint32_t> duplicateOf_;  // exact duplicate emitter -> its light
     double totalPower_ = 0.0;
-    float backgroundPdf_ = 0.0f;
+    float backgroundPdf_ = 0.0f;   // a constant background's density (selection included)
+    float backgroundPick_ = 0.0f;  // the background's selection probability
+    EnvironmentSampling environmentSampling_;
+    EnvironmentLight environment_;  // only with an environment map of non-zero power
+    bool hasEnvironment_ = false;
     // Emitting triangles that overlap others coplanar, emitting to the same side(s):
     // rays see one surface there, emitting once, but each emitter's samples would count
     // it. The lowest-numbered emitter containing a point owns it: the others' samples

@@ -49,7 +49,9 @@ Features detectFeatures(const Scene& scene, const LightSet& lights) {
     for (const PointLight& l : scene.pointLights) f.pointLights = f.pointLights || average(l.intensity) > 0.0f;
     for (const DirectionalLight& l : scene.directionalLights)
         f.directionalLights = f.directionalLights || average(l.irradiance) > 0.0f;
-    f.background = average(scene.background) > 0.0f;
+    f.background = scene.environment.empty() && average(scene.background) > 0.0f;
+    f.environment = lights.hasEnvironment();
+    f.environmentSampling = environmentSamplingName(lights.environmentSampling());
     f.lightCount = lights.size();
     f.lightTable = lights.size() > 1 && lights.selection() == LightSelection::Power;
     f.lightSelection = lightSelectionName(lights.selection());
@@ -65,6 +67,10 @@ std::vector<Omission> storageOmissions(const Features& f) {
     else if (f.normalsByVertex)
         out.push_back({"per-triangle normal indices", "every vertex has one normal: normals are indexed by vertex"});
     out.push_back({"texture coordinates", "no material has a texture (the material model has none)"});
+    if (!f.environment)
+        out.push_back({"environment map and its sampling distribution", "the scene has no environment map"});
+    else if (std::string(f.environmentSampling) == "uniform")
+        out.push_back({"environment sampling distribution", "the environment is sampled uniformly (--environment-sampling)"});
     if (f.spheres == 0) out.push_back({"sphere arrays (scene and BVH)", "the scene has no spheres"});
     if (f.triangles == 0) out.push_back({"triangle arrays (scene and BVH)", "the scene has no triangles"});
     if (!f.lightTable)
@@ -84,7 +90,8 @@ std::string lightKindsText(const Features& f) {
                     {f.areaSpheres, "area spheres"},
                     {f.pointLights, "point"},
                     {f.directionalLights, "directional"},
-                    {f.background, "background"}});
+                    {f.background, "background"},
+                    {f.environment, "environment"}});
 }
 
 }  // namespace rt

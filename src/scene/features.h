@@ -24,7 +24,9 @@ struct Features {
     bool areaSpheres = false;
     bool pointLights = false;
     bool directionalLights = false;
-    bool background = false;
+    bool background = false;   // a constant one
+    bool environment = false;  // an environment map (of non-zero radiance somewhere)
+    const char* environmentSampling = "importance";  // how the light set samples it
     size_t lightCount = 0;
     bool lightTable = false;  // the light set keeps a selection CDF (several lights, chosen by power)
     const char* lightSelection = "power";  // the light set's selection (lightSelectionName)

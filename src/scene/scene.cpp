@@ -34,6 +34,7 @@ SceneBytes sceneBytes(const Scene& s) {
     b.normals = arrayBytes(s.normals) + arrayBytes(s.triangleNormals);
     b.materials = arrayBytes(s.materials);
     for (const Material& m : s.materials) b.materials += m.name.capacity();
+    b.environment = s.environment.bytes();
     return b;
 }
 

@@ -8,6 +8,7 @@
 
 #include "core/math.h"
 #include "core/packed_normal.h"
+#include "scene/environment.h"
 
 namespace rt {
 
@@ -87,7 +88,8 @@ struct Scene {
     std::vector<Sphere> spheres;
     std::vector<PointLight> pointLights;
     std::vector<DirectionalLight> directionalLights;
-    Spectrum background{0.0f};  // constant radiance of rays that escape
+    Spectrum background{0.0f};  // constant radiance of rays that escape, unless there is an environment map
+    EnvironmentMap environment;  // empty unless the scene names one (then background is black)
     Camera camera;
     bool cameraSet = false;        // false: a loader may frame the geometry itself
     size_t degenerateSkipped = 0;  // zero-area or non-finite triangles left out
@@ -113,6 +115,10 @@ struct Scene {
     void shrinkToFit();
 
     size_t primitiveCount() const { return triangles.size() + spheres.size(); }
+    // The radiance of a ray that escapes in direction dir (unit).
+    Spectrum escapedRadiance(const Vec3& dir) const {
+        return environment.empty() ? background : environment.radiance(dir);
+    }
 };
 
 // Bytes the scene's arrays hold (capacity), by category, for render --stats.
@@ -120,6 +126,7 @@ struct SceneBytes {
     size_t geometry = 0;   // positions, triangles, spheres, point and directional lights
     size_t normals = 0;    // vertex normals and per-triangle normal indices
     size_t materials = 0;  // materials with their names
+    size_t environment = 0;  // the environment map's texels
 };
 SceneBytes sceneBytes(const Scene& scene);
 

@@ -57,6 +57,7 @@ private:
              &SceneFileParser::camera},
             {"film", "film WIDTH HEIGHT", &SceneFileParser::film},
             {"background", "background R G B", &SceneFileParser::background},
+            {"environment", "environment PATH.hdr|PATH.pfm [scale S] [rotate DEGREES]", &SceneFileParser::environment},
             {"material", "material NAME [kd C] [ks C] [ns N] [km C] [ior X] [ke C] [two-sided]",
              &SceneFileParser::material},
             {"mesh", "mesh PATH [material NAME] [scale S] [rotate AX AY AZ DEGREES] [translate X Y Z]",
@@ -161,7 +162,34 @@ private:
 
     void background(WordCursor& in) {
         once(in, backgroundLine_, "background");
+        if (environmentLine_) in.fail("background and environment exclude each other (environment on line " + std::to_string(environmentLine_) + ")");
         scene_.background = nonNegative(in, "background radiance");
+    }
+
+    void environment(WordCursor& in) {
+        once(in, environmentLine_, "environment");
+        if (backgroundLine_) in.fail("background and environment exclude each other (background on line " + std::to_string(backgroundLine_) + ")");
+        const std::string given(in.word("environment image path"));
+        float scale = 1.0f, rotation = 0.0f;
+        std::set<std::string_view> seen;
+        while (!in.atEnd()) {
+            const std::string_view opt = option(in, seen);
+            if (opt == "scale") {
+                scale = in.number();
+                if (!(scale > 0.0f) || !std::isfinite(scale)) in.fail("scale must be > 0");
+            } else if (opt == "rotate") {
+                rotation = in.number();
+                if (!std::isfinite(rotation)) in.fail("rotate must be finite");
+            } else {
+                in.fail("unknown environment option " + inQuotes(opt));
+            }
+        }
+        const fs::path file = dir_ / given;
+        std::error_code ec;
+        const fs::file_status st = fs::status(file, ec);
+        if (st.type() == fs::file_type::not_found) in.fail("cannot read environment " + inQuotes(given) + ": no such file");
+        if (st.type() == fs::file_type::directory) in.fail("environment " + inQuotes(given) + " is a directory");
+        scene_.environment = loadEnvironmentMap(file.string(), scale, rotation);
     }
 
     void material(WordCursor& in) {
@@ -301,7 +329,7 @@ private:
     Scene& scene_;
     std::vector<std::string>& warnings_;
     std::map<std::string, MaterialEntry, std::less<>> materials_;
-    int cameraLine_ = 0, filmLine_ = 0, backgroundLine_ = 0;
+    int cameraLine_ = 0, filmLine_ = 0, backgroundLine_ = 0, environmentLine_ = 0;
     bool anyGeometry_ = false;
 };
 

@@ -48,6 +48,13 @@ void addToFingerprint(Fingerprint& fp, const Scene& s) {
         addVec(fp, l.irradiance);
     }
     addVec(fp, s.background);
+    if (!s.environment.empty()) {  // scenes without one keep their fingerprints
+        const EnvironmentMap& e = s.environment;
+        fp.add(e.width());
+        fp.add(e.height());
+        fp.add(e.rotationDegrees());
+        for (size_t i = 0; i < size_t(e.width()) * e.height(); ++i) addVec(fp, e.texel(i));
+    }
     const Camera& c = s.camera;
     addVec(fp, c.eye);
     addVec(fp, c.forward);

@@ -1,0 +1,118 @@
+#include "scene/hdr_image.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "scene/input_error.h"
+
+// Only the HDR decoder, static and without stdio: the file is read here, so every error
+// names it the same way, and stb's symbols stay private to this file.
+#define STB_IMAGE_IMPLEMENTATION
+#define STB_IMAGE_STATIC
+#define STBI_NO_STDIO
+#define STBI_ONLY_HDR
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#endif
+#include <stb/stb_image.h>
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
+
+namespace rt {
+
+namespace {
+
+std::string readAll(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(path, 0, "cannot open the image");
+    std::ostringstream s;
+    s << in.rdbuf();
+    if (in.bad()) throw InputError(path, 0, "cannot read the image");
+    return s.str();
+}
+
+void checkSize(const std::string& path, long long width, long long height) {
+    if (width < 1 || height < 1 || width > kMaxHdrImageSide || height > kMaxHdrImageSide ||
+        width * height > kMaxHdrImagePixels)
+        throw InputError(path, 0,
+                         "image size " + std::to_string(width) + "x" + std::to_string(height) +
+                             " is not 1 to " + std::to_string(kMaxHdrImageSide) + " a side and at most " +
+                             std::to_string(kMaxHdrImagePixels) + " pixels");
+}
+
+HdrImage readRadiance(const std::string& path, const std::string& data) {
+    if (data.size() > size_t(1) << 31) throw InputError(path, 0, "file too large for the .hdr reader (2 GB)");
+    const auto* bytes = reinterpret_cast<const stbi_uc*>(data.data());
+    int w = 0, h = 0, channels = 0;
+    if (!stbi_is_hdr_from_memory(bytes, int(data.size())))
+        throw InputError(path, 0, "not a Radiance .hdr file (no '#?RADIANCE' or '#?RGBE' line)");
+    if (stbi_info_from_memory(bytes, int(data.size()), &w, &h, &channels)) checkSize(path, w, h);
+    const std::unique_ptr<float, void (*)(void*)> rgb(stbi_loadf_from_memory(bytes, int(data.size()), &w, &h, &channels, 3),
+                                                      stbi_image_free);
+    if (!rgb) throw InputError(path, 0, std::string("bad .hdr file (") + stbi_failure_reason() + ")");
+    checkSize(path, w, h);
+    HdrImage image{w, h, std::vector<Spectrum>(size_t(w) * h)};
+    std::memcpy(image.pixels.data(), rgb.get(), image.pixels.size() * sizeof(Spectrum));
+    return image;
+}
+
+// "PF" (RGB) or "Pf" (grey), whitespace, width, height, scale (negative: little endian),
+// one whitespace byte, then the rows bottom first.
+HdrImage readPfm(const std::string& path, const std::string& data) {
+    std::istringstream header(data);
+    std::string magic;
+    long long width = 0, height = 0;
+    double scale = 0.0;
+    header >> magic >> width >> height >> scale;
+    if (magic != "PF" && magic != "Pf") throw InputError(path, 0, "not a PFM file (magic '" + magic.substr(0, 8) + "')");
+    if (!header || scale == 0.0 || !std::isfinite(scale)) throw InputError(path, 0, "bad PFM header");
+    checkSize(path, width, height);
+    const int channels = magic == "PF" ? 3 : 1;
+    const size_t start = size_t(header.tellg()) + 1;
+    const size_t count = size_t(width) * size_t(height) * channels;
+    if (data.size() < start || data.size() - start < count * 4)
+        throw InputError(path, 0, "PFM data is shorter than its header says");
+    const uint16_t one = 1;
+    const bool hostLittleEndian = *reinterpret_cast<const unsigned char*>(&one) == 1;
+    const bool swap = (scale < 0.0) != hostLittleEndian;
+    HdrImage image{int(width), int(height), std::vector<Spectrum>(size_t(width) * height)};
+    for (size_t y = 0; y < size_t(height); ++y)
+        for (size_t x = 0; x < size_t(width); ++x) {
+            Spectrum& out = image.pixels[(size_t(height) - 1 - y) * width + x];
+            for (int c = 0; c < 3; ++c) {
+                unsigned char b[4];
+                std::memcpy(b, data.data() + start + ((y * width + x) * channels + (channels == 3 ? c : 0)) * 4, 4);
+                if (swap) std::reverse(b, b + 4);
+                std::memcpy(&out[c], b, 4);
+            }
+        }
+    return image;
+}
+
+std::string lowerExtension(const std::string& path) {
+    const size_t dot = path.find_last_of('.');
+    if (dot == std::string::npos || path.find('/', dot) != std::string::npos) return "";
+    std::string ext = path.substr(dot);
+    for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
+    return ext;
+}
+
+}  // namespace
+
+HdrImage readHdrImage(const std::string& path) {
+    const std::string ext = lowerExtension(path);
+    if (ext != ".hdr" && ext != ".pfm")
+        throw InputError(path, 0, "unsupported image format (want .hdr or .pfm)");
+    const std::string data = readAll(path);
+    return ext == ".hdr" ? readRadiance(path, data) : readPfm(path, data);
+}
+
+}  // namespace rt
