@@ -28,6 +28,7 @@ struct RenderJob {
     int tile = 16;
     LightSelection lightSelection = LightSelection::Power;
     TriangleSampling triangleSampling = TriangleSampling::Adaptive;
+    EnvironmentSampling environmentSampling = EnvironmentSampling::Importance;
     std::vector<Film>* bounceFilms = nullptr;  // optional per-bounce split
     std::optional<AccelLayout> layout;          // unset: defaultAccelLayout()
     bool cameraPackets = true;                  // RenderSettings::cameraPackets
@@ -40,7 +41,7 @@ struct Rendered {
 
 inline Rendered renderScene(const Scene& scene, const RenderJob& job) {
     const std::unique_ptr<Accel> accel = job.layout ? buildAccel(scene, *job.layout) : buildAccel(scene);
-    const LightSet lights(scene, job.lightSelection, job.triangleSampling);
+    const LightSet lights(scene, job.lightSelection, job.triangleSampling, job.environmentSampling);
     const SceneView view{scene, *accel, lights};
     const std::unique_ptr<Integrator> integrator = makeIntegrator(job.integrator, view, job.integratorSettings);
     platform::setThreadCount(job.threads);

@@ -48,16 +48,44 @@ void checkSize(const std::string& path, long long width, long long height) {
                              std::to_string(kMaxHdrImagePixels) + " pixels");
 }
 
+// stb reads through these callbacks so that a file that ends early is caught: stb
+// itself decodes missing bytes as zeros, but only asks for more than there are then.
+struct ByteSource {
+    const std::string& data;
+    size_t pos = 0;
+    bool overrun = false;
+
+    static int read(void* user, char* out, int size) {
+        auto& s = *static_cast<ByteSource*>(user);
+        const size_t n = std::min(size_t(size), s.data.size() - s.pos);
+        if (n == 0) s.overrun = true;
+        std::memcpy(out, s.data.data() + s.pos, n);
+        s.pos += n;
+        return int(n);
+    }
+    static void skip(void* user, int n) {
+        auto& s = *static_cast<ByteSource*>(user);
+        s.pos = n < 0 ? s.pos - std::min(s.pos, size_t(-n)) : std::min(s.data.size(), s.pos + size_t(n));
+    }
+    static int eof(void* user) {
+        const auto& s = *static_cast<ByteSource*>(user);
+        return s.pos >= s.data.size();
+    }
+};
+
 HdrImage readRadiance(const std::string& path, const std::string& data) {
-    if (data.size() > size_t(1) << 31) throw InputError(path, 0, "file too large for the .hdr reader (2 GB)");
-    const auto* bytes = reinterpret_cast<const stbi_uc*>(data.data());
+    const stbi_io_callbacks io{&ByteSource::read, &ByteSource::skip, &ByteSource::eof};
     int w = 0, h = 0, channels = 0;
-    if (!stbi_is_hdr_from_memory(bytes, int(data.size())))
+    ByteSource probe{data};
+    if (!stbi_is_hdr_from_callbacks(&io, &probe))
         throw InputError(path, 0, "not a Radiance .hdr file (no '#?RADIANCE' or '#?RGBE' line)");
-    if (stbi_info_from_memory(bytes, int(data.size()), &w, &h, &channels)) checkSize(path, w, h);
-    const std::unique_ptr<float, void (*)(void*)> rgb(stbi_loadf_from_memory(bytes, int(data.size()), &w, &h, &channels, 3),
+    ByteSource info{data};
+    if (stbi_info_from_callbacks(&io, &info, &w, &h, &channels)) checkSize(path, w, h);
+    ByteSource source{data};
+    const std::unique_ptr<float, void (*)(void*)> rgb(stbi_loadf_from_callbacks(&io, &source, &w, &h, &channels, 3),
                                                       stbi_image_free);
     if (!rgb) throw InputError(path, 0, std::string("bad .hdr file (") + stbi_failure_reason() + ")");
+    if (source.overrun) throw InputError(path, 0, "the .hdr data ends early (truncated file)");
     checkSize(path, w, h);
     HdrImage image{w, h, std::vector<Spectrum>(size_t(w) * h)};
     std::memcpy(image.pixels.data(), rgb.get(), image.pixels.size() * sizeof(Spectrum));
