@@ -202,13 +202,15 @@ Config parseArguments(int argc, char** argv) {
 Curve measure(const SceneView& view, const Run& run, const Config& config, const Reference& reference) {
     const Options variant = parseVariant(run.method).options;
     platform::Timer setup;
-    // A variant that names a light selection or triangle sampling gets its own light set
+    // A variant that names a light selection, triangle or environment sampling gets its own light set
     // (part of the setup); the scene's serves the defaults and the reference.
     const bool defaultLights = variant.lightSelection == LightSelection::Auto &&
-                               variant.triangleSampling == TriangleSampling::Adaptive;
+                               variant.triangleSampling == TriangleSampling::Adaptive &&
+                               variant.environmentSampling == EnvironmentSampling::Importance;
     const std::unique_ptr<LightSet> ownLights =
         defaultLights ? nullptr
-                      : std::make_unique<LightSet>(view.scene, variant.lightSelection, variant.triangleSampling);
+                      : std::make_unique<LightSet>(view.scene, variant.lightSelection, variant.triangleSampling,
+                                                   variant.environmentSampling);
     const SceneView runView{view.scene, view.accel, ownLights ? *ownLights : view.lights};
     const std::unique_ptr<Integrator> integrator =
         makeIntegrator(variant.integrator, runView, variant.integratorSettings);

@@ -46,6 +46,10 @@ printf 'v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n' >nan.obj
 expect_error "non-finite coordinate" "nan.obj:2:" nan.obj
 mkdir -p adir.scene
 expect_error "directory as scene" "adir.scene" adir.scene
+printf 'PF\n4 2\n-1.0\nshort' >cut.pfm
+printf 'environment cut.pfm\nmaterial m kd 0.5 0.5 0.5\nsphere 0 0 3 1 m\n' >env.scene
+expect_error "truncated environment map" "cut.pfm: PFM data is shorter than its header says" env.scene
+expect_error "bad environment sampling" "--environment-sampling: 'cosine' is not importance or uniform" cornell --environment-sampling cosine
 
 rm -rf outdir && mkdir outdir
 "$render" cornell --spp 1 --width 8 --height 8 -o no/such/dir/x.png --quiet 2>stderr.txt
@@ -95,6 +99,18 @@ if [ -s sa.pfm ] && [ -s ar.pfm ] && ! cmp -s sa.pfm ar.pfm; then ok; else bad "
 "$render" cornell --spp 4 --width 12 --height 12 --triangle-lights area --resume sa.film -o r.pfm --quiet 2>stderr.txt
 rc=$?
 if [ $rc -eq 2 ] && grep -q "refusing to resume" stderr.txt; then ok; else bad "resume across --triangle-lights: rc $rc $(cat stderr.txt)"; fi
+# An environment map (a PFM the renderer wrote above): --explain, the stats JSON, and a
+# checkpoint with one environment sampling is not resumed with the other.
+printf 'environment a.pfm scale 2 rotate 30\nmaterial m kd 0.5 0.5 0.5\nsphere 0 0 3 1 m\n' >sky.scene
+"$render" sky.scene --explain >explain.txt 2>&1
+if grep -q "lights (1): environment" explain.txt && ! grep -q "environment map and" explain.txt &&
+    "$render" cornell --explain | grep -q "environment map and its sampling distribution: the scene has no environment map"
+then ok; else bad "--explain with and without an environment: $(cat explain.txt)"; fi
+"$render" sky.scene --spp 2 --width 12 --height 12 -o sky.film --stats sky.json --quiet 2>/dev/null
+if grep -q '"environment": [1-9]' sky.json; then ok; else bad "stats JSON: environment bytes"; fi
+"$render" sky.scene --spp 4 --width 12 --height 12 --environment-sampling uniform --resume sky.film -o r.pfm --quiet 2>stderr.txt
+rc=$?
+if [ $rc -eq 2 ] && grep -q "refusing to resume" stderr.txt; then ok; else bad "resume across --environment-sampling: rc $rc $(cat stderr.txt)"; fi
 if grep -q '"spp": 2' a.json && grep -q '"nonfinite_dropped": 0' a.json; then ok; else bad "stats JSON"; fi
 "$render" cornell --spp 1 --width 8 --height 8 --sampler independent --seed 7 -o s.png --stats s.json --quiet 2>/dev/null
 if grep -q '"sampler": "independent"' s.json && grep -q '"seed": 7' s.json && grep -q '"sampler": "sobol"' a.json

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "bench/sun_sky.h"
 #include "chi_square.h"
 #include "core/rng.h"
 #include "image_ztest.h"
@@ -41,27 +42,8 @@ Texels distinctMap(int w, int h) {
     return t;
 }
 
-// The unit direction at the centre of texel (x, y), by the documented convention, no rotation.
-Vec3 texelCentre(int x, int y, int w, int h) {
-    const double theta = 3.14159265358979323846 * (y + 0.5) / h;
-    const double phi = 2.0 * 3.14159265358979323846 * ((x + 0.5) / w - 0.5);
-    return Vec3(float(std::sin(theta) * std::cos(phi)), float(std::cos(theta)), float(std::sin(theta) * std::sin(phi)));
-}
-
-// A dim sky (a gradient from the horizon up, a darker ground below) and a sun: a disc of
-// angular radius sunDegrees about sunDir of radiance sunRadiance.
-Texels sunAndSky(int w, int h, const Vec3& sunDir, float sunDegrees, float sunRadiance) {
-    Texels t;
-    const float cosSun = std::cos(glm::radians(sunDegrees));
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) {
-            const Vec3 d = texelCentre(x, y, w, h);
-            Spectrum L = d.y > 0.0f ? Spectrum(0.3f, 0.4f, 0.8f) * (0.5f + 0.5f * d.y) : Spectrum(0.2f, 0.18f, 0.15f);
-            if (glm::dot(d, sunDir) > cosSun) L = Spectrum(sunRadiance, 0.9f * sunRadiance, 0.8f * sunRadiance);
-            t.push_back(L);
-        }
-    return t;
-}
+using bench::sunAndSky;
+using bench::texelCentre;  // by the documented convention, no rotation
 
 TEST_CASE("environment images: PFM rows bottom first, both byte orders and grey; Radiance .hdr through stb") {
     test::ScratchDir dir;
@@ -260,7 +242,8 @@ TEST_CASE("environment sampling: the density matches the samples (chi-square) an
             CHECK(mismatched == 0);
             CHECK(failed < 5);  // only where rounding puts a direction over the edge of the black band
             double integral;
-            const test::ChiSquareResult result = histogram.test([&](const Vec3& d) { return light.pdfW(glm::normalize(d)); }, &integral);
+            const auto pdfW = [&](const Vec3& d) { return light.pdfW(glm::normalize(d)); };
+            const test::ChiSquareResult result = histogram.test(pdfW, &integral);
             CHECK_MESSAGE(result.passes(test::sidakAlpha(1e-4, 4)), result.describe());
             CHECK(integral == doctest::Approx(1.0).epsilon(2e-3));
             const double exact = 4.0 * 3.14159265358979323846 * light.meanRadiance();
@@ -328,7 +311,8 @@ TEST_CASE("a constant environment map: the image of the constant background") {
     job.seed = 500;
     const std::vector<Film> b = test::renderBatches(environment, job, 16);
     test::checkQuadrantsAgree(test::mergedFilm(a), test::mergedFilm(b), "constant map against background");
-    test::checkImagesAgree(test::meanOfBatches(b), test::meanOfBatches(a), "constant map against background, per pixel");
+    test::checkImagesAgree(test::meanOfBatches(b), test::meanOfBatches(a),
+                           "constant map against background, per pixel");
 }
 
 TEST_CASE("white furnace: a white convex object under a constant white map vanishes") {
@@ -347,8 +331,8 @@ TEST_CASE("white furnace: a white convex object under a constant white map vanis
 TEST_CASE("environment importance sampling: the image of uniform sampling under a small bright sun, per pixel") {
     Scene s = groundAndSphere(0.7f, 32);
     const int w = 64, h = 32;
-    s.environment = EnvironmentMap("sun and sky", w, h, sunAndSky(w, h, glm::normalize(Vec3(0.4f, 0.6f, -0.3f)), 10.0f, 30.0f),
-                                   1.0f, 35.0f);
+    const Vec3 sun = glm::normalize(Vec3(0.4f, 0.6f, -0.3f));
+    s.environment = EnvironmentMap("sun and sky", w, h, sunAndSky(w, h, sun, 10.0f, 30.0f), 1.0f, 35.0f);
     for (const char* integrator : {"pt-mis", "pt-nee"}) {
         test::RenderJob job;
         job.integrator = integrator;
@@ -377,7 +361,8 @@ TEST_CASE("environment: what the light set keeps and --explain says") {
         return std::pair<std::string, size_t>(text, lights.bytes());
     };
     const auto [none, noneBytes] = omissions(s, EnvironmentSampling::Importance);
-    CHECK(none.find("environment map and its sampling distribution: the scene has no environment map") != std::string::npos);
+    CHECK(none.find("environment map and its sampling distribution: the scene has no environment map") !=
+          std::string::npos);
     s.background = Spectrum(0.0f);
     s.environment = EnvironmentMap("sky", 16, 8, Texels(128, Spectrum(1.0f)), 1.0f, 0.0f);
     const auto [importance, importanceBytes] = omissions(s, EnvironmentSampling::Importance);

@@ -70,7 +70,8 @@ std::vector<Omission> storageOmissions(const Features& f) {
     if (!f.environment)
         out.push_back({"environment map and its sampling distribution", "the scene has no environment map"});
     else if (std::string(f.environmentSampling) == "uniform")
-        out.push_back({"environment sampling distribution", "the environment is sampled uniformly (--environment-sampling)"});
+        out.push_back({"environment sampling distribution",
+                       "the environment is sampled uniformly (--environment-sampling)"});
     if (f.spheres == 0) out.push_back({"sphere arrays (scene and BVH)", "the scene has no spheres"});
     if (f.triangles == 0) out.push_back({"triangle arrays (scene and BVH)", "the scene has no triangles"});
     if (!f.lightTable)

@@ -100,7 +100,8 @@ HdrImage readPfm(const std::string& path, const std::string& data) {
     long long width = 0, height = 0;
     double scale = 0.0;
     header >> magic >> width >> height >> scale;
-    if (magic != "PF" && magic != "Pf") throw InputError(path, 0, "not a PFM file (magic '" + magic.substr(0, 8) + "')");
+    if (magic != "PF" && magic != "Pf")
+        throw InputError(path, 0, "not a PFM file (magic '" + magic.substr(0, 8) + "')");
     if (!header || scale == 0.0 || !std::isfinite(scale)) throw InputError(path, 0, "bad PFM header");
     checkSize(path, width, height);
     const int channels = magic == "PF" ? 3 : 1;

@@ -162,13 +162,18 @@ private:
 
     void background(WordCursor& in) {
         once(in, backgroundLine_, "background");
-        if (environmentLine_) in.fail("background and environment exclude each other (environment on line " + std::to_string(environmentLine_) + ")");
+        if (environmentLine_) in.fail(excludeEachOther("environment", environmentLine_));
         scene_.background = nonNegative(in, "background radiance");
+    }
+
+    static std::string excludeEachOther(const char* other, int line) {
+        return "background and environment exclude each other (" + std::string(other) + " on line " +
+               std::to_string(line) + ")";
     }
 
     void environment(WordCursor& in) {
         once(in, environmentLine_, "environment");
-        if (backgroundLine_) in.fail("background and environment exclude each other (background on line " + std::to_string(backgroundLine_) + ")");
+        if (backgroundLine_) in.fail(excludeEachOther("background", backgroundLine_));
         const std::string given(in.word("environment image path"));
         float scale = 1.0f, rotation = 0.0f;
         std::set<std::string_view> seen;
@@ -187,7 +192,8 @@ private:
         const fs::path file = dir_ / given;
         std::error_code ec;
         const fs::file_status st = fs::status(file, ec);
-        if (st.type() == fs::file_type::not_found) in.fail("cannot read environment " + inQuotes(given) + ": no such file");
+        if (st.type() == fs::file_type::not_found)
+            in.fail("cannot read environment " + inQuotes(given) + ": no such file");
         if (st.type() == fs::file_type::directory) in.fail("environment " + inQuotes(given) + " is a directory");
         scene_.environment = loadEnvironmentMap(file.string(), scale, rotation);
     }
