@@ -18,9 +18,9 @@ SCENE ?= cornell
 SPP ?= 256
 
 # --- dependencies from the OS packages ---------------------------------------
-DEP_PACKAGES := libglm-dev libtinyobjloader-dev libstb-dev doctest-dev
+DEP_PACKAGES := libglm-dev libtinyobjloader-dev libstb-dev libpng-dev doctest-dev
 DEP_HEADERS := /usr/include/glm/glm.hpp /usr/include/tiny_obj_loader.h \
-               /usr/include/stb/stb_image_write.h /usr/include/doctest/doctest.h
+               /usr/include/stb/stb_image.h /usr/include/png.h /usr/include/doctest/doctest.h
 MISSING_HEADERS := $(strip $(foreach h,$(DEP_HEADERS),$(if $(wildcard $h),,$h)))
 # MPI: Debian's OpenMPI, used through its compiler wrapper's flags. make test tests
 # render-mpi wherever mpicxx and mpirun are installed (.ci/run installs them).
@@ -37,7 +37,7 @@ MPI_LDLIBS = $(shell mpicxx --showme:link)
 # --- flags -------------------------------------------------------------------
 CXXFLAGS := -std=c++17 -Wall -Wextra -Wshadow -ffp-contract=off -Isrc -I. -MMD -MP
 LDFLAGS :=
-LDLIBS := -ltinyobjloader -lpthread
+LDLIBS := -ltinyobjloader -lpng -lpthread
 
 ifeq ($(DEBUG),1)
   CXXFLAGS += -O0 -g

@@ -1,3 +1,6 @@
+// Large files on 32-bit targets too: a 16384 x 16384 PFM is 3.2 GB (fseeko takes off_t).
+#define _FILE_OFFSET_BITS 64
+
 #include "platform/image.h"
 
 #include <algorithm>
@@ -12,19 +15,7 @@
 #include <filesystem>
 #include <vector>
 
-// Static and without stdio: stb's symbols stay private to this file, and every
-// byte reaches the disk through replaceFile below.
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#define STB_IMAGE_WRITE_STATIC
-#define STBI_WRITE_NO_STDIO
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#endif
-#include <stb/stb_image_write.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
+#include "platform/png_rows.h"
 
 namespace platform {
 
@@ -33,17 +24,6 @@ namespace {
 using Bytes = std::vector<unsigned char>;
 
 std::string failure(const std::string& path, const std::string& why) { return "cannot write " + path + ": " + why; }
-
-std::string checkPixels(const std::string& path, int w, int h, const float* rgb) {
-    if (w <= 0 || h <= 0) return failure(path, "invalid image size " + std::to_string(w) + "x" + std::to_string(h));
-    if (rgb == nullptr) return failure(path, "no pixel data");
-    return "";
-}
-
-std::string checkExposure(const std::string& path, float exposure) {
-    if (!std::isfinite(exposure) || exposure < 0.0f) return failure(path, "invalid exposure " + std::to_string(exposure));
-    return "";
-}
 
 // Opens a new PATH.tmp-<unique> for writing. Exclusive creation ("x") never reuses a
 // file another process is writing; on a name clash we simply try the next name.
@@ -95,24 +75,9 @@ std::string replaceFile(const std::string& path, const Bytes& data) {
     return failure(path, std::strerror(error));
 }
 
-void appendText(Bytes& out, const std::string& text) { out.insert(out.end(), text.begin(), text.end()); }
-
 unsigned char toSrgb8(float linear, float exposure) {
     if (!std::isfinite(linear)) return 0;  // a NaN must not become a bright speck
     return static_cast<unsigned char>(255.0f * linearToSrgb(exposure * linear) + 0.5f);
-}
-
-// The 8-bit encoding PNG and PPM share: interleaved RGB bytes, top row first.
-Bytes encodeSrgb8(int w, int h, const float* rgb, float exposure) {
-    Bytes out(static_cast<size_t>(w) * static_cast<size_t>(h) * 3);
-    for (size_t i = 0; i < out.size(); ++i) out[i] = toSrgb8(rgb[i], exposure);
-    return out;
-}
-
-void appendBytes(void* context, void* data, int size) {
-    Bytes& out = *static_cast<Bytes*>(context);
-    const auto* bytes = static_cast<const unsigned char*>(data);
-    out.insert(out.end(), bytes, bytes + size);
 }
 
 void appendFloatLittleEndian(Bytes& out, float value) {
@@ -136,57 +101,167 @@ float linearToSrgb(float linear) {
     return 1.055f * std::pow(linear, 1.0f / 2.4f) - 0.055f;
 }
 
+struct ImageWriter::File {
+    File(const std::string& p, ImageFormat fmt, int width, int height, float e)
+        : path(p), format(fmt), w(width), h(height), exposure(e) {}
+
+    std::string path, tmp;
+    ImageFormat format;
+    int w, h;
+    float exposure;
+    std::FILE* f = nullptr;
+    int rowsDone = 0;
+    off_t headerBytes = 0;
+    std::unique_ptr<PngRows> png;
+    Bytes row;  // one row in the file's encoding
+    std::string error;
+    bool finished = false;
+
+    // Keeps the first message and removes the temporary: nothing is left behind.
+    bool fail(const std::string& why) {
+        if (error.empty()) error = failure(path, why);
+        png.reset();
+        if (f) std::fclose(f);
+        f = nullptr;
+        if (!tmp.empty()) std::remove(tmp.c_str());
+        tmp.clear();
+        return false;
+    }
+    bool put(const Bytes& bytes) {
+        if (std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size()) return true;
+        return fail(std::strerror(errno));
+    }
+    bool header(const std::string& text) {
+        headerBytes = off_t(text.size());
+        return put(Bytes(text.begin(), text.end()));
+    }
+    // One row in 8-bit sRGB (PNG, PPM) or little-endian float (PFM).
+    void encode(const float* rgb) {
+        row.clear();
+        for (size_t i = 0; i < size_t(w) * 3; ++i) {
+            if (format == ImageFormat::Pfm) appendFloatLittleEndian(row, rgb[i]);
+            else row.push_back(toSrgb8(rgb[i], exposure));
+        }
+    }
+};
+
+ImageWriter::ImageWriter(const std::string& path, ImageFormat format, int w, int h, float exposure)
+    : file_(std::make_unique<File>(path, format, w, h, exposure)) {
+    File& o = *file_;
+    if (format == ImageFormat::Unknown) {
+        o.fail("unsupported image format (use .png, .ppm or .pfm)");
+        return;
+    }
+    if (w <= 0 || h <= 0) {
+        o.fail("invalid image size " + std::to_string(w) + "x" + std::to_string(h));
+        return;
+    }
+    if (format != ImageFormat::Pfm && (!std::isfinite(exposure) || exposure < 0.0f)) {
+        o.fail("invalid exposure " + std::to_string(exposure));
+        return;
+    }
+    const std::string badTarget = checkTarget(path);
+    if (!badTarget.empty()) {
+        o.error = badTarget;
+        return;
+    }
+    o.f = createTemp(path, o.tmp);
+    if (o.f == nullptr) {
+        o.fail(std::strerror(errno));
+        return;
+    }
+    const std::string size = std::to_string(w) + " " + std::to_string(h);
+    if (format == ImageFormat::Ppm) o.header("P6\n" + size + "\n255\n");
+    if (format == ImageFormat::Pfm) o.header("PF\n" + size + "\n-1.0\n");
+    if (format == ImageFormat::Png) {
+        o.png = std::make_unique<PngRows>(o.f, w, h);
+        if (!o.png->error().empty()) o.fail(o.png->error());
+    }
+}
+
+ImageWriter::~ImageWriter() {
+    if (!file_->finished) file_->fail("unfinished");
+}
+
+bool ImageWriter::writeRows(int rows, const float* rgb) {
+    File& o = *file_;
+    if (!o.error.empty()) return false;
+    if (rgb == nullptr) return o.fail("no pixel data");
+    if (rows < 0 || rows > o.h - o.rowsDone) return o.fail("more rows than the image has");
+    const size_t rowFloats = size_t(o.w) * 3;
+    if (o.format == ImageFormat::Pfm) {
+        // The file holds the bottom row first: these rows, bottom up, fill the file from
+        // their last row's place on (the rows below them were written before, further on).
+        const off_t rowBytes = off_t(rowFloats) * 4;
+        if (rows > 0 && fseeko(o.f, o.headerBytes + off_t(o.h - o.rowsDone - rows) * rowBytes, SEEK_SET) != 0)
+            return o.fail(std::strerror(errno));
+        for (int i = rows - 1; i >= 0; --i) {
+            o.encode(rgb + size_t(i) * rowFloats);
+            if (!o.put(o.row)) return false;
+        }
+    } else {
+        for (int i = 0; i < rows; ++i) {
+            o.encode(rgb + size_t(i) * rowFloats);
+            if (o.png ? !o.png->row(o.row.data()) : !o.put(o.row)) return o.fail(o.png ? o.png->error() : "");
+        }
+    }
+    o.rowsDone += rows;
+    return true;
+}
+
+bool ImageWriter::finish() {
+    File& o = *file_;
+    if (!o.error.empty()) return false;
+    if (o.rowsDone != o.h)
+        return o.fail("only " + std::to_string(o.rowsDone) + " of " + std::to_string(o.h) + " rows written");
+    if (o.png && !o.png->end()) return o.fail(o.png->error());
+    o.png.reset();
+    const int closed = std::fclose(o.f);  // a full disk often shows only here
+    o.f = nullptr;
+    if (closed != 0) return o.fail(std::strerror(errno));
+    if (std::rename(o.tmp.c_str(), o.path.c_str()) != 0) return o.fail(std::strerror(errno));
+    o.tmp.clear();
+    o.finished = true;
+    return true;
+}
+
+const std::string& ImageWriter::error() const { return file_->error; }
+
+ImageFormat imageFormatOf(const std::string& path) {
+    const std::string ext = lowerExtension(path);
+    if (ext == ".png") return ImageFormat::Png;
+    if (ext == ".ppm") return ImageFormat::Ppm;
+    if (ext == ".pfm") return ImageFormat::Pfm;
+    return ImageFormat::Unknown;
+}
+
+namespace {
+
+std::string writeWhole(const std::string& path, ImageFormat format, int w, int h, const float* rgb, float exposure) {
+    ImageWriter out(path, format, w, h, exposure);
+    if (out.writeRows(h, rgb)) out.finish();
+    return out.error();
+}
+
+}  // namespace
+
 std::string writePng(const std::string& path, int w, int h, const float* rgb, float exposure) {
-    std::string error = checkPixels(path, w, h, rgb);
-    if (error.empty()) error = checkExposure(path, exposure);
-    if (!error.empty()) return error;
-    // stb_image_write sizes its buffers with int: keep the filtered rows well below 2^31.
-    if ((static_cast<uint64_t>(w) * 3 + 1) * static_cast<uint64_t>(h) > (uint64_t{1} << 30))
-        return failure(path, "image too large for PNG");
-    const Bytes pixels = encodeSrgb8(w, h, rgb, exposure);
-    Bytes file;
-    if (stbi_write_png_to_func(appendBytes, &file, w, h, 3, pixels.data(), w * 3) == 0)
-        return failure(path, "PNG encoding failed");
-    return replaceFile(path, file);
+    return writeWhole(path, ImageFormat::Png, w, h, rgb, exposure);
 }
 
 std::string writePpm(const std::string& path, int w, int h, const float* rgb, float exposure) {
-    std::string error = checkPixels(path, w, h, rgb);
-    if (error.empty()) error = checkExposure(path, exposure);
-    if (!error.empty()) return error;
-    Bytes file;
-    appendText(file, "P6\n" + std::to_string(w) + " " + std::to_string(h) + "\n255\n");
-    const Bytes pixels = encodeSrgb8(w, h, rgb, exposure);
-    file.insert(file.end(), pixels.begin(), pixels.end());
-    return replaceFile(path, file);
+    return writeWhole(path, ImageFormat::Ppm, w, h, rgb, exposure);
 }
 
 std::string writePfm(const std::string& path, int w, int h, const float* rgb) {
-    const std::string error = checkPixels(path, w, h, rgb);
-    if (!error.empty()) return error;
-    Bytes file;
-    appendText(file, "PF\n" + std::to_string(w) + " " + std::to_string(h) + "\n-1.0\n");
-    file.reserve(file.size() + static_cast<size_t>(w) * static_cast<size_t>(h) * 12);
-    for (int y = h - 1; y >= 0; --y) {
-        const size_t rowFloats = static_cast<size_t>(w) * 3;
-        const float* row = rgb + static_cast<size_t>(y) * rowFloats;
-        for (size_t i = 0; i < rowFloats; ++i) appendFloatLittleEndian(file, row[i]);
-    }
-    return replaceFile(path, file);
+    return writeWhole(path, ImageFormat::Pfm, w, h, rgb, 1.0f);
 }
 
 std::string writeImage(const std::string& path, int w, int h, const float* rgb, float exposure) {
-    const std::string ext = lowerExtension(path);
-    if (ext == ".png") return writePng(path, w, h, rgb, exposure);
-    if (ext == ".ppm") return writePpm(path, w, h, rgb, exposure);
-    if (ext == ".pfm") return writePfm(path, w, h, rgb);
-    return failure(path, "unsupported image format (use .png, .ppm or .pfm)");
+    return writeWhole(path, imageFormatOf(path), w, h, rgb, exposure);
 }
 
-bool isSupportedImageExtension(const std::string& path) {
-    const std::string ext = lowerExtension(path);
-    return ext == ".png" || ext == ".ppm" || ext == ".pfm";
-}
+bool isSupportedImageExtension(const std::string& path) { return imageFormatOf(path) != ImageFormat::Unknown; }
 
 std::string replaceFileContents(const std::string& path, const std::string& contents) {
     return replaceFile(path, Bytes(contents.begin(), contents.end()));
