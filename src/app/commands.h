@@ -13,6 +13,7 @@ struct SampleRendering {
     std::function<RenderStats(const SceneView&, const Integrator&, const RenderSettings&, Film&, const ProgressFn&)>
         render = rt::render;
     bool reports = true;  // prints the warnings and the summary, writes the outputs
+    bool streams = true;  // may stream the film (render-mpi: no, its ranks sum whole films)
 };
 
 int renderCommand(int argc, char** argv, const SampleRendering& rendering = {});  // render [SCENE] [options]

@@ -31,11 +31,20 @@ int mergeCommand(int argc, char** argv) {
     if (outputs.empty()) throw InputError("merge: no output given (-o OUT.png)");
     checkOutputs(outputs);
 
+    // A film cut short within a pass has pixels with different sample ranges; its
+    // samples line cannot say which, so it cannot be added to other films.
+    auto whole = [&](const std::string& path, const FilmInfo& info) {
+        if (inputs.size() > 1 && info.isPartial())
+            throw InputError(path, 0, "a render stopped within a pass (some pixels hold more samples than "
+                                      "others): resume it to its end first, or render that shard again");
+    };
     FilmInfo merged;
     Film film = readFilmFile(inputs[0], merged);
+    whole(inputs[0], merged);
     for (size_t i = 1; i < inputs.size(); ++i) {
         FilmInfo info;
         const Film part = readFilmFile(inputs[i], info);
+        whole(inputs[i], info);
         if (info.fingerprint != merged.fingerprint)
             throw InputError(inputs[i], 0, "film of another scene or other settings than " + inputs[0]);
         if (part.width() != film.width() || part.height() != film.height())

@@ -80,15 +80,13 @@ void reduceFilm(Film& film, MPI_Op saturating) {
     reduceToRoot(film.rawCounts(), MPI_UINT32_T, MPI_SUM);
 }
 
-// Samples [firstSample, spp) of part, all of them: render() ends early at a stop
-// signal, and a rank must not leave a gap in the film's sample range.
+// Samples [firstSample, spp) of part, all of them whatever signal comes (a rank must
+// not leave a gap in the film's sample range).
 void renderPart(const SceneView& view, const Integrator& integrator, RenderSettings part, Film& film,
                 RenderStats& total) {
-    while (part.firstSample < part.spp) {
-        const RenderStats stats = render(view, integrator, part, film, nullptr);
-        for (const auto counter : kCounters) total.*counter += stats.*counter;
-        part.firstSample = stats.endSample;
-    }
+    part.stopsOnSignal = false;
+    const RenderStats stats = render(view, integrator, part, film, nullptr);
+    for (const auto counter : kCounters) total.*counter += stats.*counter;
 }
 
 // Pass after pass, the samples [s, e) of a pass are split over the ranks as --shard
@@ -100,13 +98,23 @@ void renderPart(const SceneView& view, const Integrator& integrator, RenderSetti
 RenderStats renderShared(const SceneView& view, const Integrator& integrator, const RenderSettings& settings,
                          Film& film, const ProgressFn& progress) {
     if (const Verdict v = agree(0); v.status) throw OtherRankFailed{v.status};
-    // Rank 0's film may hold the samples of a resumed render; the others start empty.
-    if (worldRank != 0) film = Film(film.width(), film.height());
     enum : int { kStopped = 1, kTimeUp = 2 };
     const bool timed = settings.timeSeconds > 0.0;
     platform::Timer timer;
     RenderStats total;
     int done = settings.firstSample, perRank = 1, flags = 0;
+    // Rank 0's film may hold the samples of a resumed render, the others start empty.
+    // A checkpoint of `render` stopped within a pass has some pixels ahead: rank 0
+    // completes that pass first, so that the ranks share passes from one sample on.
+    const int ahead = int(*std::max_element(film.rawCounts().begin(), film.rawCounts().end()));
+    if (worldRank != 0) film = Film(film.width(), film.height());
+    if (ahead > done) {
+        RenderSettings completion = settings;
+        completion.timeSeconds = 0.0;
+        completion.spp = ahead;
+        if (worldRank == 0) renderPart(view, integrator, completion, film, total);
+        done = ahead;
+    }
     for (bool more = timed || done < settings.spp; more;) {
         const int end = timed ? done + worldSize : std::min(settings.spp, done + perRank * worldSize);
         RenderSettings part = settings;
@@ -158,6 +166,7 @@ int run(int argc, char** argv) {
     SampleRendering rendering;
     rendering.render = renderShared;
     rendering.reports = worldRank == 0;
+    rendering.streams = false;
     return renderCommand(argc, argv, rendering);
 }
 

@@ -62,7 +62,8 @@ const char* usageText() {
            "              [--width W] [--height H] [--seed S] [--tile N] [--stats FILE.json]\n"
            "              [--exposure E] [--eye x,y,z] [--target x,y,z] [--up x,y,z] [--fov DEG]\n"
            "              [--checkpoint FILE] [--checkpoint-every S] [--resume FILE] [--shard K/N]\n"
-           "              [--kernel auto|generic] [--explain] [--quiet] [--list-scenes] [--help]\n"
+           "              [--stream auto|on|off] [--kernel auto|generic] [--explain] [--quiet]\n"
+           "              [--list-scenes] [--help]\n"
            "       render merge FILE.film... -o OUT...\n"
            "       render --bench [--bench-scale F] [--threads N] [--results DIR]\n"
            "\n"
@@ -115,6 +116,10 @@ const char* usageText() {
            "                   the result equals an uninterrupted render bit for bit\n"
            "  --shard K/N      render only shard K of N of the samples (write -o NAME.film, then\n"
            "                   `render merge` the N films: the same image as one render)\n"
+           "  --stream M       auto (default): stream the rows of tiles into the image files as\n"
+           "                   they finish when the whole film would take more than 256 MiB;\n"
+           "                   on: always (not with --time, checkpoints, --resume, --shard,\n"
+           "                   --bounces or .film outputs, which need the whole film); off: never\n"
            "  --quiet          no progress bar\n"
            "  --list-scenes    print the built-in scenes\n"
            "  --bench          the benchmark: a fixed workload (about 25 s on 2 cores), a table on\n"
@@ -204,6 +209,13 @@ Options parseOptions(int argc, const char* const* argv) {
             if (k == "auto") o.integratorSettings.forceGeneric = false;
             else if (k == "generic") o.integratorSettings.forceGeneric = true;
             else usageError("--kernel: '" + k + "' is not auto or generic");
+        }
+        else if (arg == "--stream") {
+            const std::string m = value();
+            if (m == "auto") o.stream = StreamChoice::Auto;
+            else if (m == "on") o.stream = StreamChoice::On;
+            else if (m == "off") o.stream = StreamChoice::Off;
+            else usageError("--stream: '" + m + "' is not auto, on or off");
         }
         else if (arg == "--explain") o.explain = true;
         else if (arg == "--tile") o.tile = int(parseInteger(arg, value(), 1, 4096));

@@ -12,6 +12,10 @@
 
 namespace rt {
 
+// --stream: whether the film is held whole or streamed in bands of rows into the
+// image files (app/film_plan.h decides for auto).
+enum class StreamChoice { Auto, On, Off };
+
 struct Options {
     std::string scene = "cornell";
     std::vector<std::string> outputs;
@@ -34,6 +38,7 @@ struct Options {
     std::string resumePath;
     int shardIndex = 0, shardCount = 0;  // --shard K/N: K in 1..N; 0/0 = not sharded
     float exposure = 1.0f;
+    StreamChoice stream = StreamChoice::Auto;
     bool explain = false;  // print what the scene leaves out and which kernel runs
     bool quiet = false;
     bool listScenes = false;

@@ -34,4 +34,32 @@ std::string writeOutputs(const std::vector<std::string>& paths, const Film& film
     return "";
 }
 
+StreamedOutputs::StreamedOutputs(const std::vector<std::string>& paths, int width, int height, float exposure)
+    : checksum_(width, height) {
+    for (const std::string& path : paths) {
+        writers_.push_back(
+            std::make_unique<platform::ImageWriter>(path, platform::imageFormatOf(path), width, height, exposure));
+        if (error_.empty()) error_ = writers_.back()->error();
+    }
+}
+
+bool StreamedOutputs::addBand(const Film& band) {
+    if (!error_.empty()) return false;
+    checksum_.addRows(band);
+    const std::vector<float> rgb = band.resolve();
+    for (const auto& writer : writers_) {
+        if (!writer->writeRows(band.height(), rgb.data())) {
+            error_ = writer->error();
+            return false;
+        }
+    }
+    return true;
+}
+
+std::string StreamedOutputs::finish() {
+    for (const auto& writer : writers_)
+        if (error_.empty() && !writer->finish()) error_ = writer->error();
+    return error_;
+}
+
 }  // namespace rt

@@ -1,9 +1,13 @@
 // Writing a finished (or interrupted) film to the requested outputs: images by
-// extension, or `.film` files that keep the exact fixed-point state.
+// extension, or `.film` files that keep the exact fixed-point state; or the images
+// of a streamed render, band by band.
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "perf/checksum.h"
+#include "platform/image.h"
 #include "render/film_file.h"
 
 namespace rt {
@@ -17,5 +21,22 @@ std::string writeOutputs(const std::vector<std::string>& paths, const Film& film
                          float exposure);
 
 bool isFilmPath(const std::string& path);
+
+// The image outputs of a streamed render (render/streamed_render.h), fed its bands top
+// to bottom, and the film checksum of what they held. The files appear when finish()
+// succeeds; until then, and for good after a failure, they are temporaries.
+class StreamedOutputs {
+public:
+    StreamedOutputs(const std::vector<std::string>& paths, int width, int height, float exposure);
+    bool addBand(const Film& band);  // false once an output failed
+    std::string finish();            // "" or the first failure's message
+    const std::string& error() const { return error_; }
+    uint64_t checksum() const { return checksum_.value(); }
+
+private:
+    std::vector<std::unique_ptr<platform::ImageWriter>> writers_;
+    perf::FilmChecksum checksum_;
+    std::string error_;
+};
 
 }  // namespace rt

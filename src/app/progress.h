@@ -5,13 +5,15 @@ namespace rt {
 
 class ProgressBar {
 public:
-    explicit ProgressBar(bool wanted);
+    // unit: what is counted ("spp", or "rows" of a streamed render).
+    ProgressBar(bool wanted, const char* unit);
     // total = 0 means a time budget: progress is seconds / budget.
-    void update(int sppDone, int sppTotal, double seconds, double budgetSeconds);
+    void update(int done, int total, double seconds, double budgetSeconds);
     void finish();
 
 private:
     bool active_;
+    const char* unit_;
     bool drawn_ = false;
 };
 

@@ -2,11 +2,13 @@
 // write the outputs, report.
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "accel/accel.h"
 #include "app/commands.h"
+#include "app/film_plan.h"
 #include "app/options.h"
 #include "app/outputs.h"
 #include "app/progress.h"
@@ -24,6 +26,7 @@
 #include "platform/threads.h"
 #include "platform/timer.h"
 #include "render/renderer.h"
+#include "render/streamed_render.h"
 #include "scene/builtin.h"
 #include "scene/input_error.h"
 #include "scene/load.h"
@@ -96,13 +99,105 @@ Film resumeFilm(const Options& o, const Scene& scene, uint64_t fingerprint, Film
         throw InputError(o.resumePath, 0, "checkpoint of another scene or other settings; refusing to resume");
     if (film.width() != scene.camera.width || film.height() != scene.camera.height)
         throw InputError(o.resumePath, 0, "checkpoint has another resolution");
-    if (info.samples.size() != 1 || info.samples[0].first != 0)
+    if (!info.startsAtZero())
         throw InputError(o.resumePath, 0, "checkpoint does not hold samples 0..N (a shard? use render merge)");
     return film;
 }
 
 size_t filmBytes(const Film& f) {
     return f.rawSums().capacity() * sizeof(uint64_t) + f.rawCounts().capacity() * sizeof(uint32_t);
+}
+
+// What a render hands the report.
+struct Rendered {
+    RenderStats stats;
+    uint64_t filmChecksum = 0;
+    size_t filmBytes = 0;
+    std::string problem;  // the first output that could not be written
+};
+
+// What both ways of rendering take.
+struct RenderJob {
+    const Options& o;
+    const SampleRendering& rendering;
+    const SceneView& view;
+    const Integrator& integrator;
+    const RenderSettings& settings;
+    const std::vector<std::string>& outputs;
+};
+
+// The whole film in memory, in passes, with checkpoints (on a stop, and every
+// --checkpoint-every seconds); the outputs are written from it at the end.
+struct WholeFilm {
+    Film film;
+    FilmInfo previous;  // a resumed checkpoint's samples
+    uint64_t fingerprint;
+    std::string checkpointPath;
+    std::vector<std::string> bouncePaths;
+};
+
+Rendered renderWholeFilm(const RenderJob& job, WholeFilm& whole) {
+    const Options& o = job.o;
+    Film& film = whole.film;
+    RenderSettings settings = job.settings;
+    std::vector<Film> bounceFilms;
+    if (!whole.bouncePaths.empty()) {
+        bounceFilms.assign(whole.bouncePaths.size(), Film(film.width(), film.height()));
+        settings.bounceFilms = &bounceFilms;
+    }
+    // The film's sample ranges after samples [first, end) have been added to every pixel
+    // and, to some, those up to partialEnd (a stop within a pass; a resumed one's).
+    auto infoAfter = [&](int first, int end, int partialEnd) {
+        FilmInfo info{whole.fingerprint, whole.previous.samples};
+        if (end > first) mergeSampleRanges(info.samples, {{first, end}}, "film");
+        partialEnd = std::max(partialEnd, whole.previous.partial.second);
+        if (partialEnd > end) info.partial = {end, partialEnd};
+        return info;
+    };
+    ProgressBar bar(!o.quiet, "spp");
+    platform::Timer sinceCheckpoint;
+    Rendered r;
+    r.stats = job.rendering.render(job.view, job.integrator, settings, film, [&](int done, int total, double s) {
+        bar.update(done, total, s, o.timeSeconds);
+        if (o.checkpointEvery > 0.0 && sinceCheckpoint.seconds() >= o.checkpointEvery) {
+            const std::string problem =
+                writeFilmFile(whole.checkpointPath, film, infoAfter(settings.firstSample, done, 0));
+            if (!problem.empty()) std::fprintf(stderr, "\nrender: warning: %s\n", problem.c_str());
+            sinceCheckpoint.reset();
+        }
+    });
+    bar.finish();
+    if (!job.rendering.reports) return r;
+
+    const RenderStats& stats = r.stats;
+    const FilmInfo info = infoAfter(stats.firstSample, stats.endSample, stats.partialEnd);
+    r.problem = writeOutputs(job.outputs, film, info, o.exposure);
+    for (size_t k = 0; k < whole.bouncePaths.size() && r.problem.empty(); ++k)
+        r.problem = writeOutputs({whole.bouncePaths[k]}, bounceFilms[k], info, 1.0f);
+    if (r.problem.empty() && stats.stopped) r.problem = writeFilmFile(whole.checkpointPath, film, info);
+    r.filmChecksum = perf::filmChecksum(film);
+    r.filmBytes = filmBytes(film);
+    for (const Film& f : bounceFilms) r.filmBytes += filmBytes(f);
+    return r;
+}
+
+// Bands of tile rows rendered one after the other and written into the image files
+// as they finish (render/streamed_render.h): the film is never held whole.
+Rendered renderStreamedToFiles(const RenderJob& job) {
+    const Camera& camera = job.view.scene.camera;
+    StreamedOutputs files(job.outputs, camera.width, camera.height, job.o.exposure);
+    if (!files.error().empty()) throw InputError(files.error());
+    ProgressBar bar(!job.o.quiet, "rows");
+    Rendered r;
+    r.stats = renderStreamed(
+        job.view, job.integrator, job.settings, camera.width, camera.height,
+        [&](int, const Film& band) { return files.addBand(band); },
+        [&](int rows, int height, double s) { bar.update(rows, height, s, 0.0); });
+    bar.finish();
+    r.problem = files.finish();
+    r.filmChecksum = files.checksum();
+    r.filmBytes = r.stats.bandBytes;
+    return r;
 }
 
 }  // namespace
@@ -133,22 +228,24 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
         outputs.push_back("out/" + scene.name + ".png");
     }
     checkOutputs(outputs);
+    const std::vector<std::string> bouncePaths = bounceOutputs(o, outputs.front());
+    if (!bouncePaths.empty() && !o.resumePath.empty())
+        throw InputError("--bounces cannot be resumed: the bounce images are not in the checkpoint");
+    const FilmPlan plan =
+        planFilm(o, outputs, !bouncePaths.empty(), !rendering.streams, scene.camera.width, scene.camera.height);
     const std::string checkpointPath =
         o.checkpointPath.empty() ? stemOf(outputs.front()) + ".checkpoint.film" : o.checkpointPath;
-    checkOutputs({checkpointPath});
+    if (!plan.streamed) checkOutputs({checkpointPath});
     if (!o.statsPath.empty()) {
         const std::string problem = platform::checkWritable(o.statsPath);
         if (!problem.empty()) throw InputError(problem);
     }
-    const std::vector<std::string> bouncePaths = bounceOutputs(o, outputs.front());
-    if (!bouncePaths.empty() && !o.resumePath.empty())
-        throw InputError("--bounces cannot be resumed: the bounce images are not in the checkpoint");
 
+    // A checkpoint is read before the BVH is built: a wrong one is refused at once.
     const uint64_t fingerprint = renderFingerprint(scene, o);
     FilmInfo previous;
-    Film film = o.resumePath.empty() ? Film(scene.camera.width, scene.camera.height)
-                                     : resumeFilm(o, scene, fingerprint, previous);
-
+    std::optional<Film> resumed;
+    if (!o.resumePath.empty()) resumed = resumeFilm(o, scene, fingerprint, previous);
     if (scene.degenerateSkipped)
         warnings.push_back(std::to_string(scene.degenerateSkipped) + " degenerate triangles skipped");
     const std::unique_ptr<Accel> accel = buildAccel(scene);
@@ -176,7 +273,11 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     if (!integrator->kernel().empty())
         for (const Omission& k : kernelOmissions(pathKernel(features, o.integratorSettings))) omitted.push_back(k);
     if (o.explain) {
-        if (rendering.reports) std::fputs(explainText(features, o.integrator, integrator->kernel(), omitted).c_str(), stdout);
+        if (rendering.reports)
+            std::fputs((explainText(features, o.integrator, integrator->kernel(), omitted) + "film: " +
+                        (plan.streamed ? "streamed in rows of tiles" : "whole") + " (" + plan.why + ")\n")
+                           .c_str(),
+                       stdout);
         return 0;
     }
 
@@ -193,37 +294,20 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
         settings.firstSample = previous.samples[0].second;
         if (!o.timeSeconds) settings.spp = std::max(o.spp, settings.firstSample);
     }
-    std::vector<Film> bounceFilms;
-    if (!bouncePaths.empty()) {
-        bounceFilms.assign(bouncePaths.size(), Film(scene.camera.width, scene.camera.height));
-        settings.bounceFilms = &bounceFilms;
-    }
 
-    // The film's sample ranges after samples [first, end) have been added.
-    auto infoAfter = [&](int first, int end) {
-        FilmInfo info{fingerprint, previous.samples};
-        if (end > first) mergeSampleRanges(info.samples, {{first, end}}, "film");
-        return info;
-    };
     platform::installStopHandlers();
-    ProgressBar bar(!o.quiet);
-    platform::Timer sinceCheckpoint;
-    const RenderStats stats = rendering.render(view, *integrator, settings, film, [&](int done, int total, double s) {
-        bar.update(done, total, s, o.timeSeconds);
-        if (o.checkpointEvery > 0.0 && sinceCheckpoint.seconds() >= o.checkpointEvery) {
-            const std::string problem = writeFilmFile(checkpointPath, film, infoAfter(settings.firstSample, done));
-            if (!problem.empty()) std::fprintf(stderr, "\nrender: warning: %s\n", problem.c_str());
-            sinceCheckpoint.reset();
-        }
-    });
-    bar.finish();
+    const RenderJob job{o, rendering, view, *integrator, settings, outputs};
+    Rendered rendered;
+    if (plan.streamed) {
+        rendered = renderStreamedToFiles(job);
+    } else {
+        WholeFilm whole{resumed ? std::move(*resumed) : Film(scene.camera.width, scene.camera.height), previous,
+                        fingerprint, checkpointPath, bouncePaths};
+        rendered = renderWholeFilm(job, whole);
+    }
     if (!rendering.reports) return 0;
-
-    const FilmInfo info = infoAfter(stats.firstSample, stats.endSample);
-    std::string problem = writeOutputs(outputs, film, info, o.exposure);
-    for (size_t k = 0; k < bouncePaths.size() && problem.empty(); ++k)
-        problem = writeOutputs({bouncePaths[k]}, bounceFilms[k], info, 1.0f);
-    if (problem.empty() && stats.stopped) problem = writeFilmFile(checkpointPath, film, info);
+    const RenderStats& stats = rendered.stats;
+    std::string problem = rendered.problem;
 
     RunFacts facts;
     facts.scene = scene.name;
@@ -238,14 +322,14 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     facts.threadBackend = platform::threadBackendName();
     facts.seed = o.seed;
     facts.sampler = samplerName(o.sampler);
-    facts.filmChecksum = perf::filmChecksum(film);
+    facts.filmChecksum = rendered.filmChecksum;
+    facts.filmPlan = plan;
     facts.features = features;
     facts.kernel = integrator->kernel();
     facts.omitted = omitted;
     facts.sceneBytes = sceneBytes(scene);
     facts.lightTableBytes = lights.bytes();
-    facts.filmBytes = filmBytes(film);
-    for (const Film& f : bounceFilms) facts.filmBytes += filmBytes(f);
+    facts.filmBytes = rendered.filmBytes;
     facts.peakResidentBytes = platform::peakResidentBytes();
     if (problem.empty() && !o.statsPath.empty()) problem = platform::replaceFileContents(o.statsPath, summaryJson(facts));
     if (!problem.empty()) {
@@ -254,9 +338,16 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     }
     std::fprintf(stderr, "%s\n", summaryLine(facts).c_str());
     if (stats.stopped) {
-        // The image so far and a checkpoint are written; the status says it was cut short.
-        std::fprintf(stderr, "render: stopped by signal %d after %d spp; resume with --resume %s\n",
-                     platform::stopSignal(), stats.spp, checkpointPath.c_str());
+        // The image so far (and for a whole film a checkpoint) is written; the status says
+        // it was cut short.
+        if (stats.streamed)
+            std::fprintf(stderr,
+                         "render: stopped by signal %d; the rows of tiles not rendered are black (a streamed "
+                         "render keeps no checkpoint: --checkpoint FILE keeps the whole film)\n",
+                         platform::stopSignal());
+        else
+            std::fprintf(stderr, "render: stopped by signal %d after %d spp; resume with --resume %s\n",
+                         platform::stopSignal(), stats.spp, checkpointPath.c_str());
         return 128 + platform::stopSignal();
     }
     return 0;

@@ -52,14 +52,17 @@ std::string featuresJson(const RunFacts& f) {
 
 std::string summaryLine(const RunFacts& f) {
     const RenderStats& r = f.render;
-    char buf[512];
+    std::string spp = std::to_string(r.spp) + " spp";
+    if (r.partialSpp) spp += " (" + std::to_string(r.partialSpp) + " in part of the image: stopped within a pass)";
+    char buf[640];
     std::snprintf(buf, sizeof buf,
-                  "%dx%d, %d spp, %.2f s, %.3f Mpaths/s, %.3f Mrays/s, %d threads (%s), SIMD %s, "
+                  "%dx%d, %s, %.2f s, %.3f Mpaths/s, %.3f Mrays/s, %d threads (%s), SIMD %s, "
                   "NaN/Inf dropped %llu, saturated %llu",
-                  r.width, r.height, r.spp, r.seconds, perSecond(r.paths, r.seconds) * 1e-6,
+                  r.width, r.height, spp.c_str(), r.seconds, perSecond(r.paths, r.seconds) * 1e-6,
                   perSecond(r.rays, r.seconds) * 1e-6, r.threads, f.threadBackend.c_str(), f.simd.c_str(),
                   static_cast<unsigned long long>(r.dropped), static_cast<unsigned long long>(r.saturated));
     std::string line = buf;
+    if (r.streamed) line += ", film streamed";
     if (r.lengthCapped)
         line += ", paths cut by the length cap " + std::to_string(r.lengthCapped);
     return line;
@@ -88,7 +91,10 @@ std::string summaryJson(const RunFacts& f) {
         static_cast<unsigned long long>(r.dropped), static_cast<unsigned long long>(r.saturated),
         static_cast<unsigned long long>(r.lengthCapped), f.triangles, f.spheres, f.lights, f.degenerateSkipped,
         f.accel.nodes, f.accel.leaves, f.accel.depth, f.accel.sahCost, f.accel.buildSeconds, f.accel.bytes);
-    return buf + featuresJson(f) + "}\n";
+    const std::string film = "  \"partial_spp\": " + std::to_string(r.partialSpp) + ",\n  \"film_storage\": " +
+                             jsonString(f.filmPlan.streamed ? "streamed" : "whole") +
+                             ", \"film_storage_why\": " + jsonString(f.filmPlan.why) + ",\n";
+    return buf + film + featuresJson(f) + "}\n";
 }
 
 std::string explainText(const Features& features, const std::string& integrator, const std::string& kernel,

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "accel/accel.h"
+#include "app/film_plan.h"
 #include "render/renderer.h"
 #include "scene/features.h"
 
@@ -21,6 +22,7 @@ struct RunFacts {
     uint64_t seed = 0;
     std::string sampler;  // samplerName() of the render's sampler
     uint64_t filmChecksum = 0;  // perf::filmChecksum of the image (render --bench reports the same)
+    FilmPlan filmPlan;          // whole or streamed, and why
     Features features;
     std::string kernel;             // Integrator::kernel(); empty for methods with one kernel
     std::vector<Omission> omitted;  // what the scene's storage and the kernel leave out

@@ -4,18 +4,25 @@
 
 namespace rt::perf {
 
-uint64_t filmChecksum(const Film& film) {
-    Fnv1a64 hash;
-    hash.add(uint32_t(film.width()), 4);
-    hash.add(uint32_t(film.height()), 4);
-    for (int y = 0; y < film.height(); ++y) {
-        for (int x = 0; x < film.width(); ++x) {
-            const uint64_t* sums = film.sums(x, y);
-            for (int c = 0; c < 3; ++c) hash.add(sums[c], 8);
-            hash.add(film.sampleCount(x, y), 4);
+FilmChecksum::FilmChecksum(int width, int height) {
+    hash_.add(uint32_t(width), 4);
+    hash_.add(uint32_t(height), 4);
+}
+
+void FilmChecksum::addRows(const Film& band) {
+    for (int y = 0; y < band.height(); ++y) {
+        for (int x = 0; x < band.width(); ++x) {
+            const uint64_t* sums = band.sums(x, y);
+            for (int c = 0; c < 3; ++c) hash_.add(sums[c], 8);
+            hash_.add(band.sampleCount(x, y), 4);
         }
     }
-    return hash.value();
+}
+
+uint64_t filmChecksum(const Film& film) {
+    FilmChecksum checksum(film.width(), film.height());
+    checksum.addRows(film);
+    return checksum.value();
 }
 
 uint64_t answersChecksum(const RaySet& set, const RayAnswers& answers) {

@@ -29,6 +29,18 @@ private:
 // sums and the sample count: the film's whole integer contents.
 uint64_t filmChecksum(const Film& film);
 
+// The same checksum of an image's film taken band by band, top band first (a streamed
+// render's bands: render/streamed_render.h).
+class FilmChecksum {
+public:
+    FilmChecksum(int width, int height);
+    void addRows(const Film& band);  // the band's rows, which follow those added before
+    uint64_t value() const { return hash_.value(); }
+
+private:
+    Fnv1a64 hash_;
+};
+
 // The bits of t of every ray the set uses (closest hit, or 1/0 for occlusion). Not
 // the primitive ids: a tie on a shared edge may go either way.
 uint64_t answersChecksum(const RaySet& set, const RayAnswers& answers);

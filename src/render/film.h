@@ -29,6 +29,7 @@ public:
     static constexpr int kFracBits = 24;
     static constexpr double kScale = double(1ull << kFracBits);
     static constexpr double kMaxSample = double(1ull << 39);
+    static constexpr size_t kBytesPerPixel = 3 * sizeof(uint64_t) + sizeof(uint32_t);
 
     Film(int width, int height);
 

@@ -45,12 +45,20 @@ void mergeSampleRanges(std::vector<std::pair<int, int>>& a, const std::vector<st
     a = merged;
 }
 
+bool FilmInfo::startsAtZero() const {
+    const int end = samples.empty() ? 0 : samples[0].second;
+    if (samples.size() > 1 || (!samples.empty() && samples[0].first != 0)) return false;
+    return !isPartial() || partial.first == end;
+}
+
 std::string writeFilmFile(const std::string& path, const Film& film, const FilmInfo& info) {
     char fingerprint[32];
     std::snprintf(fingerprint, sizeof fingerprint, "%016" PRIx64, info.fingerprint);
     std::string out = "rt-film 1\nsize " + std::to_string(film.width()) + " " + std::to_string(film.height()) +
                       "\nfingerprint " + fingerprint + "\nsamples";
     for (const auto& r : info.samples) out += " " + std::to_string(r.first) + " " + std::to_string(r.second);
+    if (info.isPartial())
+        out += "\npartial " + std::to_string(info.partial.first) + " " + std::to_string(info.partial.second);
     out += "\ndata\n";
     out.reserve(out.size() + film.rawSums().size() * 8 + film.rawCounts().size() * 4);
     for (uint64_t s : film.rawSums()) appendLittleEndian(out, s);
@@ -77,15 +85,27 @@ Film readFilmFile(const std::string& path, FilmInfo& info) {
         hex.find_first_not_of("0123456789abcdefABCDEF") != std::string::npos)
         throw bad("bad fingerprint line");
     info.fingerprint = std::stoull(hex, nullptr, 16);
-    if (!(header >> word) || word != "samples") throw bad("bad samples line");
+    std::string samplesLine;
+    if (!(header >> word) || word != "samples" || !std::getline(header, samplesLine)) throw bad("bad samples line");
+    std::istringstream numbers(samplesLine);
     info.samples.clear();
     std::vector<std::pair<int, int>> ranges;
-    for (int b, e; header >> b;) {
-        if (!(header >> e) || b < 0 || e <= b) throw bad("bad sample range");
+    for (int b, e; numbers >> b;) {
+        if (!(numbers >> e) || b < 0 || e <= b) throw bad("bad sample range");
         ranges.push_back({b, e});
     }
-    if (!header.eof()) throw bad("bad samples line");
+    if (!numbers.eof()) throw bad("bad samples line");
     mergeSampleRanges(info.samples, ranges, path);
+    info.partial = {0, 0};
+    if (header >> word) {
+        int b, e;
+        if (word != "partial" || !(header >> b >> e) || b < 0 || e <= b) throw bad("bad partial line");
+        info.partial = {b, e};
+        if (!(header >> std::ws).eof()) throw bad("bad partial line");
+    }
+    int64_t held = 0;
+    for (const auto& r : info.samples) held += r.second - r.first;
+    const int64_t mostHeld = held + (info.partial.second - info.partial.first);
 
     // The size is checked before the film is made: the header may claim 2^32 pixels.
     const size_t pixels = size_t(w) * size_t(h), sums = 3 * pixels, counts = pixels;
@@ -93,8 +113,11 @@ Film readFilmFile(const std::string& path, FilmInfo& info) {
     if (bytes.size() != start + sums * 8 + counts * 4) throw bad("truncated or oversized film data");
     Film film(w, h);
     for (size_t i = 0; i < sums; ++i) film.rawSums()[i] = readLittleEndian<uint64_t>(bytes, start + 8 * i);
-    for (size_t i = 0; i < counts; ++i)
-        film.rawCounts()[i] = readLittleEndian<uint32_t>(bytes, start + 8 * sums + 4 * i);
+    for (size_t i = 0; i < counts; ++i) {
+        const uint32_t n = readLittleEndian<uint32_t>(bytes, start + 8 * sums + 4 * i);
+        if (n < held || n > mostHeld) throw bad("sample counts disagree with the samples line");
+        film.rawCounts()[i] = n;
+    }
     return film;
 }
 

@@ -1,0 +1,75 @@
+#include "render/streamed_render.h"
+
+#include <algorithm>
+#include <vector>
+
+#include "platform/signals.h"
+#include "platform/threads.h"
+#include "platform/timer.h"
+#include "render/tile_render.h"
+
+namespace rt {
+
+namespace {
+
+// Bands are rendered a group at a time, all threads on the group's tiles, then written
+// while the threads wait: enough tiles per thread that the wait for the group's last
+// tile costs little (about half a tile per thread out of this many), few enough bands
+// that the films in flight stay small (one band at 16384 pixels wide on 16 threads).
+constexpr int kTilesPerThreadInGroup = 64;
+
+}  // namespace
+
+RenderStats renderStreamed(const SceneView& view, const Integrator& integrator, const RenderSettings& settings,
+                           int width, int height, const BandSink& sink, const ProgressFn& progress) {
+    const CameraRays camera(view.scene.camera);
+    const Tiling tiling(width, height, settings.tileSize);
+    std::vector<WorkerCounters> counters(platform::threadCount());
+    const int groupBands = std::clamp(
+        (kTilesPerThreadInGroup * int(counters.size()) + tiling.columns - 1) / tiling.columns, 1, tiling.rows);
+    platform::Timer timer;
+    RenderStats stats;
+    std::vector<Film> bands;
+    for (int firstBand = 0; firstBand < tiling.rows; firstBand += groupBands) {
+        const int endBand = std::min(tiling.rows, firstBand + groupBands);
+        bands.clear();
+        for (int b = firstBand; b < endBand; ++b)
+            bands.emplace_back(width, std::min(tiling.size, height - b * tiling.size));
+        const int firstTile = firstBand * tiling.columns;
+        platform::parallelFor((endBand - firstBand) * tiling.columns, [&](int i, int worker) {
+            if (platform::stopRequested()) return;  // the band stays empty, its rows black
+            const int tile = firstTile + i;
+            const int band = tile / tiling.columns;
+            renderTile(tiling, tile, settings.firstSample, settings.spp, camera, view, integrator, settings,
+                       bands[band - firstBand], band * tiling.size, counters[worker]);
+        });
+        size_t bytes = 0;
+        bool written = true;
+        for (int b = firstBand; b < endBand && written; ++b) {
+            const Film& band = bands[b - firstBand];
+            bytes += band.rawSums().capacity() * sizeof(uint64_t) + band.rawCounts().capacity() * sizeof(uint32_t);
+            written = sink(b * tiling.size, band);
+        }
+        stats.bandBytes = std::max(stats.bandBytes, bytes);
+        if (!written) break;
+        if (progress) progress(std::min(height, endBand * tiling.size), height, timer.seconds());
+    }
+
+    uint64_t rendered = 0;
+    for (const WorkerCounters& c : counters) rendered += c.tiles;
+    const bool whole = rendered == uint64_t(tiling.count());
+    stats.width = width;
+    stats.height = height;
+    stats.spp = whole ? settings.spp - settings.firstSample : 0;
+    stats.partialSpp = whole || rendered == 0 ? 0 : settings.spp - settings.firstSample;
+    stats.firstSample = settings.firstSample;
+    stats.endSample = whole ? settings.spp : settings.firstSample;
+    stats.partialEnd = stats.partialSpp ? settings.spp : 0;
+    stats.seconds = timer.seconds();
+    stats.stopped = platform::stopRequested();
+    stats.streamed = true;
+    addWorkerCounters(counters, stats);
+    return stats;
+}
+
+}  // namespace rt
