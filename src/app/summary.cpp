@@ -53,7 +53,7 @@ std::string featuresJson(const RunFacts& f) {
 std::string summaryLine(const RunFacts& f) {
     const RenderStats& r = f.render;
     std::string spp = std::to_string(r.spp) + " spp";
-    if (r.partialSpp) spp += " (" + std::to_string(r.partialSpp) + " in part of the image: stopped within a pass)";
+    if (r.partialSpp) spp += " (" + std::to_string(r.partialSpp) + " in part of the image: stopped early)";
     char buf[640];
     std::snprintf(buf, sizeof buf,
                   "%dx%d, %s, %.2f s, %.3f Mpaths/s, %.3f Mrays/s, %d threads (%s), SIMD %s, "

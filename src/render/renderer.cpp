@@ -41,6 +41,7 @@ RenderStats render(const SceneView& view, const Integrator& integrator, const Re
         platform::parallelFor(tiling.count(), [&](int tile, int worker) {
             if (stopNow()) return;
             renderTile(tiling, tile, done, end, camera, view, integrator, settings, film, 0, counters[worker]);
+            ++counters[worker].tiles;
         });
         for (const WorkerCounters& c : counters) rendered += c.tiles;
         if (rendered < uint64_t(tiling.count())) {

@@ -17,6 +17,10 @@ namespace {
 // tile costs little (about half a tile per thread out of this many), few enough bands
 // that the films in flight stay small (one band at 16384 pixels wide on 16 threads).
 constexpr int kTilesPerThreadInGroup = 64;
+// A tile's samples are rendered in pieces of this many (as the passes of render() are
+// at most), so a stop signal is obeyed soon at any sample count. Each pixel gets its
+// samples in the same order either way: the same film.
+constexpr int kSamplesPerPiece = 16;
 
 }  // namespace
 
@@ -37,11 +41,14 @@ RenderStats renderStreamed(const SceneView& view, const Integrator& integrator, 
             bands.emplace_back(width, std::min(tiling.size, height - b * tiling.size));
         const int firstTile = firstBand * tiling.columns;
         platform::parallelFor((endBand - firstBand) * tiling.columns, [&](int i, int worker) {
-            if (platform::stopRequested()) return;  // the band stays empty, its rows black
             const int tile = firstTile + i;
             const int band = tile / tiling.columns;
-            renderTile(tiling, tile, settings.firstSample, settings.spp, camera, view, integrator, settings,
-                       bands[band - firstBand], band * tiling.size, counters[worker]);
+            for (int s = settings.firstSample; s < settings.spp; s += kSamplesPerPiece) {
+                if (platform::stopRequested()) return;  // the rest of the band stays empty, black
+                renderTile(tiling, tile, s, std::min(settings.spp, s + kSamplesPerPiece), camera, view, integrator,
+                           settings, bands[band - firstBand], band * tiling.size, counters[worker]);
+            }
+            ++counters[worker].tiles;
         });
         size_t bytes = 0;
         bool written = true;
@@ -55,20 +62,20 @@ RenderStats renderStreamed(const SceneView& view, const Integrator& integrator, 
         if (progress) progress(std::min(height, endBand * tiling.size), height, timer.seconds());
     }
 
+    addWorkerCounters(counters, stats);
     uint64_t rendered = 0;
     for (const WorkerCounters& c : counters) rendered += c.tiles;
     const bool whole = rendered == uint64_t(tiling.count());
     stats.width = width;
     stats.height = height;
     stats.spp = whole ? settings.spp - settings.firstSample : 0;
-    stats.partialSpp = whole || rendered == 0 ? 0 : settings.spp - settings.firstSample;
+    stats.partialSpp = whole || stats.paths == 0 ? 0 : settings.spp - settings.firstSample;  // at most
     stats.firstSample = settings.firstSample;
     stats.endSample = whole ? settings.spp : settings.firstSample;
     stats.partialEnd = stats.partialSpp ? settings.spp : 0;
     stats.seconds = timer.seconds();
     stats.stopped = platform::stopRequested();
     stats.streamed = true;
-    addWorkerCounters(counters, stats);
     return stats;
 }
 

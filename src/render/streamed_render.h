@@ -16,9 +16,9 @@ namespace rt {
 using BandSink = std::function<bool(int firstRow, const Film& band)>;
 
 // Samples [settings.firstSample, settings.spp) of every pixel of a width x height image
-// (no time budget, no bounce films). A stop signal ends the rendering at the next
-// tile, yet the sink still gets every band, the rest with no samples (black once
-// resolved), so the files it writes are complete. progress: (rows done, height,
+// (no time budget, no bounce films). A stop signal ends the rendering within a tile
+// (after at most 16 samples of it), yet the sink still gets every band, the pixels not
+// rendered with no samples (black once resolved), so the files it writes are complete. progress: (rows done, height,
 // seconds) after every group of bands.
 RenderStats renderStreamed(const SceneView& view, const Integrator& integrator, const RenderSettings& settings,
                            int width, int height, const BandSink& sink, const ProgressFn& progress);

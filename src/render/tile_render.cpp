@@ -136,7 +136,6 @@ void renderTile(const Tiling& tiling, int tile, int firstSample, int endSample, 
     }
     counters.path.bounceRadiance = nullptr;
     counters.path.bounceSlots = 0;
-    ++counters.tiles;
 }
 
 void addWorkerCounters(const std::vector<WorkerCounters>& counters, RenderStats& stats) {

@@ -21,7 +21,7 @@ struct alignas(64) WorkerCounters {
     PathCounters path;
     FilmCounters film;
     uint64_t paths = 0;  // samples rendered
-    uint64_t tiles = 0;  // tiles rendered
+    uint64_t tiles = 0;  // tiles given all their samples (of the pass)
 };
 
 // Adds samples [max(firstSample, n), endSample) of every pixel of the tile to film,
