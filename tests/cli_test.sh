@@ -13,6 +13,8 @@ fail=0
 
 ok() { pass=$((pass + 1)); }
 bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+# field NAME < JSON: the value of "NAME" (a number or a string without commas).
+field() { sed -n "s/.*\"$1\": \"*\([^,\"]*\)\"*,.*/\1/p"; }
 
 # expect_error NAME EXPECTED_SUBSTRING ARGS...: exit 2, message on stderr, no image.
 expect_error() {
@@ -157,6 +159,59 @@ if cmp -s whole.pfm resumed.pfm; then ok; else bad "resumed render differs from 
 "$render" cornell-sun --width 48 --height 48 --spp 2000 --resume cut.film -o other.pfm --quiet 2>stderr.txt
 if [ $? -eq 2 ] && grep -q "another scene or other settings" stderr.txt && [ ! -e other.pfm ]; then ok; else bad "foreign checkpoint accepted"; fi
 
+# A stop within a pass (one pass of 1536 x 1536 at 1 spp takes seconds on one thread):
+# obeyed at the next tile, the pass cut short named in the checkpoint ("partial 0 1"),
+# which resumes to the uninterrupted image, and which merge adds to no other film.
+big="cornell --width 1536 --height 1536 --spp 1 --tile 8 --quiet"
+"$render" $big --threads 1 -o cutbig.ppm --checkpoint cutbig.film 2>cutbig.txt &
+pid=$!
+sleep 0.5
+kill -TERM $pid
+wait $pid
+rc=$?
+if [ $rc -eq 143 ] && grep -aq "^partial 0 1$" cutbig.film && grep -q "in part of the image" cutbig.txt; then ok
+else bad "SIGTERM within a pass: rc $rc $(cat cutbig.txt)"; fi
+"$render" $big -o wholebig.ppm 2>/dev/null
+"$render" $big --resume cutbig.film -o resumedbig.ppm 2>/dev/null
+if cmp -s wholebig.ppm resumedbig.ppm; then ok; else bad "resumed render of a pass cut short differs"; fi
+"$render" merge cutbig.film cutbig.film -o mergedbig.ppm 2>stderr.txt
+if [ $? -eq 2 ] && grep -q "stopped within a pass" stderr.txt && [ ! -e mergedbig.ppm ]; then ok
+else bad "merge of a pass cut short: $(cat stderr.txt)"; fi
+rm -f cutbig.* wholebig.ppm resumedbig.ppm
+
+# Streamed renders (rows of tiles written as they finish) give the bytes of the
+# whole-film render: PPM, PFM and PNG, a size that is no multiple of the tile, and
+# several groups of bands (22 rows of 7 tiles; 10 or 19 bands a group).
+for threads in 1 2; do
+    opts="cornell --spp 3 --width 50 --height 170 --tile 8 --threads $threads --quiet"
+    "$render" $opts --stream off -o sw.ppm -o sw.pfm -o sw.png --stats sw.json 2>/dev/null
+    "$render" $opts --stream on -o ss.ppm -o ss.pfm -o ss.png --stats ss.json 2>stderr.txt
+    for ext in ppm pfm png; do
+        if [ -s ss.$ext ] && cmp -s sw.$ext ss.$ext; then ok; else bad "streamed .$ext differs ($threads threads)"; fi
+    done
+    if grep -q '"film_storage": "streamed"' ss.json && grep -q '"film_storage": "whole"' sw.json &&
+        [ "$(field film_checksum <ss.json)" = "$(field film_checksum <sw.json)" ] && grep -q "film streamed" stderr.txt
+    then ok; else bad "streamed stats ($threads threads): $(cat stderr.txt)"; fi
+done
+"$render" cornell --width 16384 --height 16384 --spp 1 --explain >explain.txt 2>&1
+if grep -q "^film: streamed in rows of tiles (the whole film would take 7168 MiB" explain.txt; then ok
+else bad "--explain 16384^2: $(cat explain.txt)"; fi
+"$render" cornell --width 16384 --height 16384 --spp 1 --checkpoint c.film --explain >explain.txt 2>&1
+if grep -q "^film: whole (a checkpoint is the whole film)" explain.txt; then ok; else bad "--explain with --checkpoint: $(cat explain.txt)"; fi
+expect_error "--stream on with --time" "--stream on: --time renders passes over the whole film" cornell --stream on --time 1
+expect_error "--stream on with a .film" "--stream on: outdir/x.film is the whole film" cornell --stream on -o outdir/x.film
+expect_error "bad --stream" "--stream: 'yes' is not auto, on or off" cornell --stream yes
+# A stop: the rows not rendered are black, the files complete (no checkpoint, no temporaries).
+"$render" cornell --spp 100000 --width 64 --height 64 --stream on -o st.pfm -o st.png --quiet 2>st.txt &
+pid=$!
+sleep 1
+kill -TERM $pid
+wait $pid
+rc=$?
+if [ $rc -eq 143 ] && [ "$(wc -c <st.pfm)" -eq $((14 + 64 * 64 * 12)) ] && [ -s st.png ] &&
+    grep -q "keeps no checkpoint" st.txt && [ ! -e st.checkpoint.film ] && [ -z "$(ls -A | grep -i tmp)" ]; then ok
+else bad "streamed SIGTERM: rc $rc $(cat st.txt) $(ls -A)"; fi
+
 # Shards merged in any order equal the single render bit for bit.
 for k in 1 2 3; do "$render" $args --spp 2000 --shard $k/3 -o shard$k.film 2>/dev/null; done
 for order in "1 2 3" "3 1 2" "2 3 1"; do
@@ -202,7 +257,6 @@ rc=$?
 json=$(ls bres/bench-*.json 2>/dev/null | head -1)
 if [ $rc -eq 0 ] && [ -n "$json" ] && grep -q '^| cornell | pt-mis | sobol |' bench.txt &&
     grep -q '"checksums_agree": true}' "$json"; then ok; else bad "--bench: rc $rc $(cat stderr.txt)"; fi
-field() { sed -n "s/.*\"$1\": \"*\([^,\"]*\)\"*,.*/\1/p"; }
 for scene in cornell-area-spheres cornell; do
     row=$(grep '"integrator"' "$json" | grep "\"scene\": \"$scene\"" | head -1)
     size=$(echo "$row" | field width)
