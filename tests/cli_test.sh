@@ -177,7 +177,6 @@ if cmp -s wholebig.ppm resumedbig.ppm; then ok; else bad "resumed render of a pa
 "$render" merge cutbig.film cutbig.film -o mergedbig.ppm 2>stderr.txt
 if [ $? -eq 2 ] && grep -q "stopped within a pass" stderr.txt && [ ! -e mergedbig.ppm ]; then ok
 else bad "merge of a pass cut short: $(cat stderr.txt)"; fi
-rm -f cutbig.* wholebig.ppm resumedbig.ppm
 
 # Streamed renders (rows of tiles written as they finish) give the bytes of the
 # whole-film render: PPM, PFM and PNG, a size that is no multiple of the tile, and
@@ -244,11 +243,15 @@ else
     if cmp -s singletime.pfm mpitime.pfm; then ok; else bad "mpirun --time ($spp spp) differs: $(cat stderr.txt)"; fi
     "${mpi[@]}" $args --spp 2000 --resume cut.film -o mpiresumed.pfm 2>stderr.txt
     if cmp -s whole.pfm mpiresumed.pfm; then ok; else bad "mpirun --resume differs: $(cat stderr.txt)"; fi
+    "${mpi[@]}" $big --resume cutbig.film -o mpiresumedbig.ppm 2>stderr.txt
+    if cmp -s wholebig.ppm mpiresumedbig.ppm; then ok; else bad "mpirun --resume of a pass cut short differs: $(cat stderr.txt)"; fi
     "${mpi[@]}" missing.scene -o mpibad.png --quiet 2>stderr.txt
     rc=$?
     if [ $rc -eq 2 ] && [ "$(grep -c '^render: ' stderr.txt)" -eq 1 ] && grep -q "missing.scene: no such file" stderr.txt &&
         [ ! -e mpibad.png ]; then ok; else bad "mpirun bad input: rc $rc $(cat stderr.txt)"; fi
 fi
+
+rm -f cutbig.* wholebig.ppm resumedbig.ppm mpiresumedbig.ppm
 
 # Benchmark mode on a tiny workload: a table, a JSON file, and each film's checksum
 # equal to that of a normal render with the same settings (its --stats film_checksum).

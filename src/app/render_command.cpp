@@ -346,8 +346,8 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
                          "render keeps no checkpoint: --checkpoint FILE keeps the whole film)\n",
                          platform::stopSignal());
         else
-            std::fprintf(stderr, "render: stopped by signal %d after %d spp; resume with --resume %s\n",
-                         platform::stopSignal(), stats.spp, checkpointPath.c_str());
+            std::fprintf(stderr, "render: stopped by signal %d after %s; resume with --resume %s\n",
+                         platform::stopSignal(), sppText(stats).c_str(), checkpointPath.c_str());
         return 128 + platform::stopSignal();
     }
     return 0;

@@ -50,10 +50,15 @@ std::string featuresJson(const RunFacts& f) {
 
 }  // namespace
 
-std::string summaryLine(const RunFacts& f) {
-    const RenderStats& r = f.render;
+std::string sppText(const RenderStats& r) {
     std::string spp = std::to_string(r.spp) + " spp";
     if (r.partialSpp) spp += " (" + std::to_string(r.partialSpp) + " in part of the image: stopped early)";
+    return spp;
+}
+
+std::string summaryLine(const RunFacts& f) {
+    const RenderStats& r = f.render;
+    const std::string spp = sppText(r);
     char buf[640];
     std::snprintf(buf, sizeof buf,
                   "%dx%d, %s, %.2f s, %.3f Mpaths/s, %.3f Mrays/s, %d threads (%s), SIMD %s, "

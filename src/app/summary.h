@@ -35,6 +35,8 @@ std::string explainText(const Features& features, const std::string& integrator,
                         const std::vector<Omission>& omitted);
 
 std::string summaryLine(const RunFacts& f);
+// "N spp", and what the pixels of a pass cut short hold: "1 spp (3 in part of the image: stopped early)".
+std::string sppText(const RenderStats& r);
 // s as a JSON string literal: quoted, with quotes, backslashes and control characters escaped.
 std::string jsonString(const std::string& s);
 std::string summaryJson(const RunFacts& f);
