@@ -112,6 +112,8 @@ struct ImageWriter::File {
     std::FILE* f = nullptr;
     int rowsDone = 0;
     off_t headerBytes = 0;
+    off_t end = 0;  // PPM, PFM: the end of the bytes written so far
+    bool blackOnly = false;  // PNG: after black rows, only black rows (PngRows::blackRows)
     std::unique_ptr<PngRows> png;
     Bytes row;  // one row in the file's encoding
     std::string error;
@@ -128,9 +130,11 @@ struct ImageWriter::File {
         return false;
     }
     bool put(const Bytes& bytes) {
-        if (std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size()) return true;
-        return fail(std::strerror(errno));
+        if (std::fwrite(bytes.data(), 1, bytes.size(), f) != bytes.size()) return fail(std::strerror(errno));
+        end = std::max(end, ftello(f));
+        return true;
     }
+    off_t rowBytes() const { return off_t(w) * (format == ImageFormat::Pfm ? 12 : 3); }
     bool header(const std::string& text) {
         headerBytes = off_t(text.size());
         return put(Bytes(text.begin(), text.end()));
@@ -186,14 +190,14 @@ ImageWriter::~ImageWriter() {
 bool ImageWriter::writeRows(int rows, const float* rgb) {
     File& o = *file_;
     if (!o.error.empty()) return false;
+    if (o.blackOnly) return o.fail("rows after black rows");
     if (rgb == nullptr) return o.fail("no pixel data");
     if (rows < 0 || rows > o.h - o.rowsDone) return o.fail("more rows than the image has");
     const size_t rowFloats = size_t(o.w) * 3;
     if (o.format == ImageFormat::Pfm) {
         // The file holds the bottom row first: these rows, bottom up, fill the file from
         // their last row's place on (the rows below them were written before, further on).
-        const off_t rowBytes = off_t(rowFloats) * 4;
-        if (rows > 0 && fseeko(o.f, o.headerBytes + off_t(o.h - o.rowsDone - rows) * rowBytes, SEEK_SET) != 0)
+        if (rows > 0 && fseeko(o.f, o.headerBytes + off_t(o.h - o.rowsDone - rows) * o.rowBytes(), SEEK_SET) != 0)
             return o.fail(std::strerror(errno));
         for (int i = rows - 1; i >= 0; --i) {
             o.encode(rgb + size_t(i) * rowFloats);
@@ -209,12 +213,31 @@ bool ImageWriter::writeRows(int rows, const float* rgb) {
     return true;
 }
 
+bool ImageWriter::writeBlackRows(int rows) {
+    File& o = *file_;
+    if (!o.error.empty()) return false;
+    if (rows < 0 || rows > o.h - o.rowsDone) return o.fail("more rows than the image has");
+    if (o.png) {
+        o.row.assign(size_t(o.w) * 3, 0);
+        if (!o.png->blackRows(rows, o.row.data())) return o.fail(o.png->error());
+        o.blackOnly = true;
+    } else if (o.format == ImageFormat::Ppm && fseeko(o.f, off_t(rows) * o.rowBytes(), SEEK_CUR) != 0) {
+        return o.fail(std::strerror(errno));
+    }
+    o.rowsDone += rows;
+    return true;
+}
+
 bool ImageWriter::finish() {
     File& o = *file_;
     if (!o.error.empty()) return false;
     if (o.rowsDone != o.h)
         return o.fail("only " + std::to_string(o.rowsDone) + " of " + std::to_string(o.h) + " rows written");
     if (o.png && !o.png->end()) return o.fail(o.png->error());
+    // Black rows at the end of the file are a hole it must still reach over.
+    const off_t size = o.headerBytes + off_t(o.h) * o.rowBytes();
+    if (!o.png && o.end < size && (fseeko(o.f, size - 1, SEEK_SET) != 0 || !o.put(Bytes(1, 0))))
+        return o.fail(std::strerror(errno));
     o.png.reset();
     const int closed = std::fclose(o.f);  // a full disk often shows only here
     o.f = nullptr;

@@ -28,6 +28,9 @@ public:
 
     // The next `rows` rows below those written so far (3 floats a pixel, top row first).
     bool writeRows(int rows, const float* rgb);
+    // The next `rows` rows all zero (black), cheaply: PPM and PFM leave them as a hole
+    // in the file, which reads as zero bytes. Only black rows may follow.
+    bool writeBlackRows(int rows);
     // After all h rows: closes the file and renames it over path.
     bool finish();
     // "" or the first failure's message; after a failure every call returns false.

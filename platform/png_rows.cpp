@@ -76,6 +76,15 @@ bool PngRows::row(const unsigned char* rgb) {
     return true;
 }
 
+bool PngRows::blackRows(int n, const unsigned char* zeros) {
+    Codec& c = *codec_;
+    if (!c.error.empty()) return false;
+    if (setjmp(png_jmpbuf(c.png))) return false;
+    png_set_filter(c.png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+    for (int i = 0; i < n; ++i) png_write_row(c.png, zeros);
+    return true;
+}
+
 bool PngRows::end() {
     Codec& c = *codec_;
     if (!c.error.empty()) return false;

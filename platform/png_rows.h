@@ -20,6 +20,10 @@ public:
 
     // The next row, top first: 3 w bytes.
     bool row(const unsigned char* rgb);
+    // The next n rows all zero, and only such rows after them: the bytes of row() with
+    // zeros, without trying the filters on them (every filter gives zeros; the heuristic
+    // keeps the first, none).
+    bool blackRows(int n, const unsigned char* zeros);
     // After the last row: the end of the stream (the file stays open).
     bool end();
     const std::string& error() const;

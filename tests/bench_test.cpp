@@ -23,6 +23,29 @@ TEST_CASE("bench: the film checksum is FNV-1a of the film's integers, little-end
     CHECK(perf::filmChecksum(Film(1, 2)) != perf::filmChecksum(Film(2, 1)));
 }
 
+TEST_CASE("bench: the film checksum taken band by band, empty rows by the shortcut for zeros") {
+    Film film(3, 7);
+    for (size_t i = 0; i < film.rawSums().size(); ++i) film.rawSums()[i] = i * 0x9E3779B97F4A7C15ull;
+    for (size_t i = 0; i < 3 * 4; ++i) film.rawCounts()[i] = uint32_t(i + 1);  // rows 4..6 stay empty
+    perf::FilmChecksum bands(3, 7);
+    for (int y0 : {0, 2}) {
+        Film band(3, 2);
+        for (size_t i = 0; i < band.rawCounts().size(); ++i) {
+            const size_t at = size_t(y0) * 3 + i;
+            band.rawCounts()[i] = film.rawCounts()[at];
+            for (int c = 0; c < 3; ++c) band.rawSums()[3 * i + c] = film.rawSums()[3 * at + c];
+        }
+        bands.addRows(band);
+    }
+    for (size_t i = 3 * 3 * 4; i < film.rawSums().size(); ++i) film.rawSums()[i] = 0;
+    bands.addEmptyRows(3);
+    CHECK(bands.value() == perf::filmChecksum(film));
+    perf::Fnv1a64 zeros, oneByOne;
+    zeros.addZeros(1000003);
+    for (int i = 0; i < 1000003; ++i) oneByOne.add(0, 1);
+    CHECK(zeros.value() == oneByOne.value());
+}
+
 TEST_CASE("bench: every render case's checksum equals a normal render's, on 1 and 2 threads") {
     const perf::Workload w = perf::benchWorkload(0.01);
     REQUIRE(w.renders.size() >= 4);

@@ -332,6 +332,35 @@ TEST_CASE("PNG: signature, IHDR size and the same pixels as the PPM") {
     CHECK(listDir(dir.path) == std::set<std::string>{"x.png"});
 }
 
+TEST_CASE("band by band: the bytes of the whole image, black rows as zero rows") {
+    TempDir dir;
+    // 3x5: the 3x2 test image, a row of itself again, then two black rows.
+    std::vector<float> image = kImage;
+    image.insert(image.end(), kImage.begin(), kImage.begin() + 9);
+    image.resize(3 * 5 * 3, 0.0f);
+    for (const char* ext : {".png", ".ppm", ".pfm"}) {
+        CAPTURE(ext);
+        const std::string whole = dir / (std::string("whole") + ext), bands = dir / (std::string("bands") + ext);
+        REQUIRE(platform::writeImage(whole, 3, 5, image.data(), 2.0f) == "");
+        platform::ImageWriter out(bands, platform::imageFormatOf(bands), 3, 5, 2.0f);
+        CHECK(out.writeRows(2, image.data()));
+        CHECK(out.writeRows(1, image.data() + 2 * 9));
+        CHECK_FALSE(out.finish());  // two rows short: refused, and nothing is left
+        CHECK_FALSE(fs::exists(bands));
+        platform::ImageWriter again(bands, platform::imageFormatOf(bands), 3, 5, 2.0f);
+        CHECK(again.writeRows(3, image.data()));
+        CHECK(again.writeBlackRows(2));
+        CHECK_FALSE(again.writeBlackRows(1));  // past the last row
+        platform::ImageWriter third(bands, platform::imageFormatOf(bands), 3, 5, 2.0f);
+        CHECK(third.writeRows(3, image.data()));
+        CHECK(third.writeBlackRows(2));
+        CHECK(third.finish());
+        CHECK(readFile(bands) == readFile(whole));
+    }
+    CHECK(listDir(dir.path) == std::set<std::string>{"whole.png", "whole.ppm", "whole.pfm", "bands.png", "bands.ppm",
+                                                     "bands.pfm"});
+}
+
 TEST_CASE("failed writes return a message naming the path and leave no file") {
     TempDir dir;
     const float pixel[3] = {0.5f, 0.5f, 0.5f};

@@ -118,7 +118,7 @@ TEST_CASE("streamed render: every band, in order, holds the rows of the whole fi
     }
 }
 
-TEST_CASE("streamed render: a failing sink stops it; a stop signal leaves the rest of the bands empty") {
+TEST_CASE("streamed render: a failing sink stops it; so does a stop signal, within the group of bands") {
     const Setup setup;
     platform::setThreadCount(1);
     int bands = 0;
@@ -140,7 +140,8 @@ TEST_CASE("streamed render: a failing sink stops it; a stop signal leaves the re
                                              nullptr);
     CHECK(stats.stopped);
     CHECK(stats.spp == 0);
-    REQUIRE(got.size() == 8);
+    REQUIRE(got.size() >= 2);
+    CHECK(got.size() < 8);  // the bands after the group under way are not rendered
     CHECK(sameFilm(got[0], rowsOf(whole, 0, kTile)));  // the first band, done before the stop
     for (size_t b = 2; b < got.size(); ++b) {
         CAPTURE(b);

@@ -35,7 +35,7 @@ std::string writeOutputs(const std::vector<std::string>& paths, const Film& film
 }
 
 StreamedOutputs::StreamedOutputs(const std::vector<std::string>& paths, int width, int height, float exposure)
-    : checksum_(width, height) {
+    : checksum_(width, height), height_(height) {
     for (const std::string& path : paths) {
         writers_.push_back(
             std::make_unique<platform::ImageWriter>(path, platform::imageFormatOf(path), width, height, exposure));
@@ -46,6 +46,7 @@ StreamedOutputs::StreamedOutputs(const std::vector<std::string>& paths, int widt
 bool StreamedOutputs::addBand(const Film& band) {
     if (!error_.empty()) return false;
     checksum_.addRows(band);
+    rowsDone_ += band.height();
     const std::vector<float> rgb = band.resolve();
     for (const auto& writer : writers_) {
         if (!writer->writeRows(band.height(), rgb.data())) {
@@ -57,8 +58,10 @@ bool StreamedOutputs::addBand(const Film& band) {
 }
 
 std::string StreamedOutputs::finish() {
+    if (!error_.empty()) return error_;
+    checksum_.addEmptyRows(height_ - rowsDone_);
     for (const auto& writer : writers_)
-        if (error_.empty() && !writer->finish()) error_ = writer->error();
+        if (!writer->writeBlackRows(height_ - rowsDone_) || !writer->finish()) return error_ = writer->error();
     return error_;
 }
 

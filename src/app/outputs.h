@@ -23,8 +23,9 @@ std::string writeOutputs(const std::vector<std::string>& paths, const Film& film
 bool isFilmPath(const std::string& path);
 
 // The image outputs of a streamed render (render/streamed_render.h), fed its bands top
-// to bottom, and the film checksum of what they held. The files appear when finish()
-// succeeds; until then, and for good after a failure, they are temporaries.
+// to bottom, and the film checksum of what they held. finish() writes the rows no band
+// brought (a render stopped early) black, and the files appear; until then, and for
+// good after a failure, they are temporaries.
 class StreamedOutputs {
 public:
     StreamedOutputs(const std::vector<std::string>& paths, int width, int height, float exposure);
@@ -36,6 +37,7 @@ public:
 private:
     std::vector<std::unique_ptr<platform::ImageWriter>> writers_;
     perf::FilmChecksum checksum_;
+    int height_, rowsDone_ = 0;
     std::string error_;
 };
 

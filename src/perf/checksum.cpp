@@ -4,7 +4,7 @@
 
 namespace rt::perf {
 
-FilmChecksum::FilmChecksum(int width, int height) {
+FilmChecksum::FilmChecksum(int width, int height) : width_(width) {
     hash_.add(uint32_t(width), 4);
     hash_.add(uint32_t(height), 4);
 }
@@ -17,6 +17,11 @@ void FilmChecksum::addRows(const Film& band) {
             hash_.add(band.sampleCount(x, y), 4);
         }
     }
+}
+
+void FilmChecksum::addEmptyRows(int rows) {
+    constexpr uint64_t kBytesPerPixel = 3 * 8 + 4;  // what addRows hashes of a pixel
+    hash_.addZeros(uint64_t(rows) * uint64_t(width_) * kBytesPerPixel);
 }
 
 uint64_t filmChecksum(const Film& film) {

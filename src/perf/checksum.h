@@ -19,6 +19,12 @@ public:
             state_ *= 0x100000001b3ull;  // the 64-bit FNV prime
         }
     }
+    // n zero bytes: each multiplies the state by the prime (x ^ 0 = x), so all of them
+    // multiply it by prime^n, by squaring: the same value in O(log n).
+    void addZeros(uint64_t n) {
+        for (uint64_t factor = 0x100000001b3ull; n; n >>= 1, factor *= factor)
+            if (n & 1) state_ *= factor;
+    }
     uint64_t value() const { return state_; }
 
 private:
@@ -35,10 +41,12 @@ class FilmChecksum {
 public:
     FilmChecksum(int width, int height);
     void addRows(const Film& band);  // the band's rows, which follow those added before
+    void addEmptyRows(int rows);     // rows of pixels with no samples (all zeros)
     uint64_t value() const { return hash_.value(); }
 
 private:
     Fnv1a64 hash_;
+    int width_;
 };
 
 // The bits of t of every ray the set uses (closest hit, or 1/0 for occlusion). Not

@@ -58,7 +58,7 @@ RenderStats renderStreamed(const SceneView& view, const Integrator& integrator, 
             written = sink(b * tiling.size, band);
         }
         stats.bandBytes = std::max(stats.bandBytes, bytes);
-        if (!written) break;
+        if (!written || platform::stopRequested()) break;
         if (progress) progress(std::min(height, endBand * tiling.size), height, timer.seconds());
     }
 
