@@ -179,19 +179,22 @@ if [ $? -eq 2 ] && grep -q "stopped within a pass" stderr.txt && [ ! -e mergedbi
 else bad "merge of a pass cut short: $(cat stderr.txt)"; fi
 
 # Streamed renders (rows of tiles written as they finish) give the bytes of the
-# whole-film render: PPM, PFM and PNG, a size that is no multiple of the tile, and
-# several groups of bands (22 rows of 7 tiles; 10 or 19 bands a group).
-for threads in 1 2; do
-    opts="cornell --spp 3 --width 50 --height 170 --tile 8 --threads $threads --quiet"
+# whole-film render: PPM, PFM and PNG, sizes that are no multiple of the tile, paths
+# of every length, and (1100 x 1000, emitters seen directly) two groups of bands of at
+# least 2^20 pixels.
+for opts in "--spp 3 --width 50 --height 170 --tile 8 --threads 1" "--spp 3 --width 50 --height 170 --threads 2" \
+    "--spp 1 --max-depth 1 --width 1100 --height 1000 --threads 2"; do
+    opts="cornell $opts --quiet"
     "$render" $opts --stream off -o sw.ppm -o sw.pfm -o sw.png --stats sw.json 2>/dev/null
     "$render" $opts --stream on -o ss.ppm -o ss.pfm -o ss.png --stats ss.json 2>stderr.txt
     for ext in ppm pfm png; do
-        if [ -s ss.$ext ] && cmp -s sw.$ext ss.$ext; then ok; else bad "streamed .$ext differs ($threads threads)"; fi
+        if [ -s ss.$ext ] && cmp -s sw.$ext ss.$ext; then ok; else bad "streamed .$ext differs ($opts)"; fi
     done
     if grep -q '"film_storage": "streamed"' ss.json && grep -q '"film_storage": "whole"' sw.json &&
         [ "$(field film_checksum <ss.json)" = "$(field film_checksum <sw.json)" ] && grep -q "film streamed" stderr.txt
-    then ok; else bad "streamed stats ($threads threads): $(cat stderr.txt)"; fi
+    then ok; else bad "streamed stats ($opts): $(cat stderr.txt)"; fi
 done
+rm -f sw.* ss.*
 "$render" cornell --width 16384 --height 16384 --spp 1 --explain >explain.txt 2>&1
 if grep -q "^film: streamed in rows of tiles (the whole film would take 7168 MiB" explain.txt; then ok
 else bad "--explain 16384^2: $(cat explain.txt)"; fi

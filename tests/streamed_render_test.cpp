@@ -18,29 +18,37 @@
 namespace rt::test {
 namespace {
 
-// 37 x 29 pixels in tiles of 4: 10 x 8 tiles, the last row and column cut short, and
-// with one thread more bands than one group of a streamed render holds (64 tiles).
+// 37 x 29 pixels in tiles of 4: 10 x 8 tiles, the last row and column cut short.
 constexpr int kWidth = 37, kHeight = 29, kTile = 4;
 
+// cornell at width x height; maxDepth 1 (emitters seen directly, one ray a sample)
+// makes an image of millions of pixels cheap.
 struct Setup {
     Scene scene;
     std::unique_ptr<Accel> accel;
     LightSet lights;
     SceneView view;
     std::unique_ptr<Integrator> integrator;
+    int tile;
 
-    Setup()
-        : scene(sized(builtinScene("cornell", kWidth))), accel(buildAccel(scene)), lights(scene),
-          view{scene, *accel, lights}, integrator(makeIntegrator("pt-mis", view, {})) {}
+    Setup(int width = kWidth, int height = kHeight, int tileSize = kTile, int maxDepth = 0)
+        : scene(sized(width, height)), accel(buildAccel(scene)), lights(scene), view{scene, *accel, lights},
+          integrator(makeIntegrator("pt-mis", view, depthLimit(maxDepth))), tile(tileSize) {}
 
-    static Scene sized(Scene s) {
-        s.camera.height = kHeight;
+    static Scene sized(int width, int height) {
+        Scene s = builtinScene("cornell", width);
+        s.camera.height = height;
+        return s;
+    }
+    static IntegratorSettings depthLimit(int maxDepth) {
+        IntegratorSettings s;
+        if (maxDepth) s.maxDepth = maxDepth;
         return s;
     }
     RenderSettings settings(int spp) const {
         RenderSettings s;
         s.spp = spp;
-        s.tileSize = kTile;
+        s.tileSize = tile;
         s.seed = 3;
         return s;
     }
@@ -84,6 +92,36 @@ private:
     mutable uint64_t calls_ = 0;
 };
 
+// Renders setup's image whole and streamed: every band, in order, holds the rows of
+// the whole film, and their checksum is the film's. Returns the groups of bands.
+int checkBandsOfWholeFilm(const Setup& setup, int spp) {
+    const int width = setup.scene.camera.width, height = setup.scene.camera.height;
+    Film whole(width, height);
+    render(setup.view, *setup.integrator, setup.settings(spp), whole, nullptr);
+    int nextRow = 0, progressCalls = 0;
+    bool same = true;
+    perf::FilmChecksum checksum(width, height);
+    const RenderStats stats = renderStreamed(
+        setup.view, *setup.integrator, setup.settings(spp), width, height,
+        [&](int firstRow, const Film& band) {
+            same = same && firstRow == nextRow && band.width() == width &&
+                   band.height() == std::min(setup.tile, height - firstRow) &&
+                   sameFilm(band, rowsOf(whole, firstRow, band.height()));
+            nextRow += band.height();
+            checksum.addRows(band);
+            return true;
+        },
+        [&](int rows, int total, double) { same = same && rows == nextRow && total == height && ++progressCalls; });
+    CHECK(same);
+    CHECK(nextRow == height);
+    CHECK(checksum.value() == perf::filmChecksum(whole));
+    CHECK(stats.spp == spp);
+    CHECK(stats.paths == uint64_t(spp) * width * height);
+    CHECK(stats.streamed);
+    CHECK_FALSE(stats.stopped);
+    return progressCalls;
+}
+
 TEST_CASE("streamed render: every band, in order, holds the rows of the whole film") {
     const Setup setup;
     for (int threads : {1, 2}) {
@@ -91,31 +129,14 @@ TEST_CASE("streamed render: every band, in order, holds the rows of the whole fi
         platform::setThreadCount(threads);
         for (int spp : {1, 21}) {  // 21: more than one piece of samples per tile
             CAPTURE(spp);
-            Film whole(kWidth, kHeight);
-            render(setup.view, *setup.integrator, setup.settings(spp), whole, nullptr);
-            int nextRow = 0;
-            bool same = true;
-            perf::FilmChecksum checksum(kWidth, kHeight);
-            const RenderStats stats = renderStreamed(
-                setup.view, *setup.integrator, setup.settings(spp), kWidth, kHeight,
-                [&](int firstRow, const Film& band) {
-                    same = same && firstRow == nextRow && band.width() == kWidth &&
-                           band.height() == std::min(kTile, kHeight - firstRow) &&
-                           sameFilm(band, rowsOf(whole, firstRow, band.height()));
-                    nextRow += band.height();
-                    checksum.addRows(band);
-                    return true;
-                },
-                nullptr);
-            CHECK(same);
-            CHECK(nextRow == kHeight);
-            CHECK(checksum.value() == perf::filmChecksum(whole));
-            CHECK(stats.spp == spp);
-            CHECK(stats.paths == uint64_t(spp) * kWidth * kHeight);
-            CHECK(stats.streamed);
-            CHECK_FALSE(stats.stopped);
+            checkBandsOfWholeFilm(setup, spp);
         }
     }
+    // 1100 x 1999 in tiles of 16: 125 bands, the last one and the last column cut short,
+    // in groups of at least 2^20 pixels (60 bands).
+    const Setup big(1100, 1999, 16, 1);
+    platform::setThreadCount(2);
+    CHECK(checkBandsOfWholeFilm(big, 1) > 1);
 }
 
 TEST_CASE("streamed render: a failing sink stops it; so does a stop signal, within the group of bands") {
@@ -126,13 +147,14 @@ TEST_CASE("streamed render: a failing sink stops it; so does a stop signal, with
                    [&](int, const Film&) { return ++bands < 2; }, nullptr);
     CHECK(bands == 2);
 
-    Film whole(kWidth, kHeight);
-    render(setup.view, *setup.integrator, setup.settings(2), whole, nullptr);
-    // The stop comes in the second band: the first is 9 tiles of 16 pixels and one of
-    // 4 (the last column is 1 pixel wide), at 2 samples each.
-    const StopAtSample stopping(*setup.integrator, (9 * 16 + 4) * 2 + 5);
+    // The stop comes in the fourth band (of 1100 pixels by 16, one sample each) of the
+    // first group of bands; the other groups are not rendered.
+    const Setup big(1100, 1999, 16, 1);
+    Film whole(1100, 1999);
+    render(big.view, *big.integrator, big.settings(1), whole, nullptr);
+    const StopAtSample stopping(*big.integrator, 3 * 1100 * 16 + 5);
     std::vector<Film> got;
-    const RenderStats stats = renderStreamed(setup.view, stopping, setup.settings(2), kWidth, kHeight,
+    const RenderStats stats = renderStreamed(big.view, stopping, big.settings(1), 1100, 1999,
                                              [&](int, const Film& band) {
                                                  got.push_back(band);
                                                  return true;
@@ -140,10 +162,11 @@ TEST_CASE("streamed render: a failing sink stops it; so does a stop signal, with
                                              nullptr);
     CHECK(stats.stopped);
     CHECK(stats.spp == 0);
-    REQUIRE(got.size() >= 2);
-    CHECK(got.size() < 8);  // the bands after the group under way are not rendered
-    CHECK(sameFilm(got[0], rowsOf(whole, 0, kTile)));  // the first band, done before the stop
-    for (size_t b = 2; b < got.size(); ++b) {
+    CHECK(stats.partialSpp == 1);
+    REQUIRE(got.size() >= 5);
+    CHECK(got.size() < 125);
+    for (int b = 0; b < 3; ++b) CHECK(sameFilm(got[b], rowsOf(whole, 16 * b, 16)));  // done before the stop
+    for (size_t b = 4; b < got.size(); ++b) {
         CAPTURE(b);
         CHECK(got[b].rawCounts() == std::vector<uint32_t>(got[b].rawCounts().size(), 0));
     }

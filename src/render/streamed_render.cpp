@@ -13,10 +13,12 @@ namespace rt {
 namespace {
 
 // Bands are rendered a group at a time, all threads on the group's tiles, then written
-// while the threads wait: enough tiles per thread that the wait for the group's last
-// tile costs little (about half a tile per thread out of this many), few enough bands
-// that the films in flight stay small (one band at 16384 pixels wide on 16 threads).
-constexpr int kTilesPerThreadInGroup = 64;
+// while the threads wait. A group holds at least this many pixels (28 MiB of film):
+// enough that the wait for its last tile and the threads' restart cost little (groups
+// of one band of 2048 pixels made a 2048 x 2048 render 20% slower on a loaded machine,
+// the threads woken 128 times), few enough that the films in flight stay tens of MiB
+// whatever the image (4 bands at 16384 pixels wide).
+constexpr int64_t kPixelsPerGroup = int64_t(1) << 20;
 // A tile's samples are rendered in pieces of this many (as the passes of render() are
 // at most), so a stop signal is obeyed soon at any sample count. Each pixel gets its
 // samples in the same order either way: the same film.
@@ -29,8 +31,8 @@ RenderStats renderStreamed(const SceneView& view, const Integrator& integrator, 
     const CameraRays camera(view.scene.camera);
     const Tiling tiling(width, height, settings.tileSize);
     std::vector<WorkerCounters> counters(platform::threadCount());
-    const int groupBands = std::clamp(
-        (kTilesPerThreadInGroup * int(counters.size()) + tiling.columns - 1) / tiling.columns, 1, tiling.rows);
+    const int64_t bandPixels = int64_t(width) * tiling.size;
+    const int groupBands = int(std::clamp<int64_t>((kPixelsPerGroup + bandPixels - 1) / bandPixels, 1, tiling.rows));
     platform::Timer timer;
     RenderStats stats;
     std::vector<Film> bands;
