@@ -104,10 +104,6 @@ Film resumeFilm(const Options& o, const Scene& scene, uint64_t fingerprint, Film
     return film;
 }
 
-size_t filmBytes(const Film& f) {
-    return f.rawSums().capacity() * sizeof(uint64_t) + f.rawCounts().capacity() * sizeof(uint32_t);
-}
-
 // What a render hands the report.
 struct Rendered {
     RenderStats stats;
@@ -176,8 +172,8 @@ Rendered renderWholeFilm(const RenderJob& job, WholeFilm& whole) {
         r.problem = writeOutputs({whole.bouncePaths[k]}, bounceFilms[k], info, 1.0f);
     if (r.problem.empty() && stats.stopped) r.problem = writeFilmFile(whole.checkpointPath, film, info);
     r.filmChecksum = perf::filmChecksum(film);
-    r.filmBytes = filmBytes(film);
-    for (const Film& f : bounceFilms) r.filmBytes += filmBytes(f);
+    r.filmBytes = film.bytes();
+    for (const Film& f : bounceFilms) r.filmBytes += f.bytes();
     return r;
 }
 

@@ -62,6 +62,8 @@ public:
     std::vector<uint32_t>& rawCounts() { return count_; }
     const std::vector<uint64_t>& rawSums() const { return sum_; }
     const std::vector<uint32_t>& rawCounts() const { return count_; }
+    // The memory the film holds.
+    size_t bytes() const { return sum_.capacity() * sizeof(uint64_t) + count_.capacity() * sizeof(uint32_t); }
 
 private:
     size_t index(int x, int y) const { return size_t(y) * width_ + x; }

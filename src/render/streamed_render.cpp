@@ -55,9 +55,8 @@ RenderStats renderStreamed(const SceneView& view, const Integrator& integrator, 
         size_t bytes = 0;
         bool written = true;
         for (int b = firstBand; b < endBand && written; ++b) {
-            const Film& band = bands[b - firstBand];
-            bytes += band.rawSums().capacity() * sizeof(uint64_t) + band.rawCounts().capacity() * sizeof(uint32_t);
-            written = sink(b * tiling.size, band);
+            bytes += bands[b - firstBand].bytes();
+            written = sink(b * tiling.size, bands[b - firstBand]);
         }
         stats.bandBytes = std::max(stats.bandBytes, bytes);
         if (!written || platform::stopRequested()) break;
