@@ -134,7 +134,7 @@ if cmp -s builtin.pfm boxfile.pfm; then ok; else bad "scenes/cornell-box.scene d
     --spp 2 --width 48 --height 40 -o boxobj.pfm --quiet 2>/dev/null
 if cmp -s builtin.pfm boxobj.pfm; then ok; else bad "scenes/cornell-box.obj with the built-in's camera differs from cornell"; fi
 
-# SIGINT stops at a pass boundary, writes the image so far and exits 130.
+# SIGINT stops at the next tile, writes the image so far and exits 130.
 "$render" cornell --spp 100000 --width 64 --height 64 -o int.pfm --quiet 2>int.txt &
 pid=$!
 sleep 2
