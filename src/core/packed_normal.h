@@ -34,7 +34,7 @@ inline Vec3 unfold(float x, float y) {
     // The lower half is folded over the square's corners.
     const float t = z < 0.0f ? -z : 0.0f;
     const Vec3 v(x - signNotZero(x) * t, y - signNotZero(y) * t, z);
-    return v / std::sqrt(glm::dot(v, v));
+    return v * (1.0f / std::sqrt(glm::dot(v, v)));  // one division, not three
 }
 
 inline PackedNormal pack(int32_t qx, int32_t qy) {
@@ -45,7 +45,8 @@ inline PackedNormal pack(int32_t qx, int32_t qy) {
 
 inline Vec3 unpackNormal(PackedNormal n) {
     using namespace packed_normal_detail;
-    return unfold(float(int16_t(n.bits & 0xffffu)) / kScale, float(int16_t(n.bits >> 16)) / kScale);
+    constexpr float kInverse = 1.0f / kScale;
+    return unfold(float(int16_t(n.bits & 0xffffu)) * kInverse, float(int16_t(n.bits >> 16)) * kInverse);
 }
 
 // unit must be a finite unit vector.
