@@ -13,6 +13,8 @@ fail=0
 
 ok() { pass=$((pass + 1)); }
 bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+# field NAME < JSON: the value of "NAME" (a number or a string without commas).
+field() { sed -n "s/.*\"$1\": \"*\([^,\"]*\)\"*,.*/\1/p"; }
 
 # expect_error NAME EXPECTED_SUBSTRING ARGS...: exit 2, message on stderr, no image.
 expect_error() {
@@ -46,6 +48,10 @@ printf 'v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n' >nan.obj
 expect_error "non-finite coordinate" "nan.obj:2:" nan.obj
 mkdir -p adir.scene
 expect_error "directory as scene" "adir.scene" adir.scene
+printf 'PF\n4 2\n-1.0\nshort' >cut.pfm
+printf 'environment cut.pfm\nmaterial m kd 0.5 0.5 0.5\nsphere 0 0 3 1 m\n' >env.scene
+expect_error "truncated environment map" "cut.pfm: PFM data is shorter than its header says" env.scene
+expect_error "bad environment sampling" "--environment-sampling: 'cosine' is not importance or uniform" cornell --environment-sampling cosine
 
 rm -rf outdir && mkdir outdir
 "$render" cornell --spp 1 --width 8 --height 8 -o no/such/dir/x.png --quiet 2>stderr.txt
@@ -95,6 +101,18 @@ if [ -s sa.pfm ] && [ -s ar.pfm ] && ! cmp -s sa.pfm ar.pfm; then ok; else bad "
 "$render" cornell --spp 4 --width 12 --height 12 --triangle-lights area --resume sa.film -o r.pfm --quiet 2>stderr.txt
 rc=$?
 if [ $rc -eq 2 ] && grep -q "refusing to resume" stderr.txt; then ok; else bad "resume across --triangle-lights: rc $rc $(cat stderr.txt)"; fi
+# An environment map (a PFM the renderer wrote above): --explain, the stats JSON, and a
+# checkpoint with one environment sampling is not resumed with the other.
+printf 'environment a.pfm scale 2 rotate 30\nmaterial m kd 0.5 0.5 0.5\nsphere 0 0 3 1 m\n' >sky.scene
+"$render" sky.scene --explain >explain.txt 2>&1
+if grep -q "lights (1): environment" explain.txt && ! grep -q "environment map and" explain.txt &&
+    "$render" cornell --explain | grep -q "environment map and its sampling distribution: the scene has no environment map"
+then ok; else bad "--explain with and without an environment: $(cat explain.txt)"; fi
+"$render" sky.scene --spp 2 --width 12 --height 12 -o sky.film --stats sky.json --quiet 2>/dev/null
+if grep -q '"environment": [1-9]' sky.json; then ok; else bad "stats JSON: environment bytes"; fi
+"$render" sky.scene --spp 4 --width 12 --height 12 --environment-sampling uniform --resume sky.film -o r.pfm --quiet 2>stderr.txt
+rc=$?
+if [ $rc -eq 2 ] && grep -q "refusing to resume" stderr.txt; then ok; else bad "resume across --environment-sampling: rc $rc $(cat stderr.txt)"; fi
 if grep -q '"spp": 2' a.json && grep -q '"nonfinite_dropped": 0' a.json; then ok; else bad "stats JSON"; fi
 "$render" cornell --spp 1 --width 8 --height 8 --sampler independent --seed 7 -o s.png --stats s.json --quiet 2>/dev/null
 if grep -q '"sampler": "independent"' s.json && grep -q '"seed": 7' s.json && grep -q '"sampler": "sobol"' a.json
@@ -116,7 +134,7 @@ if cmp -s builtin.pfm boxfile.pfm; then ok; else bad "scenes/cornell-box.scene d
     --spp 2 --width 48 --height 40 -o boxobj.pfm --quiet 2>/dev/null
 if cmp -s builtin.pfm boxobj.pfm; then ok; else bad "scenes/cornell-box.obj with the built-in's camera differs from cornell"; fi
 
-# SIGINT stops at a pass boundary, writes the image so far and exits 130.
+# SIGINT stops at the next tile, writes the image so far and exits 130.
 "$render" cornell --spp 100000 --width 64 --height 64 -o int.pfm --quiet 2>int.txt &
 pid=$!
 sleep 2
@@ -140,6 +158,61 @@ if [ $rc -eq 143 ] && [ -s cut.film ]; then ok; else bad "SIGTERM checkpoint: rc
 if cmp -s whole.pfm resumed.pfm; then ok; else bad "resumed render differs from the uninterrupted one"; fi
 "$render" cornell-sun --width 48 --height 48 --spp 2000 --resume cut.film -o other.pfm --quiet 2>stderr.txt
 if [ $? -eq 2 ] && grep -q "another scene or other settings" stderr.txt && [ ! -e other.pfm ]; then ok; else bad "foreign checkpoint accepted"; fi
+
+# A stop within a pass (one pass of 1536 x 1536 at 1 spp takes seconds on one thread):
+# obeyed at the next tile, the pass cut short named in the checkpoint ("partial 0 1"),
+# which resumes to the uninterrupted image, and which merge adds to no other film.
+big="cornell --width 1536 --height 1536 --spp 1 --tile 8 --quiet"
+"$render" $big --threads 1 -o cutbig.ppm --checkpoint cutbig.film 2>cutbig.txt &
+pid=$!
+sleep 0.5
+kill -TERM $pid
+wait $pid
+rc=$?
+if [ $rc -eq 143 ] && grep -aq "^partial 0 1$" cutbig.film && grep -q "in part of the image" cutbig.txt; then ok
+else bad "SIGTERM within a pass: rc $rc $(cat cutbig.txt)"; fi
+"$render" $big -o wholebig.ppm 2>/dev/null
+"$render" $big --resume cutbig.film -o resumedbig.ppm 2>/dev/null
+if cmp -s wholebig.ppm resumedbig.ppm; then ok; else bad "resumed render of a pass cut short differs"; fi
+"$render" merge cutbig.film cutbig.film -o mergedbig.ppm 2>stderr.txt
+if [ $? -eq 2 ] && grep -q "stopped within a pass" stderr.txt && [ ! -e mergedbig.ppm ]; then ok
+else bad "merge of a pass cut short: $(cat stderr.txt)"; fi
+
+# Streamed renders (rows of tiles written as they finish) give the bytes of the
+# whole-film render: PPM, PFM and PNG, sizes that are no multiple of the tile, paths
+# of every length, and (1100 x 1000, emitters seen directly) two groups of bands of at
+# least 2^20 pixels.
+for opts in "--spp 3 --width 50 --height 170 --tile 8 --threads 1" "--spp 3 --width 50 --height 170 --threads 2" \
+    "--spp 1 --max-depth 1 --width 1100 --height 1000 --threads 2"; do
+    opts="cornell $opts --quiet"
+    "$render" $opts --stream off -o sw.ppm -o sw.pfm -o sw.png --stats sw.json 2>/dev/null
+    "$render" $opts --stream on -o ss.ppm -o ss.pfm -o ss.png --stats ss.json 2>stderr.txt
+    for ext in ppm pfm png; do
+        if [ -s ss.$ext ] && cmp -s sw.$ext ss.$ext; then ok; else bad "streamed .$ext differs ($opts)"; fi
+    done
+    if grep -q '"film_storage": "streamed"' ss.json && grep -q '"film_storage": "whole"' sw.json &&
+        [ "$(field film_checksum <ss.json)" = "$(field film_checksum <sw.json)" ] && grep -q "film streamed" stderr.txt
+    then ok; else bad "streamed stats ($opts): $(cat stderr.txt)"; fi
+done
+rm -f sw.* ss.*
+"$render" cornell --width 16384 --height 16384 --spp 1 --explain >explain.txt 2>&1
+if grep -q "^film: streamed in rows of tiles (the whole film would take 7168 MiB" explain.txt; then ok
+else bad "--explain 16384^2: $(cat explain.txt)"; fi
+"$render" cornell --width 16384 --height 16384 --spp 1 --checkpoint c.film --explain >explain.txt 2>&1
+if grep -q "^film: whole (a checkpoint is the whole film)" explain.txt; then ok; else bad "--explain with --checkpoint: $(cat explain.txt)"; fi
+expect_error "--stream on with --time" "--stream on: --time renders passes over the whole film" cornell --stream on --time 1
+expect_error "--stream on with a .film" "--stream on: outdir/x.film is the whole film" cornell --stream on -o outdir/x.film
+expect_error "bad --stream" "--stream: 'yes' is not auto, on or off" cornell --stream yes
+# A stop: the rows not rendered are black, the files complete (no checkpoint, no temporaries).
+"$render" cornell --spp 100000 --width 64 --height 64 --stream on -o st.pfm -o st.png --quiet 2>st.txt &
+pid=$!
+sleep 1
+kill -TERM $pid
+wait $pid
+rc=$?
+if [ $rc -eq 143 ] && [ "$(wc -c <st.pfm)" -eq $((14 + 64 * 64 * 12)) ] && [ -s st.png ] &&
+    grep -q "keeps no checkpoint" st.txt && [ ! -e st.checkpoint.film ] && [ -z "$(ls -A | grep -i tmp)" ]; then ok
+else bad "streamed SIGTERM: rc $rc $(cat st.txt) $(ls -A)"; fi
 
 # Shards merged in any order equal the single render bit for bit.
 for k in 1 2 3; do "$render" $args --spp 2000 --shard $k/3 -o shard$k.film 2>/dev/null; done
@@ -173,11 +246,15 @@ else
     if cmp -s singletime.pfm mpitime.pfm; then ok; else bad "mpirun --time ($spp spp) differs: $(cat stderr.txt)"; fi
     "${mpi[@]}" $args --spp 2000 --resume cut.film -o mpiresumed.pfm 2>stderr.txt
     if cmp -s whole.pfm mpiresumed.pfm; then ok; else bad "mpirun --resume differs: $(cat stderr.txt)"; fi
+    "${mpi[@]}" $big --resume cutbig.film -o mpiresumedbig.ppm 2>stderr.txt
+    if cmp -s wholebig.ppm mpiresumedbig.ppm; then ok; else bad "mpirun --resume of a pass cut short differs: $(cat stderr.txt)"; fi
     "${mpi[@]}" missing.scene -o mpibad.png --quiet 2>stderr.txt
     rc=$?
     if [ $rc -eq 2 ] && [ "$(grep -c '^render: ' stderr.txt)" -eq 1 ] && grep -q "missing.scene: no such file" stderr.txt &&
         [ ! -e mpibad.png ]; then ok; else bad "mpirun bad input: rc $rc $(cat stderr.txt)"; fi
 fi
+
+rm -f cutbig.* wholebig.ppm resumedbig.ppm mpiresumedbig.ppm
 
 # Benchmark mode on a tiny workload: a table, a JSON file, and each film's checksum
 # equal to that of a normal render with the same settings (its --stats film_checksum).
@@ -186,7 +263,6 @@ rc=$?
 json=$(ls bres/bench-*.json 2>/dev/null | head -1)
 if [ $rc -eq 0 ] && [ -n "$json" ] && grep -q '^| cornell | pt-mis | sobol |' bench.txt &&
     grep -q '"checksums_agree": true}' "$json"; then ok; else bad "--bench: rc $rc $(cat stderr.txt)"; fi
-field() { sed -n "s/.*\"$1\": \"*\([^,\"]*\)\"*,.*/\1/p"; }
 for scene in cornell-area-spheres cornell; do
     row=$(grep '"integrator"' "$json" | grep "\"scene\": \"$scene\"" | head -1)
     size=$(echo "$row" | field width)

@@ -24,7 +24,9 @@ struct Features {
     bool areaSpheres = false;
     bool pointLights = false;
     bool directionalLights = false;
-    bool background = false;
+    bool background = false;   // a constant one
+    bool environment = false;  // an environment map (of non-zero radiance somewhere)
+    const char* environmentSampling = "importance";  // how the light set samples it
     size_t lightCount = 0;
     bool lightTable = false;  // the light set keeps a selection CDF (several lights, chosen by power)
     const char* lightSelection = "power";  // the light set's selection (lightSelectionName)
@@ -33,6 +35,7 @@ struct Features {
     size_t triangles = 0;
     size_t spheres = 0;
     bool smoothNormals = false;  // some triangle interpolates vertex normals
+    bool normalsByVertex = false;  // ... indexed by vertex (Scene::indexNormalsByVertex)
     bool thinLens = false;       // lens radius > 0 (else pinhole)
 
     bool deltaLights() const { return pointLights || directionalLights; }

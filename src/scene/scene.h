@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "core/math.h"
+#include "core/packed_normal.h"
+#include "scene/environment.h"
 
 namespace rt {
 
@@ -75,15 +77,19 @@ struct Scene {
     std::string name;
     std::vector<Material> materials;
     std::vector<Vec3> positions;
-    std::vector<Vec3> normals;
+    std::vector<PackedNormal> normals;  // unit vertex normals, 4 bytes each
     std::vector<Triangle> triangles;
     // Empty while every triangle is flat-shaded, so flat meshes store no normal indices;
     // from the first smooth triangle on, one entry per triangle.
     std::vector<NormalIndices> triangleNormals;
+    // Set by indexNormalsByVertex: normals[v] is vertex v's normal (kNoPackedNormal on the
+    // vertices of flat triangles), triangleNormals is empty.
+    bool normalsByVertex = false;
     std::vector<Sphere> spheres;
     std::vector<PointLight> pointLights;
     std::vector<DirectionalLight> directionalLights;
-    Spectrum background{0.0f};  // constant radiance of rays that escape
+    Spectrum background{0.0f};  // constant radiance of rays that escape, unless there is an environment map
+    EnvironmentMap environment;  // empty unless the scene names one (then background is black)
     Camera camera;
     bool cameraSet = false;        // false: a loader may frame the geometry itself
     size_t degenerateSkipped = 0;  // zero-area or non-finite triangles left out
@@ -94,13 +100,25 @@ struct Scene {
     uint32_t addMaterial(const Material& m);
 
     const NormalIndices& normalIndices(size_t triangle) const {
+        if (normalsByVertex)
+            return normals[triangles[triangle].v[0]] == kNoPackedNormal ? kFlatNormals : triangles[triangle].v;
         return triangleNormals.empty() ? kFlatNormals : triangleNormals[triangle];
     }
-    bool smoothShaded() const { return !triangleNormals.empty(); }
+    bool smoothShaded() const { return normalsByVertex || !triangleNormals.empty(); }
+    // Once loading is done (no triangle is added after): where each vertex has one normal
+    // in all of its triangles (normals computed per vertex, as scanned and subdivided
+    // meshes have them) or belongs to flat triangles only, reorders the normals by vertex
+    // and drops the per-triangle indices, 12 bytes a triangle, if that is smaller. Same
+    // shading.
+    void indexNormalsByVertex();
     // Frees the arrays' spare capacity (loaders grow them by doubling), once loading is done.
     void shrinkToFit();
 
     size_t primitiveCount() const { return triangles.size() + spheres.size(); }
+    // The radiance of a ray that escapes in direction dir (unit).
+    Spectrum escapedRadiance(const Vec3& dir) const {
+        return environment.empty() ? background : environment.radiance(dir);
+    }
 };
 
 // Bytes the scene's arrays hold (capacity), by category, for render --stats.
@@ -108,6 +126,7 @@ struct SceneBytes {
     size_t geometry = 0;   // positions, triangles, spheres, point and directional lights
     size_t normals = 0;    // vertex normals and per-triangle normal indices
     size_t materials = 0;  // materials with their names
+    size_t environment = 0;  // the environment map's texels
 };
 SceneBytes sceneBytes(const Scene& scene);
 

@@ -26,7 +26,7 @@ void addToFingerprint(Fingerprint& fp, const Scene& s) {
         fp.add(m.twoSidedEmission);
     }
     for (const Vec3& p : s.positions) addVec(fp, p);
-    for (const Vec3& n : s.normals) addVec(fp, n);
+    for (const PackedNormal& n : s.normals) fp.add(n.bits);
     for (size_t t = 0; t < s.triangles.size(); ++t) {
         for (int i = 0; i < 3; ++i) {
             fp.add(s.triangles[t].v[i]);
@@ -48,6 +48,13 @@ void addToFingerprint(Fingerprint& fp, const Scene& s) {
         addVec(fp, l.irradiance);
     }
     addVec(fp, s.background);
+    if (!s.environment.empty()) {  // scenes without one keep their fingerprints
+        const EnvironmentMap& e = s.environment;
+        fp.add(e.width());
+        fp.add(e.height());
+        fp.add(e.rotationDegrees());
+        for (size_t i = 0; i < size_t(e.width()) * e.height(); ++i) addVec(fp, e.texel(i));
+    }
     const Camera& c = s.camera;
     addVec(fp, c.eye);
     addVec(fp, c.forward);
