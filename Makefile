@@ -124,16 +124,18 @@ cli-test: $(BUILD)/render $(MPI_BIN)
 	bash tests/cli_corpus_test.sh $(BUILD)/render
 
 # Own math in the render loop (issue 15): the objects of what runs for every sample (camera
-# rays, film, warps and distributions, BSDFs, lights, traversal, the per-pixel integrators)
+# rays, tiles, film, warps and distributions, BSDFs, lights and the environment map's
+# look-ups, traversal, the per-pixel integrators)
 # may call no libm function whose bits could differ between C libraries: no float one at
 # all (core/trig.h, core/exp_log.h and maxOf/minOf have their own) and no rounding double
 # one. Scene loading and set-up, BVH and light-tree builds outside these objects, the
 # radiosity solve, reports and the app keep libm. NM: the target's nm (make test-cross).
 NM ?= nm
-LOOP_OBJ := $(addprefix $(BUILD)/obj/src/,render/renderer.o render/camera.o render/film.o core/warp.o \
-    core/distribution.o material/bsdf.o light/light_set.o light/light_tree.o accel/accel.o accel/bvh.o \
-    accel/wide_bvh.o $(patsubst %,integrator/%.o,kernel path pt_uniform direct_light \
-    whitted local distributed radiosity))
+LOOP_OBJ := $(addprefix $(BUILD)/obj/src/,render/renderer.o render/tile_render.o render/streamed_render.o \
+    render/camera.o render/film.o core/warp.o core/distribution.o material/bsdf.o light/light_set.o \
+    light/light_tree.o light/environment_light.o scene/environment.o accel/accel.o accel/bvh.o \
+    accel/wide_bvh.o $(patsubst %,integrator/%.o,kernel path pt_uniform direct_light whitted local \
+    distributed radiosity))
 LIBM_ROUNDING := a?(sin|cos|tan)h?|atan2|sincos|exp2?|expm1|log(2|10|1p)?|pow|sqrt|cbrt|hypot|erfc?|[lt]gamma
 LIBM_FLOAT := ($(LIBM_ROUNDING)|fmod|remainder|f(max|min|dim)|floor|ceil|trunc|l?l?round|l?l?rint|nearbyint|ldexp|frexp|modf|nextafter|copysign|fabs)f
 .PHONY: math-check
@@ -256,7 +258,9 @@ stability: $(BUILD)/bench/stability
 # Each target: arch:triple:SIMD:qemu:Debian arch.
 CROSS_TARGETS := aarch64:aarch64-linux-gnu:neon:qemu-aarch64:arm64 armhf:arm-linux-gnueabihf:scalar:qemu-arm:armhf
 cross_field = $(foreach t,$(CROSS_TARGETS),$(word $1,$(subst :, ,$t)))
-CROSS_PACKAGES := qemu-user $(addprefix g++-,$(call cross_field,2)) $(addprefix libtinyobjloader-dev:,$(call cross_field,5))
+CROSS_LIBS := libtinyobjloader-dev libpng-dev
+CROSS_PACKAGES := qemu-user $(addprefix g++-,$(call cross_field,2)) \
+    $(foreach a,$(call cross_field,5),$(addsuffix :$a,$(CROSS_LIBS)))
 CROSS_CHECKS := $(addprefix cross-,$(call cross_field,1))
 .PHONY: test-cross deps-cross $(CROSS_CHECKS)
 test-cross: $(CROSS_CHECKS)

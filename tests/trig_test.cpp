@@ -126,3 +126,19 @@ TEST_CASE("tanUpToHalfPi is correctly rounded on [0, pi/2]") {
     CHECK(worst <= 0.5 + 1e-6);
     CHECK(tanUpToHalfPi(0.0f) == 0.0f);
 }
+
+TEST_CASE("cosPi is within 5e-16 of cos(pi t) on [0, 1]") {
+    // Against long double (1.7e-16 on x86-64); where long double is double (armhf) the
+    // reference's own pi t rounds to 3.5e-16. The folds at 1/4 and 1/2 and the ends included.
+    double worst = 0.0;
+    for (uint32_t k = 0; k <= (1u << 20); ++k) {
+        const double t = double(k) / double(1u << 20);
+        const long double exact = std::cos(3.14159265358979323846264338327950288L * (long double)t);
+        worst = std::fmax(worst, double(std::fabs((long double)cosPi(t) - exact)));
+    }
+    MESSAGE("largest error: " << worst);
+    CHECK(worst <= 5e-16);
+    CHECK(cosPi(0.0) == 1.0);
+    CHECK(cosPi(1.0) == -1.0);
+    CHECK(cosPi(0.5) == 0.0);
+}

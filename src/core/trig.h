@@ -1,5 +1,6 @@
-// Sine and cosine for the sampling warps from +, - and * alone, and atan2, acos and the
-// camera's tangent from those, / and sqrt: IEEE 754 rounds each exactly, so the bits of a
+// Sine and cosine for the sampling warps from +, - and * alone, and atan2, acos, the
+// camera's tangent and the environment map's cos(pi t) from those, / and sqrt (the last
+// two in double): IEEE 754 rounds each exactly, so the bits of a
 // sampled direction are the same with any C library (libm's sinf/cosf differ in their
 // last bit between glibc, musl, macOS and MSVC) and the hot loop makes no library call.
 // Accuracy: tests/trig_test.cpp measures the largest error against double precision over
@@ -82,7 +83,8 @@ inline float atan2NonNegative(float y, float x) {
 
 // sin and cos of any angle x (radians) of moderate size, through sinCosTurns: x / (2 pi)
 // reduced to its fraction of a turn, which rounds to about 1e-7 absolute: for the light
-// tree's build, where the angles only shape the tree, not for the warps.
+// tree's build, where the angles only shape the tree, and an environment map's rotation,
+// not for the warps.
 inline SinCos sinCosAngle(float x) {
     float turns = x * (0.5f / kPi);
     turns -= float(int(turns));
@@ -90,21 +92,47 @@ inline SinCos sinCosAngle(float x) {
     return sinCosTurns(turns);
 }
 
+namespace detail {
+// sin y / y and cos y for |y| <= pi/4 in double: series through y^17 and y^18, nested as
+// 1 - z/(2 3) (1 - z/(4 5) (...)), whose first omitted terms are below 1e-19.
+struct SinOverYCos {
+    double sinOverY, cos;
+};
+inline SinOverYCos sinCosQuarterPiDouble(double y) {
+    const double z = y * y;
+    SinOverYCos r{1.0, 1.0};
+    for (int k = 8; k >= 1; --k) r.sinOverY = 1.0 - z * r.sinOverY / double((2 * k) * (2 * k + 1));
+    for (int k = 9; k >= 1; --k) r.cos = 1.0 - z * r.cos / double((2 * k - 1) * (2 * k));
+    return r;
+}
+constexpr double kPiDouble = 3.14159265358979323846;
+}  // namespace detail
+
 // tan x for x in [0, pi/2], for the camera's field of view: sin y / cos y or its inverse
 // for y = x or pi/2 - x in [0, pi/4] (pi/2 in two parts, so pi/2 - x is exact), all in
 // double, rounded to float once: correctly rounded wherever tests/trig_test.cpp looks,
 // where libm's tanf is not always (glibc 2.36 differs in 0.4% of the floats, 60 degrees
-// among them). Series through y^17 and y^18, nested as 1 - z/(2 3) (1 - z/(4 5) (...)),
-// whose first omitted terms are below 1e-19; double's cost does not matter once a render.
+// among them); double's cost does not matter once a render.
 inline float tanUpToHalfPi(float x) {
     constexpr double kHalfPiHi = 1.5707963267948966, kHalfPiLo = 6.123233995736766e-17;
     const bool nearHalfPi = x > kPi / 4.0f;
-    const double y = nearHalfPi ? (kHalfPiHi - double(x)) + kHalfPiLo : double(x), z = y * y;
-    double sinOverY = 1.0, cos = 1.0;
-    for (int k = 8; k >= 1; --k) sinOverY = 1.0 - z * sinOverY / double((2 * k) * (2 * k + 1));
-    for (int k = 9; k >= 1; --k) cos = 1.0 - z * cos / double((2 * k - 1) * (2 * k));
-    const double sin = y * sinOverY;
-    return float(nearHalfPi ? cos / sin : sin / cos);
+    const double y = nearHalfPi ? (kHalfPiHi - double(x)) + kHalfPiLo : double(x);
+    const detail::SinOverYCos r = detail::sinCosQuarterPiDouble(y);
+    const double sin = y * r.sinOverY;
+    return float(nearHalfPi ? r.cos / sin : sin / r.cos);
+}
+
+// cos(pi t) for t in [0, 1] in double, for the environment map's row edges, whose solid
+// angles are differences of nearby cosines: folded onto [0, 1/4] by cos(pi t) =
+// -cos(pi (1 - t)) = -sin(pi (t - 1/2)), both differences exact (Sterbenz).
+inline double cosPi(double t) {
+    const bool flip = t > 0.5;
+    if (flip) t = 1.0 - t;
+    const bool viaSin = t > 0.25;
+    const double y = detail::kPiDouble * (viaSin ? 0.5 - t : t);
+    const detail::SinOverYCos r = detail::sinCosQuarterPiDouble(y);
+    const double c = viaSin ? y * r.sinOverY : r.cos;
+    return flip ? -c : c;
 }
 
 // acos x for x in [-1, 1] (clamped), as atan2(sqrt((1 - x)(1 + x)), x).

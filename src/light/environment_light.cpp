@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/trig.h"
 #include "core/warp.h"
 
 namespace rt {
@@ -11,8 +12,9 @@ namespace {
 // Rec. 709 luminance.
 double luminance(const Spectrum& s) { return 0.2126 * s.x + 0.7152 * s.y + 0.0722 * s.z; }
 
-// cos theta at the top edge of row `row` of `height` rows (theta = pi row / height).
-double rowEdgeCos(int row, int height) { return std::cos(3.14159265358979323846 * row / height); }
+// cos theta at the top edge of row `row` of `height` rows (theta = pi row / height), in
+// double without libm (core/trig.h): the same solid angles and directions everywhere.
+double rowEdgeCos(int row, int height) { return cosPi(double(row) / double(height)); }
 
 }  // namespace
 
@@ -61,9 +63,9 @@ bool EnvironmentLight::sample(Vec2 u, Vec3& wi, Spectrum& radiance, float& pdfW)
         const size_t y = rows_.sample(u.y, uRow);
         const size_t x = columns_[y].sample(u.x, uColumn);
         const int w = map_->width(), h = map_->height();
-        const float phi = 2.0f * kPi * ((float(x) + uColumn) / float(w) - 0.5f);
+        const float across = (float(x) + uColumn) / float(w);  // the map's u, 0 at the left edge
         const float cos0 = float(rowEdgeCos(int(y), h)), cos1 = float(rowEdgeCos(int(y) + 1, h));
-        wi = map_->direction(phi, cos0 + (cos1 - cos0) * uRow);
+        wi = map_->direction(across, cos0 + (cos1 - cos0) * uRow);
         // The density of the texel wi looks up, which rounding may make a neighbour's:
         // the pair (radiance, density) is always the one pdfW(wi) and a ray see.
         const size_t texel = map_->texelIndex(wi);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/trig.h"
 #include "scene/hdr_image.h"
 #include "scene/input_error.h"
 
@@ -15,9 +16,9 @@ EnvironmentMap::EnvironmentMap(std::string path, int width, int height, std::vec
     if (scale != 1.0f)
         for (Spectrum& t : texels_) t *= scale;
     if (rotationDegrees != 0.0f) {
-        const double radians = double(rotationDegrees) * (3.14159265358979323846 / 180.0);
-        cosRotation_ = float(std::cos(radians));
-        sinRotation_ = float(std::sin(radians));
+        const SinCos r = sinCosAngle(rotationDegrees * (kPi / 180.0f));
+        cosRotation_ = r.cos;
+        sinRotation_ = r.sin;
     }
 }
 
@@ -25,16 +26,18 @@ size_t EnvironmentMap::texelIndex(const Vec3& d) const {
     // Into the map's frame: the rotation about +Y undone.
     const float x = cosRotation_ * d.x - sinRotation_ * d.z;
     const float z = sinRotation_ * d.x + cosRotation_ * d.z;
-    const float theta = std::acos(std::clamp(d.y, -1.0f, 1.0f));
-    const float u = std::atan2(z, x) * (0.5f * kInvPi) + 0.5f;
+    // Own acos and atan2 (core/trig.h): the texel a direction sees is the same with any libm.
+    const float theta = acosClamped(d.y);
+    const float u = (z < 0.0f ? -atan2NonNegative(-z, x) : atan2NonNegative(z, x)) * (0.5f * kInvPi) + 0.5f;
     const int column = std::min(int(u * float(width_)), width_ - 1);
     const int row = std::min(int(theta * kInvPi * float(height_)), height_ - 1);
     return size_t(row) * width_ + size_t(std::max(column, 0));
 }
 
-Vec3 EnvironmentMap::direction(float phi, float cosTheta) const {
+Vec3 EnvironmentMap::direction(float u, float cosTheta) const {
     const float sinTheta = std::sqrt(std::max(0.0f, 1.0f - cosTheta * cosTheta));
-    const float x = sinTheta * std::cos(phi), z = sinTheta * std::sin(phi);
+    const SinCos turn = sinCosTurns(u);  // of 2 pi u = phi + pi
+    const float x = -sinTheta * turn.cos, z = -sinTheta * turn.sin;
     return Vec3(cosRotation_ * x + sinRotation_ * z, cosTheta, -sinRotation_ * x + cosRotation_ * z);
 }
 

@@ -45,9 +45,9 @@ public:
     size_t texelIndex(const Vec3& dirWorld) const;
     Spectrum radiance(const Vec3& dirWorld) const { return texels_[texelIndex(dirWorld)]; }
 
-    // The unit world direction at map coordinates: phi in [-pi, pi] from the image
-    // centre (left edge -pi), cos theta in [-1, 1] (+1 the top row).
-    Vec3 direction(float phi, float cosTheta) const;
+    // The unit world direction at map coordinates: u in [0, 1] from the left edge
+    // (phi = 2 pi (u - 1/2) from the image centre), cos theta in [-1, 1] (+1 the top row).
+    Vec3 direction(float u, float cosTheta) const;
 
 private:
     std::string path_;
