@@ -1,12 +1,13 @@
 # Plain GNU make. Targets: all (build/render), render, test, bench, bench-tools, bench-embree, bench-smallvcm,
-# bench-cycles, bench-goal, report, stability, fuzz, footprint, deps, clean.
-# Options: OPENMP=0|1  SIMD=auto|scalar|sse4|avx2|avx512  DEBUG=1
+# bench-cycles, bench-goal, report, stability, fuzz, footprint, test-cross, deps, deps-cross, clean.
+# Options: OPENMP=0|1  SERIAL=1  SIMD=auto|scalar|sse4|avx2|avx512|neon  DEBUG=1
 #          SANITIZE=address,undefined  CXX=clang++  MPI=1 (also build/render-mpi)  FUZZ_SECONDS=60
 #          KERNEL_FEATURES=MASK (path-tracing kernels with only these features, src/integrator/kernel.h)
 #          CYCLES_SPP, CYCLES_THREADS, CYCLES_SIZE, CYCLES_SAMPLERS, CYCLES_REFERENCE_SPP,
 #          CYCLES_SAMPLE_OFFSET (make bench-cycles)
 CXX ?= g++
 OPENMP ?= 1
+SERIAL ?= 0
 SIMD ?= auto
 DEBUG ?= 0
 SANITIZE ?=
@@ -18,9 +19,9 @@ SCENE ?= cornell
 SPP ?= 256
 
 # --- dependencies from the OS packages ---------------------------------------
-DEP_PACKAGES := libglm-dev libtinyobjloader-dev libstb-dev doctest-dev
+DEP_PACKAGES := libglm-dev libtinyobjloader-dev libstb-dev libpng-dev doctest-dev
 DEP_HEADERS := /usr/include/glm/glm.hpp /usr/include/tiny_obj_loader.h \
-               /usr/include/stb/stb_image_write.h /usr/include/doctest/doctest.h
+               /usr/include/stb/stb_image.h /usr/include/png.h /usr/include/doctest/doctest.h
 MISSING_HEADERS := $(strip $(foreach h,$(DEP_HEADERS),$(if $(wildcard $h),,$h)))
 # MPI: Debian's OpenMPI, used through its compiler wrapper's flags. make test tests
 # render-mpi wherever mpicxx and mpirun are installed (.ci/run installs them).
@@ -35,9 +36,11 @@ MPI_CXXFLAGS = $(shell mpicxx --showme:compile) -DOMPI_SKIP_MPICXX
 MPI_LDLIBS = $(shell mpicxx --showme:link)
 
 # --- flags -------------------------------------------------------------------
-CXXFLAGS := -std=c++17 -Wall -Wextra -Wshadow -ffp-contract=off -Isrc -I. -MMD -MP
+# -fno-math-errno: sqrt is the instruction alone, without a call into libm that only sets
+# errno for a negative argument (nothing here reads it; make math-check).
+CXXFLAGS := -std=c++17 -Wall -Wextra -Wshadow -ffp-contract=off -fno-math-errno -Isrc -I. -MMD -MP
 LDFLAGS :=
-LDLIBS := -ltinyobjloader -lpthread
+LDLIBS := -ltinyobjloader -lpng -lpthread
 
 ifeq ($(DEBUG),1)
   CXXFLAGS += -O0 -g
@@ -60,12 +63,20 @@ ifeq ($(origin SIMD_FLAGS_$(SIMD)),undefined)
   $(error SIMD=$(SIMD) is not one of auto, scalar, sse4, avx2, avx512, neon)
 endif
 CXXFLAGS += $(SIMD_FLAGS_$(SIMD))
+# ARM g++ notes where GCC 7.1 (32-bit) and 10.1 (64-bit) changed how some arguments are
+# passed: noise, as everything here is built by the same compiler.
+ifneq ($(filter arm-% aarch64-%,$(shell $(CXX) -dumpmachine 2>/dev/null)),)
+  CXXFLAGS += -Wno-psabi
+endif
 ifneq ($(KERNEL_FEATURES),)
   CXXFLAGS += -DRT_KERNEL_FEATURES=$(KERNEL_FEATURES)
 endif
 
-# OpenMP when asked for and the compiler supports it; otherwise std::thread.
-ifeq ($(OPENMP),1)
+# OpenMP when asked for and the compiler supports it; otherwise std::thread. SERIAL=1: no
+# worker threads at all, for single-core boards and qemu-user (make test-cross).
+ifeq ($(SERIAL),1)
+  CXXFLAGS += -DRT_THREADS_SERIAL
+else ifeq ($(OPENMP),1)
   HAVE_OPENMP := $(shell printf 'int main(){}' | $(CXX) -fopenmp -x c++ - -o /dev/null 2>/dev/null && echo 1)
   ifeq ($(HAVE_OPENMP),1)
     CXXFLAGS += -fopenmp -DRT_THREADS_OPENMP
@@ -103,7 +114,7 @@ render: $(BUILD)/render
 	@mkdir -p out
 	$(BUILD)/render $(SCENE) --spp $(SPP) -o out/$(SCENE).png
 
-test: unit-test cli-test fuzz-smoke
+test: unit-test cli-test math-check fuzz-smoke
 
 unit-test: $(BUILD)/unit_tests
 	$(BUILD)/unit_tests
@@ -111,6 +122,27 @@ unit-test: $(BUILD)/unit_tests
 cli-test: $(BUILD)/render $(MPI_BIN)
 	bash tests/cli_test.sh $(BUILD)/render $(MPI_BIN)
 	bash tests/cli_corpus_test.sh $(BUILD)/render
+
+# Own math in the render loop (issue 15): the objects of what runs for every sample (camera
+# rays, tiles, film, warps and distributions, BSDFs, lights and the environment map's
+# look-ups, traversal, the per-pixel integrators)
+# may call no libm function whose bits could differ between C libraries: no float one at
+# all (core/trig.h, core/exp_log.h and maxOf/minOf have their own) and no rounding double
+# one. Scene loading and set-up, BVH and light-tree builds outside these objects, the
+# radiosity solve, reports and the app keep libm. NM: the target's nm (make test-cross).
+NM ?= nm
+LOOP_OBJ := $(addprefix $(BUILD)/obj/src/,render/renderer.o render/tile_render.o render/streamed_render.o \
+    render/camera.o render/film.o core/warp.o core/distribution.o material/bsdf.o light/light_set.o \
+    light/light_tree.o light/environment_light.o scene/environment.o accel/accel.o accel/bvh.o \
+    accel/wide_bvh.o $(patsubst %,integrator/%.o,kernel path pt_uniform direct_light whitted local \
+    distributed radiosity))
+LIBM_ROUNDING := a?(sin|cos|tan)h?|atan2|sincos|exp2?|expm1|log(2|10|1p)?|pow|sqrt|cbrt|hypot|erfc?|[lt]gamma
+LIBM_FLOAT := ($(LIBM_ROUNDING)|fmod|remainder|f(max|min|dim)|floor|ceil|trunc|l?l?round|l?l?rint|nearbyint|ldexp|frexp|modf|nextafter|copysign|fabs)f
+.PHONY: math-check
+math-check: $(LOOP_OBJ)
+	@found=$$(for o in $^; do $(NM) -u $$o | awk -v o=$$o '$$NF ~ /^($(LIBM_FLOAT)|$(LIBM_ROUNDING))$$/ {print o ": " $$NF}'; done); \
+	if [ -n "$$found" ]; then echo "math-check: the render loop calls libm:"; echo "$$found"; exit 1; fi
+	@echo "math-check: no libm function in the $(words $^) objects of the render loop"
 
 # Benchmark mode (render --bench; bench/README.md): a fixed workload of about 25 s on 2 idle
 # cores, a table on stdout and JSON in bench/results/. BENCH_SCALE scales its work (and
@@ -227,6 +259,37 @@ report-test: $(BUILD)/bench/converge
 stability: $(BUILD)/bench/stability
 	$(BUILD)/bench/stability
 
+# Cross targets (README, "Raspberry Pi class boards"): aarch64 with NEON lanes and 32-bit armhf
+# with scalar ones, each cross-built by Debian's g++ into build-<arch> with the serial backend
+# (qemu-user hangs on a second thread here), then math-check with the target's nm, and the
+# unit tests and the benchmark's checksums under qemu-user, which must equal this machine's
+# build's (tests/cross_test.sh). deps-cross installs what it needs (as root).
+# Each target: arch:triple:SIMD:qemu:Debian arch.
+CROSS_TARGETS := aarch64:aarch64-linux-gnu:neon:qemu-aarch64:arm64 armhf:arm-linux-gnueabihf:scalar:qemu-arm:armhf
+cross_field = $(foreach t,$(CROSS_TARGETS),$(word $1,$(subst :, ,$t)))
+CROSS_LIBS := libtinyobjloader-dev libpng-dev
+CROSS_PACKAGES := qemu-user $(addprefix g++-,$(call cross_field,2)) \
+    $(foreach a,$(call cross_field,5),$(addsuffix :$a,$(CROSS_LIBS)))
+CROSS_CHECKS := $(addprefix cross-,$(call cross_field,1))
+.PHONY: test-cross deps-cross $(CROSS_CHECKS)
+test-cross: $(CROSS_CHECKS)
+$(CROSS_CHECKS): cross-%: $(BUILD)/render | deps-cross
+	@set -e; set -- $(subst :, ,$(filter $*:%,$(CROSS_TARGETS))); \
+	$(MAKE) --no-print-directory BUILD=build-$$1 CXX=$$2-g++ NM=$$2-nm SIMD=$$3 SERIAL=1 \
+	    build-$$1/render build-$$1/unit_tests math-check; \
+	bash tests/cross_test.sh $(BUILD)/render build-$$1 $$4 -L /usr/$$2
+
+deps-cross:
+	@if [ "$$(dpkg-query -W -f='$${Status}\n' $(CROSS_PACKAGES) 2>/dev/null | grep -c 'ok installed')" = $(words $(CROSS_PACKAGES)) ]; then \
+	  echo "deps-cross: all present"; \
+	elif [ "$$(id -u)" = 0 ]; then \
+	  for a in $(call cross_field,5); do dpkg --add-architecture $$a; done; \
+	  apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(CROSS_PACKAGES); \
+	else \
+	  echo "deps-cross: as root: dpkg --add-architecture for $(call cross_field,5), then apt-get update;" \
+	       "apt-get install -y $(CROSS_PACKAGES)"; exit 1; \
+	fi
+
 deps:
 ifeq ($(MISSING_HEADERS),)
 	@echo "deps: all present ($(DEP_PACKAGES))"
@@ -299,6 +362,6 @@ fuzz-smoke:
 	else echo "fuzz-smoke: skipped: no $(FUZZ_CXX) with libFuzzer (apt-get install clang libclang-rt-dev)"; fi
 
 clean:
-	rm -rf $(BUILD) $(FUZZ_BUILD)
+	rm -rf $(BUILD) $(FUZZ_BUILD) $(addprefix build-,$(call cross_field,1))
 
 -include $(shell find $(BUILD)/obj $(BUILD)/bench -name '*.d' 2>/dev/null)

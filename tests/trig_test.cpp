@@ -1,4 +1,4 @@
-// The library-free sine and cosine (core/trig.h) against double precision, over their
+// The library-free trigonometry (core/trig.h) against double precision, over their
 // whole domains: every float in [-pi/4, pi/4] near zero and a dense sweep elsewhere,
 // and every 24-bit sample value u of a turn.
 #include <doctest/doctest.h>
@@ -102,4 +102,43 @@ TEST_CASE("atan2NonNegative is within 3 ulps of atan2 for y >= 0") {
     CHECK(worst <= 3.0);
     CHECK(atan2NonNegative(0.0f, 0.0f) == 0.0f);
     CHECK(atan2NonNegative(0.0f, -1.0f) == kPi);
+}
+
+TEST_CASE("tanUpToHalfPi is correctly rounded on [0, pi/2]") {
+    // Correctly rounded: within half an ulp of tan in double precision (whose own error,
+    // about 1e-16 relative, is a billionth of a float ulp). Every float from 2^-12 up to
+    // pi/2, 5 bit patterns at a time, the tiny ones where tan x = x, and the float just
+    // below pi/2, where tan is near its pole.
+    double worst = 0.0;
+    const auto add = [&worst](float x) { worst = std::fmax(worst, ulpError(tanUpToHalfPi(x), std::tan(double(x)))); };
+    uint32_t bits;
+    const float start = 0x1p-12f, limit = std::nextafter(kPi / 2.0f, 0.0f);
+    std::memcpy(&bits, &start, sizeof bits);
+    for (;; bits += 5) {
+        float x;
+        std::memcpy(&x, &bits, sizeof x);
+        if (x > limit) break;
+        add(x);
+    }
+    for (float x = 0x1p-30f; x < start; x *= 1.001f) add(x);
+    add(limit);
+    MESSAGE("largest error: " << worst << " ulp");
+    CHECK(worst <= 0.5 + 1e-6);
+    CHECK(tanUpToHalfPi(0.0f) == 0.0f);
+}
+
+TEST_CASE("cosPi is within 5e-16 of cos(pi t) on [0, 1]") {
+    // Against long double (1.7e-16 on x86-64); where long double is double (armhf) the
+    // reference's own pi t rounds to 3.5e-16. The folds at 1/4 and 1/2 and the ends included.
+    double worst = 0.0;
+    for (uint32_t k = 0; k <= (1u << 20); ++k) {
+        const double t = double(k) / double(1u << 20);
+        const long double exact = std::cos(3.14159265358979323846264338327950288L * (long double)t);
+        worst = std::fmax(worst, double(std::fabs((long double)cosPi(t) - exact)));
+    }
+    MESSAGE("largest error: " << worst);
+    CHECK(worst <= 5e-16);
+    CHECK(cosPi(0.0) == 1.0);
+    CHECK(cosPi(1.0) == -1.0);
+    CHECK(cosPi(0.5) == 0.0);
 }

@@ -58,11 +58,12 @@ const char* usageText() {
     return "usage: render [SCENE] [-o FILE]... [--spp N | --time S] [--threads N]\n"
            "              [--integrator NAME] [--max-depth N] [--min-depth N] [--mis balance|power]\n"
            "              [--rr reflectance|throughput|sampled] [--lights auto|tree|power|uniform|all] [--bounces K]\n"
-           "              [--triangle-lights adaptive|solid-angle|area]\n"
+           "              [--triangle-lights adaptive|solid-angle|area] [--environment-sampling importance|uniform]\n"
            "              [--width W] [--height H] [--seed S] [--tile N] [--stats FILE.json]\n"
            "              [--exposure E] [--eye x,y,z] [--target x,y,z] [--up x,y,z] [--fov DEG]\n"
            "              [--checkpoint FILE] [--checkpoint-every S] [--resume FILE] [--shard K/N]\n"
-           "              [--kernel auto|generic] [--explain] [--quiet] [--list-scenes] [--help]\n"
+           "              [--stream auto|on|off] [--kernel auto|generic] [--explain] [--quiet]\n"
+           "              [--list-scenes] [--help]\n"
            "       render merge FILE.film... -o OUT...\n"
            "       render --bench [--bench-scale F] [--threads N] [--results DIR] [--baseline OLD.json]\n"
            "\n"
@@ -88,6 +89,8 @@ const char* usageText() {
            "  --triangle-lights T  points on triangle emitters for NEE: adaptive (default: uniform\n"
            "                   in solid angle where the triangle spans at least 0.1 sr, else by\n"
            "                   area), solid-angle (wherever stable, 3e-4 to 6.22 sr), or area\n"
+           "  --environment-sampling E  directions toward an environment map for NEE: importance\n"
+           "                   (default: by luminance, texel by texel) or uniform (over the sphere)\n"
            "  --bounces K      also write <out>.bounce<k>.pfm for k = 0..K (K: K and more bounces);\n"
            "                   they sum to the image (successive approximations)\n"
            "  --width, --height  image size (default: the scene's)\n"
@@ -113,6 +116,10 @@ const char* usageText() {
            "                   the result equals an uninterrupted render bit for bit\n"
            "  --shard K/N      render only shard K of N of the samples (write -o NAME.film, then\n"
            "                   `render merge` the N films: the same image as one render)\n"
+           "  --stream M       auto (default): stream the rows of tiles into the image files as\n"
+           "                   they finish when the whole film would take more than 256 MiB;\n"
+           "                   on: always (not with --time, checkpoints, --resume, --shard,\n"
+           "                   --bounces or .film outputs, which need the whole film); off: never\n"
            "  --quiet          no progress bar\n"
            "  --list-scenes    print the built-in scenes\n"
            "  --bench          the benchmark: a fixed workload (about 25 s on 2 cores), a table on\n"
@@ -162,6 +169,12 @@ Options parseOptions(int argc, const char* const* argv) {
             else if (t == "area") o.triangleSampling = TriangleSampling::Area;
             else usageError("--triangle-lights: '" + t + "' is not adaptive, solid-angle or area");
         }
+        else if (arg == "--environment-sampling") {
+            const std::string e = value();
+            if (e == "importance") o.environmentSampling = EnvironmentSampling::Importance;
+            else if (e == "uniform") o.environmentSampling = EnvironmentSampling::Uniform;
+            else usageError("--environment-sampling: '" + e + "' is not importance or uniform");
+        }
         else if (arg == "--mis") {
             const std::string h = value();
             if (h == "balance") o.integratorSettings.mis = MisHeuristic::Balance;
@@ -198,6 +211,13 @@ Options parseOptions(int argc, const char* const* argv) {
             if (k == "auto") o.integratorSettings.forceGeneric = false;
             else if (k == "generic") o.integratorSettings.forceGeneric = true;
             else usageError("--kernel: '" + k + "' is not auto or generic");
+        }
+        else if (arg == "--stream") {
+            const std::string m = value();
+            if (m == "auto") o.stream = StreamChoice::Auto;
+            else if (m == "on") o.stream = StreamChoice::On;
+            else if (m == "off") o.stream = StreamChoice::Off;
+            else usageError("--stream: '" + m + "' is not auto, on or off");
         }
         else if (arg == "--explain") o.explain = true;
         else if (arg == "--tile") o.tile = int(parseInteger(arg, value(), 1, 4096));

@@ -34,4 +34,35 @@ std::string writeOutputs(const std::vector<std::string>& paths, const Film& film
     return "";
 }
 
+StreamedOutputs::StreamedOutputs(const std::vector<std::string>& paths, int width, int height, float exposure)
+    : checksum_(width, height), height_(height) {
+    for (const std::string& path : paths) {
+        writers_.push_back(
+            std::make_unique<platform::ImageWriter>(path, platform::imageFormatOf(path), width, height, exposure));
+        if (error_.empty()) error_ = writers_.back()->error();
+    }
+}
+
+bool StreamedOutputs::addBand(const Film& band) {
+    if (!error_.empty()) return false;
+    checksum_.addRows(band);
+    rowsDone_ += band.height();
+    const std::vector<float> rgb = band.resolve();
+    for (const auto& writer : writers_) {
+        if (!writer->writeRows(band.height(), rgb.data())) {
+            error_ = writer->error();
+            return false;
+        }
+    }
+    return true;
+}
+
+std::string StreamedOutputs::finish() {
+    if (!error_.empty()) return error_;
+    checksum_.addEmptyRows(height_ - rowsDone_);
+    for (const auto& writer : writers_)
+        if (!writer->writeBlackRows(height_ - rowsDone_) || !writer->finish()) return error_ = writer->error();
+    return error_;
+}
+
 }  // namespace rt
