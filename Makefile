@@ -357,6 +357,10 @@ fuzz-targets: $(FUZZ_BIN)
 $(FUZZ_BIN): $(BUILD)/fuzz_%: $(BUILD)/obj/tests/fuzz/fuzz_%.o $(BUILD)/librender.a
 	$(CXX) $(LDFLAGS) -fsanitize=fuzzer $^ $(LDLIBS) -o $@
 
+# After deps, in this make: the sub-make reads MISSING_HEADERS when it starts, and would
+# run apt-get a second time, beside this one, while deps is still installing.
+fuzz fuzz-smoke: | deps
+
 fuzz-smoke:
 	@if $(FUZZ_PROBE); then $(MAKE) --no-print-directory fuzz FUZZ_SECONDS=3; \
 	else echo "fuzz-smoke: skipped: no $(FUZZ_CXX) with libFuzzer (apt-get install clang libclang-rt-dev)"; fi
