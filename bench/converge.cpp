@@ -221,6 +221,7 @@ Curve measure(const SceneView& view, const Run& run, const Config& config, const
     RenderSettings settings;
     settings.seed = config.seed;
     settings.sampler = run.sampler;
+    settings.edgeSamples = variant.edgeSamples;
     double rendering = 0.0;
     for (int spp = 1; spp <= kMaxSpp; spp *= 2) {
         settings.spp = spp;

@@ -300,10 +300,17 @@ then ok; else bad "--baseline changed checksum: rc $rc, $verdict"; fi
 faster 1.25 >faster.json
 baseline slower faster.json
 # The ray kernels' mean near 0.8; exit 3 exactly when it lies below 1 - its band or a figure
-# fell under half (the renders are not judged at this scale).
+# fell under half (the renders are not judged at this scale). On a machine so busy that the
+# band passes 0.5 the mean itself is noise (0.98 was seen beside three parallel builds):
+# then only the exit status's agreement with the verdict is checked, and the run says so.
 half=$(echo "$verdict" | grep -c "under half")
 if [ -n "$mean" ] && awk -v m="${mean% *}" -v n="${mean#* }" -v rc=$rc -v half="$half" \
-    'BEGIN { exit !(m > 0.6 && m < 0.95 && (rc == 3) == (m < 1 - n || half) && (rc == 3 || rc == 0)) }'; then ok
+    'BEGIN { exit !((n >= 0.5 || (m > 0.6 && m < 0.95)) && (rc == 3) == (m < 1 - n || half) && (rc == 3 || rc == 0)) }'
+then
+    ok
+    if awk -v n="${mean#* }" 'BEGIN { exit !(n >= 0.5) }'; then
+        echo "cli: --baseline 20% slower: the machine was too busy to see it ($verdict)"
+    fi
 else bad "--baseline 20% slower: rc $rc, $verdict"; fi
 faster 2 >twice.json
 baseline half twice.json

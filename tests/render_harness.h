@@ -24,6 +24,7 @@ struct RenderJob {
     int spp = 16;
     uint64_t seed = 1;
     SamplerKind sampler = SamplerKind::Independent;
+    int edgeSamples = RenderSettings{}.edgeSamples;
     int threads = 1;
     int tile = 16;
     LightSelection lightSelection = LightSelection::Power;
@@ -49,6 +50,7 @@ inline Rendered renderScene(const Scene& scene, const RenderJob& job) {
     settings.spp = job.spp;
     settings.seed = job.seed;
     settings.sampler = job.sampler;
+    settings.edgeSamples = job.edgeSamples;
     settings.tileSize = job.tile;
     settings.bounceFilms = job.bounceFilms;
     settings.cameraPackets = job.cameraPackets;

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "integrator/path.h"
+#include "render/edge_samples.h"
 #include "image_ztest.h"
 #include "render_harness.h"
 
@@ -80,9 +81,10 @@ TEST_CASE("estimator consistency: BSDF-only, light-only and MIS agree") {
 }
 
 // The defaults chosen by measurement (Owen-scrambled Sobol samples, roulette from the
-// third hit on: IntegratorSettings and RenderSettings) change the noise, not the image:
-// per pixel and per quadrant they agree with the lecture's estimator exactly as it
-// stands (independent samples, roulette with the reflectance from the first hit). 16
+// third hit on, edge samples: IntegratorSettings and RenderSettings) change the noise,
+// not the image: per pixel and per quadrant they agree with the lecture's estimator
+// exactly as it stands (independent samples, roulette with the reflectance from the
+// first hit, the camera ray's own emission). 16
 // batches of 4 spp each with seeds of their own; a scrambled Sobol batch is unbiased, so
 // batch means are independent estimates like any other.
 TEST_CASE("the default render converges to the lecture's estimator's image, per pixel") {
@@ -95,9 +97,11 @@ TEST_CASE("the default render converges to the lecture's estimator's image, per 
         test::RenderJob lecture = defaults;
         lecture.sampler = SamplerKind::Independent;
         lecture.integratorSettings.minDepth = 0;
+        lecture.edgeSamples = 1;
         lecture.seed = 1000;
         REQUIRE(defaults.sampler == SamplerKind::Sobol);
         REQUIRE(defaults.integratorSettings.minDepth == 3);
+        REQUIRE(defaults.edgeSamples == 16);
         const std::vector<Film> a = test::renderBatches(scene, defaults, 16), b = test::renderBatches(scene, lecture, 16);
         const std::string what = std::string(sceneName) + ": defaults against the lecture's estimator";
         test::checkQuadrantsAgree(test::mergedFilm(a), test::mergedFilm(b), what);
@@ -228,6 +232,63 @@ TEST_CASE("camera packets: the same film as one camera ray at a time") {
         job.bounceFilms = method.splitsBounces ? &bounces : nullptr;
         checkSame(lens, job, std::string("thin lens, ") + method.name);
     }
+}
+
+// Edge samples (render/edge_samples.h) change the noise, not the image: with and without
+// them the Cornell box agrees per pixel and per quadrant, and on the pixels they mark as
+// the light's outline the variance of a pixel's mean falls to a fraction. There each
+// sample's 16 rays stratify with the others' (4 x 16 Sobol points a batch against 4), and
+// the coverage of an edge converges about as 1/N^2: a 16th of the variance or less, where
+// the path's other light adds nothing comparable; the bound asserted is a half.
+TEST_CASE("edge samples: the same image, a fraction of the noise on the light's outline") {
+    const Scene scene = test::builtinScene("cornell", 48);
+    test::RenderJob job;
+    job.sampler = SamplerKind::Sobol;
+    job.spp = 4;
+    job.threads = 2;
+    job.edgeSamples = 16;
+    const test::MeanImage edged = test::meanOfBatches(test::renderBatches(scene, job, 16));
+    job.edgeSamples = 1;
+    job.seed = 1000;
+    const test::MeanImage plain = test::meanOfBatches(test::renderBatches(scene, job, 16));
+    test::checkImagesAgree(edged, plain, "16 edge samples against the camera rays' own emission, per pixel");
+
+    const std::unique_ptr<Accel> accel = buildAccel(scene);
+    const LightSet lights(scene, LightSelection::Power, TriangleSampling::Adaptive, EnvironmentSampling::Importance);
+    const SceneView view{scene, *accel, lights};
+    const std::unique_ptr<Integrator> integrator = makeIntegrator("pt-mis", view, {});
+    RenderSettings settings;
+    settings.edgeSamples = 16;
+    const CameraRays camera(scene.camera);
+    const EdgeSampler edges(camera, view, settings, *integrator);
+    REQUIRE(edges.active());
+    int count = 0;
+    double edgedVariance = 0.0, plainVariance = 0.0;
+    for (int y0 = 0; y0 < 48; y0 += 4) {
+        for (int x0 = 0; x0 < 48; x0 += 4) {
+            const PacketMask mask = edges.edgePixels(x0, y0, x0 + 4, y0 + 4);
+            for (int lane = 0; lane < 16; ++lane) {
+                if (!(mask >> lane & 1u)) continue;
+                ++count;
+                const size_t i = 3 * (size_t(y0 + lane / 4) * 48 + size_t(x0 + lane % 4));
+                for (int c = 0; c < 3; ++c) {
+                    edgedVariance += edged.varianceOfMean[i + c];
+                    plainVariance += plain.varianceOfMean[i + c];
+                }
+            }
+        }
+    }
+    MESSAGE(count << " edge pixels; variance of their means " << edgedVariance << " against " << plainVariance);
+    CHECK(count > 0);
+    CHECK(count < 48 * 48 / 10);  // the outline, not the light or the room
+    CHECK(edgedVariance < 0.5 * plainVariance);
+
+    // Where nothing the camera sees emits (a point light), nothing changes, bit for bit.
+    const Scene point = test::builtinScene("cornell-point", 16);
+    job.edgeSamples = 16;
+    const test::Rendered a = test::renderScene(point, job);
+    job.edgeSamples = 1;
+    CHECK(sameFilm(a.film, test::renderScene(point, job).film));
 }
 
 TEST_CASE("film: fixed point rounds, saturates and drops non-finite samples") {

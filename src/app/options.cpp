@@ -59,7 +59,7 @@ const char* usageText() {
            "              [--integrator NAME] [--max-depth N] [--min-depth N] [--mis balance|power]\n"
            "              [--rr reflectance|throughput|sampled] [--lights auto|tree|power|uniform|all] [--bounces K]\n"
            "              [--triangle-lights adaptive|solid-angle|area] [--environment-sampling importance|uniform]\n"
-           "              [--width W] [--height H] [--seed S] [--tile N] [--stats FILE.json]\n"
+           "              [--edge-samples K] [--width W] [--height H] [--seed S] [--tile N] [--stats FILE.json]\n"
            "              [--exposure E] [--eye x,y,z] [--target x,y,z] [--up x,y,z] [--fov DEG]\n"
            "              [--checkpoint FILE] [--checkpoint-every S] [--resume FILE] [--shard K/N]\n"
            "              [--stream auto|on|off] [--kernel auto|generic] [--explain] [--quiet]\n"
@@ -96,6 +96,8 @@ const char* usageText() {
            "  --width, --height  image size (default: the scene's)\n"
            "  --seed S         random seed (default 0); same seed, same image, any thread count\n"
            "  --sampler S      random numbers: sobol (default, Owen-scrambled Sobol) or independent\n"
+           "  --edge-samples K camera rays per sample for the emission seen at the pixels on an\n"
+           "                   emitter's edge (default 16; 1: the path's own ray, the lecture's)\n"
            "  --shadows        local: trace shadow rays\n"
            "  --light-samples N  distributed: light samples per hit (default 1)\n"
            "  --patch-size L   radiosity: longest patch edge (default 1/16 of the scene diagonal)\n"
@@ -220,6 +222,7 @@ Options parseOptions(int argc, const char* const* argv) {
             else usageError("--stream: '" + m + "' is not auto, on or off");
         }
         else if (arg == "--explain") o.explain = true;
+        else if (arg == "--edge-samples") o.edgeSamples = int(parseInteger(arg, value(), 1, 1024));
         else if (arg == "--tile") o.tile = int(parseInteger(arg, value(), 1, 4096));
         else if (arg == "--stats") o.statsPath = value();
         else if (arg == "--checkpoint") o.checkpointPath = value();

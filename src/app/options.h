@@ -9,6 +9,7 @@
 #include "core/math.h"
 #include "integrator/integrator.h"
 #include "light/light_set.h"
+#include "render/renderer.h"
 
 namespace rt {
 
@@ -31,6 +32,7 @@ struct Options {
     std::optional<int> width, height;
     uint64_t seed = 0;
     SamplerKind sampler = SamplerKind::Sobol;
+    int edgeSamples = RenderSettings{}.edgeSamples;
     int tile = 16;
     std::string statsPath;
     std::string checkpointPath;     // default: <first output>.checkpoint.film

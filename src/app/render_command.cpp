@@ -89,6 +89,7 @@ uint64_t renderFingerprint(const Scene& scene, const Options& o) {
     if (!scene.environment.empty()) fp.add(int(o.environmentSampling));  // other scenes keep their fingerprints
     fp.add(o.seed);
     fp.add(int(o.sampler));
+    if (o.edgeSamples != 1) fp.add(o.edgeSamples);  // renders without them keep their fingerprints
     return fp.value();
 }
 
@@ -283,6 +284,7 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     settings.tileSize = o.tile;
     settings.seed = o.seed;
     settings.sampler = o.sampler;
+    settings.edgeSamples = o.edgeSamples;
     if (o.shardCount) {
         settings.firstSample = int(int64_t(o.shardIndex - 1) * o.spp / o.shardCount);
         settings.spp = int(int64_t(o.shardIndex) * o.spp / o.shardCount);
@@ -318,6 +320,7 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     facts.threadBackend = platform::threadBackendName();
     facts.seed = o.seed;
     facts.sampler = samplerName(o.sampler);
+    facts.edgeSamples = o.edgeSamples;
     facts.filmChecksum = rendered.filmChecksum;
     facts.filmPlan = plan;
     facts.features = features;

@@ -80,7 +80,7 @@ std::string summaryJson(const RunFacts& f) {
         buf, sizeof buf,
         "{\n"
         "  \"scene\": %s,\n  \"integrator\": %s,\n  \"width\": %d,\n  \"height\": %d,\n  \"spp\": %d,\n"
-        "  \"seed\": %llu,\n  \"sampler\": %s,\n  \"film_checksum\": \"%016llx\",\n"
+        "  \"seed\": %llu,\n  \"sampler\": %s,\n  \"edge_samples\": %d,\n  \"film_checksum\": \"%016llx\",\n"
         "  \"seconds\": %.6f,\n  \"paths\": %llu,\n  \"rays\": %llu,\n"
         "  \"paths_per_second\": %.1f,\n  \"rays_per_second\": %.1f,\n  \"threads\": %d,\n"
         "  \"thread_backend\": %s,\n  \"simd\": %s,\n  \"nonfinite_dropped\": %llu,\n"
@@ -89,7 +89,7 @@ std::string summaryJson(const RunFacts& f) {
         "  \"bvh\": {\"nodes\": %zu, \"leaves\": %zu, \"depth\": %d, \"sah_cost\": %.4f, "
         "\"build_seconds\": %.6f, \"bytes\": %zu},\n",
         jsonString(f.scene).c_str(), jsonString(f.integrator).c_str(), r.width, r.height, r.spp,
-        static_cast<unsigned long long>(f.seed), jsonString(f.sampler).c_str(),
+        static_cast<unsigned long long>(f.seed), jsonString(f.sampler).c_str(), f.edgeSamples,
         static_cast<unsigned long long>(f.filmChecksum), r.seconds,
         static_cast<unsigned long long>(r.paths), static_cast<unsigned long long>(r.rays), perSecond(r.paths, r.seconds), perSecond(r.rays, r.seconds),
         r.threads, jsonString(f.threadBackend).c_str(), jsonString(f.simd).c_str(),

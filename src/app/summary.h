@@ -21,6 +21,7 @@ struct RunFacts {
     std::string threadBackend;
     uint64_t seed = 0;
     std::string sampler;  // samplerName() of the render's sampler
+    int edgeSamples = 1;  // RenderSettings::edgeSamples
     uint64_t filmChecksum = 0;  // perf::filmChecksum of the image (render --bench reports the same)
     FilmPlan filmPlan;          // whole or streamed, and why
     Features features;

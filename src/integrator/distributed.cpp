@@ -49,13 +49,14 @@ private:
         for (int segments = 1;; ++segments) {
             Hit hit;
             if (!segmentHit(view_.accel, ray, segments, first, hit, counters)) {
-                L += beta * scene.escapedRadiance(ray.dir) * emissionWeight(prevPdfW, lights.pdfBackground(ray.dir));
+                if (countsEmission(segments, first))
+                    L += beta * scene.escapedRadiance(ray.dir) * emissionWeight(prevPdfW, lights.pdfBackground(ray.dir));
                 break;
             }
             const SurfacePoint sp = surfaceAt(scene, ray, hit);
             const Material& material = scene.materials[sp.material];
             const Vec3 wo = -ray.dir;
-            if (material.emits()) {
+            if (material.emits() && countsEmission(segments, first)) {
                 const Spectrum Le = emittedRadiance(material, sp.ng, wo);
                 if (!isBlack(Le))
                     L += beta * Le * emissionWeight(prevPdfW, lights.pdfArea(sp.prim, ray.org, sp.p, sp.ng));

@@ -70,6 +70,9 @@ struct IntegratorSettings {
 struct TracedHit {
     bool found = false;  // false: the ray leaves the scene
     Hit hit;
+    // The caller estimates the emission this camera ray sees (where it hits, or where it
+    // leaves the scene) by other rays (render/edge_samples.h): the path leaves it out.
+    bool emissionElsewhere = false;
 };
 
 class Integrator {
@@ -121,6 +124,12 @@ inline bool segmentHit(const Accel& accel, const Ray& ray, int segments, const T
     }
     ++counters.rays;
     return accel.intersect(ray, hit);
+}
+
+// Whether the emission found at the end of a path's segment `segments` counts: always,
+// but for the camera ray's when `first` says the caller estimates it (TracedHit).
+inline bool countsEmission(int segments, const TracedHit* first) {
+    return segments > 1 || first == nullptr || !first->emissionElsewhere;
 }
 
 // Every setting above but forceGeneric enters the fingerprint of checkpoints and shard films.

@@ -55,7 +55,7 @@ private:
         for (int segments = 1;; ++segments) {
             Hit hit;
             if (!segmentHit(view_.accel, ray, segments, first, hit, counters)) {
-                if (kDeltaOrBackground) {
+                if (kDeltaOrBackground && countsEmission(segments, first)) {
                     const Spectrum Lb = scene.escapedRadiance(ray.dir);
                     if (!isBlack(Lb))
                         addContribution(L, beta * Lb *
@@ -67,7 +67,7 @@ private:
             const SurfacePoint sp = surfaceAt(scene, ray, hit);
             const Material& material = scene.materials[sp.material];
             const Vec3 wo = -ray.dir;
-            if (material.emits()) {
+            if (material.emits() && countsEmission(segments, first)) {
                 const Spectrum Le = emittedRadiance(material, sp.ng, wo);
                 if (!isBlack(Le))
                     addContribution(L, beta * Le *

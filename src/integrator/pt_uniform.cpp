@@ -43,13 +43,13 @@ private:
         for (int segments = 1;; ++segments) {
             Hit hit;
             if (!segmentHit(view_.accel, ray, segments, first, hit, counters)) {
-                L += beta * scene.escapedRadiance(ray.dir);
+                if (countsEmission(segments, first)) L += beta * scene.escapedRadiance(ray.dir);
                 break;
             }
             const SurfacePoint sp = surfaceAt(scene, ray, hit);
             const Material& material = scene.materials[sp.material];
             const Vec3 wo = -ray.dir;
-            L += beta * emittedRadiance(material, sp.ng, wo);
+            if (countsEmission(segments, first)) L += beta * emittedRadiance(material, sp.ng, wo);
             if (segments >= maxSegments_) {
                 if (segments == kMaxPathSegments) ++counters.lengthCapped;
                 break;

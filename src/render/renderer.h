@@ -22,6 +22,10 @@ struct RenderSettings {
     int tileSize = 16;
     uint64_t seed = 0;
     SamplerKind sampler = SamplerKind::Sobol;  // render --sampler; the default by measurement (bench/README.md)
+    // Camera rays per sample for the emission seen directly at the pixels on an emitter's
+    // edge (render/edge_samples.h; render --edge-samples); 1: the path's own ray only, the
+    // lecture's estimator. 16 by measurement (bench/README.md, "Edge samples").
+    int edgeSamples = 16;
     // Optional: film k receives the light of paths with k bounces, the last one all
     // longer paths too, so the films sum to the image (successive approximations,
     // lecture sec. 4). At most kMaxBounceImages films, each of the image's size.

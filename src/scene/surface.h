@@ -20,6 +20,12 @@ SurfacePoint surfaceAt(const Scene& scene, const Ray& ray, const Hit& hit);
 // Area of primitive prim (triangles first, then spheres).
 float primitiveArea(const Scene& scene, uint32_t prim);
 
+// The material of primitive prim.
+inline uint32_t primitiveMaterial(const Scene& scene, uint32_t prim) {
+    return prim < scene.triangles.size() ? scene.triangles[prim].material
+                                         : scene.spheres[prim - scene.triangles.size()].material;
+}
+
 // Radiance emitted by material m toward w (unit, pointing away from the surface)
 // at a point with geometric normal ng: front side only unless two-sided.
 inline Spectrum emittedRadiance(const Material& m, const Vec3& ng, const Vec3& w) {
