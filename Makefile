@@ -1,4 +1,4 @@
-# Plain GNU make. Targets: all (build/render), render, test, bench, bench-tools, bench-embree, bench-smallvcm,
+# Plain GNU make. Targets: all (build/render), render, test, bench, bench-tools, bench-scaling, bench-embree, bench-smallvcm,
 # bench-cycles, bench-goal, report, stability, fuzz, footprint, test-cross, deps, deps-cross, clean.
 # Options: OPENMP=0|1  SERIAL=1  SIMD=auto|scalar|sse4|avx2|avx512|neon  DEBUG=1
 #          SANITIZE=address,undefined  CXX=clang++  MPI=1 (also build/render-mpi)  FUZZ_SECONDS=60
@@ -153,6 +153,13 @@ bench: $(BUILD)/render
 	$(BUILD)/render --bench --bench-scale $(BENCH_SCALE)
 
 bench-tools: $(BENCH_BIN)
+
+# Cost against scene size (bench/scaling.cpp; bench/README.md "Cost against size"): build,
+# bytes, rays/s and first pixel of one procedural surface from 10^3 to SCALING_MAX triangles.
+SCALING_MAX ?= 10000000
+.PHONY: bench-scaling
+bench-scaling: $(BUILD)/bench/scaling
+	$(BUILD)/bench/scaling $(SCALING_MAX)
 
 # The footprint table of README.md (bench/footprint.sh): binary sizes of the full build and
 # of the smallest one (KERNEL_FEATURES=0, built in $(BUILD)-kernel0), peak memory of the
