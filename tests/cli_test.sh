@@ -117,6 +117,11 @@ if grep -q '"spp": 2' a.json && grep -q '"nonfinite_dropped": 0' a.json; then ok
 "$render" cornell --spp 1 --width 8 --height 8 --sampler independent --seed 7 -o s.png --stats s.json --quiet 2>/dev/null
 if grep -q '"sampler": "independent"' s.json && grep -q '"seed": 7' s.json && grep -q '"sampler": "sobol"' a.json
 then ok; else bad "stats JSON: sampler and seed"; fi
+# The edge samples and the start-up's phases: four non-negative seconds, the total at least
+# their sum.
+if grep -q '"edge_samples": 16' a.json && sed -n 's/.*"startup_seconds": {"load": \([0-9.]*\), "bvh": \([0-9.]*\), "lights": \([0-9.]*\), "total": \([0-9.]*\)}.*/\1 \2 \3 \4/p' a.json |
+    awk 'NF == 4 && $4 >= $1 + $2 + $3 - 1e-5 { found = 1 } END { exit !found }'
+then ok; else bad "stats JSON: edge samples and start-up seconds: $(grep -E 'edge|startup' a.json)"; fi
 if [ -z "$(ls -A | grep -i tmp)" ]; then ok; else bad "temporary files left: $(ls -A)"; fi
 
 # Bit-identical for any thread count and tile size.

@@ -212,12 +212,15 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
         printLists();
         return 0;
     }
+    const platform::Timer startup;
+    RunFacts::Startup phases;
     std::vector<std::string> warnings;
     Scene scene = loadScene(o.scene, warnings);
     scene.indexNormalsByVertex();
     scene.shrinkToFit();
     applyCameraOverrides(o, scene.camera);
     moveToRenderOrigin(scene);  // after the overrides, which are in the scene's own coordinates
+    phases.load = startup.seconds();
 
     std::vector<std::string> outputs = o.outputs;
     if (outputs.empty()) {
@@ -245,13 +248,17 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     if (!o.resumePath.empty()) resumed = resumeFilm(o, scene, fingerprint, previous);
     if (scene.degenerateSkipped)
         warnings.push_back(std::to_string(scene.degenerateSkipped) + " degenerate triangles skipped");
+    const double accelStart = startup.seconds();
     const std::unique_ptr<Accel> accel = buildAccel(scene);
+    phases.accel = startup.seconds() - accelStart;
     // A method that never samples lights needs no selection table: uniform keeps none, and
     // its densities, which such a method never weighs, are all the choice changes.
     const IntegratorInfo* method = findIntegrator(o.integrator);
     const bool samplesLights = !method || method->samplesLights;
+    const double lightsStart = startup.seconds();
     const LightSet lights(scene, samplesLights ? o.lightSelection : LightSelection::Uniform, o.triangleSampling,
                           o.environmentSampling);
+    phases.lights = startup.seconds() - lightsStart;
     if (lights.empty()) warnings.push_back("the scene has no light and no background: the image will be black");
     if (rendering.reports)
         for (const std::string& w : warnings) std::fprintf(stderr, "render: warning: %s\n", w.c_str());
@@ -294,6 +301,7 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     }
 
     platform::installStopHandlers();
+    phases.total = startup.seconds();
     const RenderJob job{o, rendering, view, *integrator, settings, outputs};
     Rendered rendered;
     if (plan.streamed) {
@@ -330,6 +338,7 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     facts.lightTableBytes = lights.bytes();
     facts.filmBytes = rendered.filmBytes;
     facts.peakResidentBytes = platform::peakResidentBytes();
+    facts.startup = phases;
     if (problem.empty() && !o.statsPath.empty()) problem = platform::replaceFileContents(o.statsPath, summaryJson(facts));
     if (!problem.empty()) {
         std::fprintf(stderr, "render: %s\n", problem.c_str());

@@ -99,7 +99,11 @@ std::string summaryJson(const RunFacts& f) {
     const std::string film = "  \"partial_spp\": " + std::to_string(r.partialSpp) + ",\n  \"film_storage\": " +
                              jsonString(f.filmPlan.streamed ? "streamed" : "whole") +
                              ", \"film_storage_why\": " + jsonString(f.filmPlan.why) + ",\n";
-    return buf + film + featuresJson(f) + "}\n";
+    char startup[256];
+    std::snprintf(startup, sizeof startup,
+                  "  \"startup_seconds\": {\"load\": %.6f, \"bvh\": %.6f, \"lights\": %.6f, \"total\": %.6f},\n",
+                  f.startup.load, f.startup.accel, f.startup.lights, f.startup.total);
+    return buf + film + startup + featuresJson(f) + "}\n";
 }
 
 std::string explainText(const Features& features, const std::string& integrator, const std::string& kernel,

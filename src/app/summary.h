@@ -29,6 +29,11 @@ struct RunFacts {
     std::vector<Omission> omitted;  // what the scene's storage and the kernel leave out
     SceneBytes sceneBytes;
     size_t lightTableBytes = 0, filmBytes = 0, peakResidentBytes = 0;
+    // Wall seconds of the start-up, phase by phase: reading the scene (parse, checks,
+    // textures), the BVH, the light set; total: from the command line to the first pass.
+    struct Startup {
+        double load = 0.0, accel = 0.0, lights = 0.0, total = 0.0;
+    } startup;
 };
 
 // render --explain: the scene's features, what is left out and why, and the kernel.
