@@ -34,7 +34,7 @@ EdgeSampler::EdgeSampler(const CameraRays& camera, const SceneView& view, const 
 Spectrum EdgeSampler::emissionAlong(const Ray& ray, bool found, const Hit& hit) const {
     const Scene& scene = view_.scene;
     if (!found) return scene.escapedRadiance(ray.dir);
-    const Material& m = scene.materials[primitiveMaterial(scene, hit.prim)];
+    const Material& m = scene.materials[materialAt(scene, hit)];
     if (!m.emits()) return Spectrum(0.0f);
     return emittedRadiance(m, surfaceAt(scene, ray, hit).ng, -ray.dir);
 }

@@ -20,10 +20,10 @@ SurfacePoint surfaceAt(const Scene& scene, const Ray& ray, const Hit& hit);
 // Area of primitive prim (triangles first, then spheres).
 float primitiveArea(const Scene& scene, uint32_t prim);
 
-// The material of primitive prim.
-inline uint32_t primitiveMaterial(const Scene& scene, uint32_t prim) {
-    return prim < scene.triangles.size() ? scene.triangles[prim].material
-                                         : scene.spheres[prim - scene.triangles.size()].material;
+// The material of a valid hit, surfaceAt(...).material without the rest of the point.
+inline uint32_t materialAt(const Scene& scene, const Hit& hit) {
+    return hit.prim < scene.triangles.size() ? scene.triangles[hit.prim].material
+                                             : scene.spheres[hit.prim - scene.triangles.size()].material;
 }
 
 // Radiance emitted by material m toward w (unit, pointing away from the surface)
