@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "accel/binary_bvh.h"
+#include "accel/instance_accel.h"
 #include "accel/wide_bvh.h"
 #include "scene/input_error.h"
 
@@ -70,6 +71,11 @@ AccelLayout defaultAccelLayout() {
 std::unique_ptr<Accel> buildAccel(const Scene& scene) { return buildAccel(scene, defaultAccelLayout()); }
 
 std::unique_ptr<Accel> buildAccel(const Scene& scene, AccelLayout layout) {
+    if (!scene.instances.empty()) return buildInstanceAccel(scene, layout);
+    return buildFlatAccel(scene, layout);
+}
+
+std::unique_ptr<Accel> buildFlatAccel(const Scene& scene, AccelLayout layout) {
     switch (layout) {
     case AccelLayout::binary: return buildBinaryBvh(scene);
     case AccelLayout::wideFloat: return buildWideBvh(scene, WideNodeKind::floatBoxes);

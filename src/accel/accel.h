@@ -91,8 +91,11 @@ std::optional<AccelLayout> parseAccelLayout(const std::string& name);
 // Throws InputError (one line; the command line exits 2) for any other value.
 AccelLayout defaultAccelLayout();
 
-// Binned-SAH BVH over the scene's triangles and spheres, in defaultAccelLayout().
+// Binned-SAH BVH over the scene's triangles and spheres, in defaultAccelLayout(); two
+// levels when the scene has instances (accel/instance_accel.h).
 std::unique_ptr<Accel> buildAccel(const Scene& scene);
 std::unique_ptr<Accel> buildAccel(const Scene& scene, AccelLayout layout);
+// The one-level BVH over the scene's own triangles and spheres, its instances left out.
+std::unique_ptr<Accel> buildFlatAccel(const Scene& scene, AccelLayout layout);
 
 }  // namespace rt

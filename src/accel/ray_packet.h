@@ -41,13 +41,15 @@ struct alignas(64) HitPacket {
     uint32_t prim[kPacketSize];
     float u[kPacketSize];
     float v[kPacketSize];
+    uint32_t instance[kPacketSize];  // Hit::instance
 
-    Hit hit(int lane) const { return Hit{t[lane], prim[lane], u[lane], v[lane]}; }
+    Hit hit(int lane) const { return Hit{t[lane], prim[lane], u[lane], v[lane], instance[lane]}; }
     void set(int lane, const Hit& hit) {
         t[lane] = hit.t;
         prim[lane] = hit.prim;
         u[lane] = hit.u;
         v[lane] = hit.v;
+        instance[lane] = hit.instance;
     }
 };
 

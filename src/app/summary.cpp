@@ -37,12 +37,14 @@ std::string featuresJson(const RunFacts& f) {
     const SceneBytes& b = f.sceneBytes;
     std::snprintf(buf, sizeof buf,
                   "  \"features\": {\"bsdfs\": %s, \"lights\": %s, \"light_selection\": %s, \"light_tree_nodes\": %zu, "
-                  "\"smooth_normals\": %s, \"thin_lens\": %s},\n"
+                  "\"smooth_normals\": %s, \"thin_lens\": %s, \"instances\": %zu, \"instanced_triangles\": %zu, "
+                  "\"instances_flattened\": %zu},\n"
                   "  \"kernel\": %s,\n"
                   "  \"memory\": {\"peak_resident_bytes\": %zu, \"geometry\": %zu, \"normals\": %zu, \"uvs\": 0, "
                   "\"materials\": %zu, \"environment\": %zu, \"bvh\": %zu, \"light_tables\": %zu, \"film\": %zu},\n",
                   jsonString(bsdfKindsText(f.features)).c_str(), jsonString(lightKindsText(f.features)).c_str(),
                   jsonString(f.features.lightSelection).c_str(), f.features.lightTreeNodes, f.features.smoothNormals ? "true" : "false", f.features.thinLens ? "true" : "false",
+                  f.features.instances, f.features.instancedTriangles, f.features.instancesFlattened,
                   f.kernel.empty() ? "null" : jsonString(f.kernel).c_str(), f.peakResidentBytes, b.geometry,
                   b.normals, b.materials, b.environment, f.accel.bytes, f.lightTableBytes, f.filmBytes);
     return buf + ("  \"left_out\": [\n" + omitted + "\n  ]\n");
@@ -109,6 +111,10 @@ std::string explainText(const Features& features, const std::string& integrator,
                        " spheres; BSDFs: " + bsdfKindsText(f) + "; lights (" + std::to_string(f.lightCount) +
                        "): " + lightKindsText(f) + "; shading: " + (f.smoothNormals ? "smooth" : "flat") +
                        "; camera: " + (f.thinLens ? "thin lens" : "pinhole") + "\n";
+    if (f.instances || f.instancesFlattened)
+        text += "instances: " + std::to_string(f.instances) + " placing " + std::to_string(f.instancedTriangles) +
+                " triangles (two-level BVH, each mesh stored once); " + std::to_string(f.instancesFlattened) +
+                " emitting instances flattened into the scene's triangles, so the light set sees them\n";
     text += std::string("light selection: ") + f.lightSelection +
             (f.lightTreeNodes ? " (light tree of " + std::to_string(f.lightTreeNodes) + " nodes)" : std::string()) + "\n";
     text += "integrator: " + integrator + ", kernel: " + (kernel.empty() ? "its only one" : kernel) + "\n";

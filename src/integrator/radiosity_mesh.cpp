@@ -62,6 +62,10 @@ std::array<uint32_t, 3> positionKey(const Vec3& p) {
 
 RadiosityMesh::RadiosityMesh(const Scene& scene, float patchSize, size_t maxPatches)
     : scene_(scene), patchSize_(patchSize) {
+    // Patches live on the scene's own primitives; meshing instances would copy them all.
+    if (!scene.instances.empty())
+        throw InputError("radiosity: the scene has instances, which radiosity does not mesh; use `mesh` lines "
+                         "instead of `instance` (or a path-tracing integrator)");
     const uint32_t prims = static_cast<uint32_t>(scene.primitiveCount());
     double total = 0.0;
     for (uint32_t prim = 0; prim < prims; ++prim) total += gridSize(scene, prim, patchSize).cells();

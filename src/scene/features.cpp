@@ -44,6 +44,14 @@ Features detectFeatures(const Scene& scene, const LightSet& lights) {
         if (areaLightPower(scene.materials[mat], primitiveArea(scene, prim)) > 0.0)
             (prim < f.triangles ? f.areaTriangles : f.areaSpheres) = true;
     }
+    for (const Instance& instance : scene.instances) {
+        const Scene& proto = *scene.prototypes[instance.prototype];
+        for (const Triangle& tri : proto.triangles) used[instance.materialOf(tri)] = true;
+        f.smoothNormals = f.smoothNormals || proto.smoothShaded();
+    }
+    f.instances = scene.instances.size();
+    f.instancedTriangles = instancedTriangleCount(scene);
+    f.instancesFlattened = scene.instancesFlattened;
     for (size_t m = 0; m < used.size(); ++m)
         if (used[m]) addLobes(scene.materials[m], f);
     for (const PointLight& l : scene.pointLights) f.pointLights = f.pointLights || average(l.intensity) > 0.0f;
@@ -73,7 +81,7 @@ std::vector<Omission> storageOmissions(const Features& f) {
         out.push_back({"environment sampling distribution",
                        "the environment is sampled uniformly (--environment-sampling)"});
     if (f.spheres == 0) out.push_back({"sphere arrays (scene and BVH)", "the scene has no spheres"});
-    if (f.triangles == 0) out.push_back({"triangle arrays (scene and BVH)", "the scene has no triangles"});
+    if (f.triangles == 0 && f.instancedTriangles == 0) out.push_back({"triangle arrays (scene and BVH)", "the scene has no triangles"});
     if (!f.lightTable)
         out.push_back({"light-selection table (CDF)",
                        f.lightCount <= 1                              ? "the scene has at most one light"

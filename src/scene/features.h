@@ -37,6 +37,10 @@ struct Features {
     bool smoothNormals = false;  // some triangle interpolates vertex normals
     bool normalsByVertex = false;  // ... indexed by vertex (Scene::indexNormalsByVertex)
     bool thinLens = false;       // lens radius > 0 (else pinhole)
+    // Instancing (scene/instance.h).
+    size_t instances = 0;           // meshes placed by instance lines, each mesh stored once
+    size_t instancedTriangles = 0;  // the triangles they place
+    size_t instancesFlattened = 0;  // emitting instances made the scene's own triangles, for the light set
 
     bool deltaLights() const { return pointLights || directionalLights; }
     bool specular() const { return mirror || dielectric; }

@@ -14,6 +14,17 @@ bool geometryBounds(const Scene& scene, Vec3& lo, Vec3& hi) {
         lo = glm::min(lo, s.center - Vec3(s.radius));
         hi = glm::max(hi, s.center + Vec3(s.radius));
     }
+    for (const Instance& instance : scene.instances) {
+        // The corners of the prototype's box, placed: a box around the placed mesh.
+        Vec3 plo, phi;
+        if (!geometryBounds(*scene.prototypes[instance.prototype], plo, phi)) continue;
+        for (int corner = 0; corner < 8; ++corner) {
+            const Vec3 p = instance.toWorld.point(
+                Vec3(corner & 1 ? phi.x : plo.x, corner & 2 ? phi.y : plo.y, corner & 4 ? phi.z : plo.z));
+            lo = glm::min(lo, p);
+            hi = glm::max(hi, p);
+        }
+    }
     return lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z;
 }
 
@@ -33,6 +44,11 @@ Vec3 moveToRenderOrigin(Scene& scene) {
     for (Vec3& p : scene.positions) p -= origin;
     for (Sphere& s : scene.spheres) s.center -= origin;
     for (PointLight& l : scene.pointLights) l.position -= origin;
+    for (Instance& instance : scene.instances) {  // the prototypes stay in their own space
+        Affine toWorld = instance.toWorld;
+        toWorld.translation -= origin;
+        instance = makeInstance(instance.prototype, toWorld, instance.material);
+    }
     scene.camera.eye -= origin;
     return origin;
 }

@@ -9,7 +9,8 @@
 
 namespace rt {
 
-// The bounding box of the triangles and spheres; false when there is no geometry.
+// The bounding box of the triangles, spheres and instances (their prototypes' boxes
+// placed); false when there is no geometry.
 bool geometryBounds(const Scene& scene, Vec3& lo, Vec3& hi);
 
 // The point the scene is moved to the origin from: the camera's eye clamped to the
@@ -20,7 +21,8 @@ bool geometryBounds(const Scene& scene, Vec3& lo, Vec3& hi);
 // scene is already around the origin: built-in scenes are) or there is no geometry.
 Vec3 renderOrigin(const Scene& scene);
 
-// Translates every position (vertices, sphere centres, point lights, the camera's eye)
+// Translates every position (vertices, sphere centres, instance translations, point
+// lights, the camera's eye)
 // by -renderOrigin(scene) and returns that origin: a position reported in rendering
 // coordinates is that plus the returned origin in the scene's own. Each coordinate is
 // rounded once (exactly when it lies within a factor 2 of the origin's, as near the

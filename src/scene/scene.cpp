@@ -32,6 +32,12 @@ SceneBytes sceneBytes(const Scene& s) {
     b.geometry = arrayBytes(s.positions) + arrayBytes(s.triangles) + arrayBytes(s.spheres) +
                  arrayBytes(s.pointLights) + arrayBytes(s.directionalLights);
     b.normals = arrayBytes(s.normals) + arrayBytes(s.triangleNormals);
+    b.geometry += arrayBytes(s.prototypes) + arrayBytes(s.instances);
+    for (const std::shared_ptr<const Scene>& prototype : s.prototypes) {
+        const SceneBytes p = sceneBytes(*prototype);
+        b.geometry += sizeof(Scene) + p.geometry;
+        b.normals += p.normals;
+    }
     b.materials = arrayBytes(s.materials);
     for (const Material& m : s.materials) b.materials += m.name.capacity();
     b.environment = s.environment.bytes();

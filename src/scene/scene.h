@@ -3,12 +3,14 @@
 // units, intensities in W/sr-like units, irradiance in W/m^2-like units.
 #pragma once
 #include <array>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/math.h"
 #include "core/packed_normal.h"
 #include "scene/environment.h"
+#include "scene/instance.h"
 
 namespace rt {
 
@@ -93,6 +95,12 @@ struct Scene {
     Camera camera;
     bool cameraSet = false;        // false: a loader may frame the geometry itself
     size_t degenerateSkipped = 0;  // zero-area or non-finite triangles left out
+    // Instanced meshes (scene/instance.h): each prototype's geometry once, placed by the
+    // instances. Both empty unless the scene has `instance` lines; then the accel is two
+    // levels (accel/instance_accel.h) and hits on instances carry Hit::instance.
+    std::vector<std::shared_ptr<const Scene>> prototypes;
+    std::vector<Instance> instances;
+    size_t instancesFlattened = 0;  // emitting instances made the scene's own triangles
 
     // Adds a triangle unless it is degenerate (zero area, or non-finite), in which
     // case it is counted in degenerateSkipped. Returns whether it was added.
@@ -128,6 +136,7 @@ struct SceneBytes {
     size_t materials = 0;  // materials with their names
     size_t environment = 0;  // the environment map's texels
 };
+// Prototypes' arrays count in their categories, instance records in geometry.
 SceneBytes sceneBytes(const Scene& scene);
 
 }  // namespace rt

@@ -8,6 +8,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "scene/input_error.h"
+#include "scene/instance.h"
 #include "scene/obj_loader.h"
 #include "scene/tokens.h"
 #include "scene/triangulate.h"
@@ -38,7 +39,8 @@ public:
             statement(words, lines.lineNumber());
         }
         if (!anyStatement) throw InputError(path_, 0, "empty scene file");
-        if (!anyGeometry_) throw InputError(path_, 0, "no geometry (mesh, sphere, triangle or quad)");
+        if (!anyGeometry_) throw InputError(path_, 0, "no geometry (mesh, instance, sphere, triangle or quad)");
+        flattenEmissiveInstances(scene_);  // the light set sees the scene's own triangles only
     }
 
 private:
@@ -62,6 +64,8 @@ private:
              &SceneFileParser::material},
             {"mesh", "mesh PATH [material NAME] [scale S] [rotate AX AY AZ DEGREES] [translate X Y Z]",
              &SceneFileParser::mesh},
+            {"instance", "instance PATH [material NAME] [scale S] [rotate AX AY AZ DEGREES] [translate X Y Z]",
+             &SceneFileParser::instance},
             {"sphere", "sphere CX CY CZ RADIUS MATERIAL", &SceneFileParser::sphere},
             {"triangle", "triangle X Y Z  X Y Z  X Y Z  MATERIAL", &SceneFileParser::triangle},
             {"quad", "quad X Y Z  X Y Z  X Y Z  X Y Z  MATERIAL", &SceneFileParser::quad},
@@ -235,10 +239,16 @@ private:
         materials_.emplace(m.name, MaterialEntry{scene_.addMaterial(m), in.line()});
     }
 
-    void mesh(WordCursor& in) {
-        const std::string given(in.word("mesh path"));
-        const fs::path file = dir_ / given;
-        ObjOptions options;
+    // A mesh's placement: the options mesh and instance share.
+    struct Placement {
+        std::optional<uint32_t> material;
+        glm::mat4 transform{1.0f};
+    };
+
+    // Reads the options after the path; `mirrors`: a negative scale is allowed (and
+    // mirrors the mesh), else the scale must be > 0.
+    Placement placement(WordCursor& in, const char* statement, bool mirrors) {
+        Placement p;
         float scale = 1.0f;
         glm::mat4 rotation(1.0f);
         Vec3 translation(0.0f);
@@ -246,28 +256,74 @@ private:
         while (!in.atEnd()) {
             const std::string_view opt = option(in, seen);
             if (opt == "material") {
-                options.material = materialRef(in);
+                p.material = materialRef(in);
             } else if (opt == "scale") {
                 scale = in.number();
-                if (!(scale > 0.0f)) in.fail("scale must be > 0");
+                if (mirrors && scale == 0.0f) in.fail("scale must not be 0 (the transform would be singular)");
+                if (!mirrors && !(scale > 0.0f)) in.fail("scale must be > 0");
             } else if (opt == "rotate") {
                 const Vec3 axis = direction(in, "rotation axis");
                 rotation = glm::rotate(glm::mat4(1.0f), glm::radians(in.number()), axis);
             } else if (opt == "translate") {
                 translation = in.vec3();
             } else {
-                in.fail("unknown mesh option " + inQuotes(opt));
+                in.fail("unknown " + std::string(statement) + " option " + inQuotes(opt));
             }
         }
+        // Scale first, then rotate, then translate, whatever order they are written in.
+        p.transform = glm::translate(glm::mat4(1.0f), translation) * rotation * glm::scale(glm::mat4(1.0f), Vec3(scale));
+        return p;
+    }
+
+    // The mesh file a mesh or instance line names, checked to exist.
+    fs::path meshFile(WordCursor& in, const std::string& given) const {
+        const fs::path file = dir_ / given;
         std::error_code ec;
         const fs::file_status st = fs::status(file, ec);
         if (st.type() == fs::file_type::not_found) in.fail("cannot read mesh " + inQuotes(given) + ": no such file");
         if (st.type() == fs::file_type::directory) in.fail("mesh " + inQuotes(given) + " is a directory");
-        // Scale first, then rotate, then translate, whatever order they are written in.
-        options.transform = glm::translate(glm::mat4(1.0f), translation) * rotation *
-                            glm::scale(glm::mat4(1.0f), Vec3(scale));
-        loadObj(file.string(), scene_, warnings_, options);
+        return file;
+    }
+
+    void mesh(WordCursor& in) {
+        const std::string given(in.word("mesh path"));
+        const Placement p = placement(in, "mesh", false);
+        ObjOptions options;
+        options.material = p.material;
+        options.transform = p.transform;
+        loadObj(meshFile(in, given).string(), scene_, warnings_, options);
         anyGeometry_ = true;
+    }
+
+    void instance(WordCursor& in) {
+        const std::string given(in.word("mesh path"));
+        const Placement p = placement(in, "instance", true);
+        const Affine toWorld = Affine::fromMatrix(p.transform);
+        const float det = toWorld.determinant();
+        if (det == 0.0f || !std::isfinite(det)) in.fail("the instance transform is singular");
+        const uint32_t prototype = prototypeOf(meshFile(in, given));
+        scene_.instances.push_back(makeInstance(prototype, toWorld, p.material.value_or(kPrototypeMaterial)));
+        anyGeometry_ = true;
+    }
+
+    // The prototype of a mesh file, loaded (with its MTL materials, into the scene's) at
+    // the first instance line that names it.
+    uint32_t prototypeOf(const fs::path& file) {
+        const std::string key = file.lexically_normal().string();
+        if (const auto it = prototypes_.find(key); it != prototypes_.end()) return it->second;
+        Scene mesh;
+        loadObj(file.string(), mesh, warnings_);
+        const auto materialBase = uint32_t(scene_.materials.size());
+        scene_.materials.insert(scene_.materials.end(), mesh.materials.begin(), mesh.materials.end());
+        mesh.materials.clear();
+        for (Triangle& tri : mesh.triangles) tri.material += materialBase;
+        scene_.degenerateSkipped += mesh.degenerateSkipped;
+        mesh.indexNormalsByVertex();
+        mesh.shrinkToFit();
+        const auto index = uint32_t(scene_.prototypes.size());
+        scene_.prototypes.push_back(std::make_shared<const Scene>(std::move(mesh)));
+        prototypes_.emplace(key, index);
+        return index;
     }
 
     void sphere(WordCursor& in) {
@@ -335,6 +391,7 @@ private:
     Scene& scene_;
     std::vector<std::string>& warnings_;
     std::map<std::string, MaterialEntry, std::less<>> materials_;
+    std::map<std::string, uint32_t> prototypes_;  // mesh file -> its prototype
     int cameraLine_ = 0, filmLine_ = 0, backgroundLine_ = 0, environmentLine_ = 0;
     bool anyGeometry_ = false;
 };

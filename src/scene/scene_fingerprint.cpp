@@ -47,6 +47,17 @@ void addToFingerprint(Fingerprint& fp, const Scene& s) {
         addVec(fp, l.direction);
         addVec(fp, l.irradiance);
     }
+    if (!s.instances.empty()) {  // scenes without them keep their fingerprints
+        fp.add(uint64_t(s.prototypes.size()));
+        for (const std::shared_ptr<const Scene>& prototype : s.prototypes) addToFingerprint(fp, *prototype);
+        fp.add(uint64_t(s.instances.size()));
+        for (const Instance& instance : s.instances) {
+            fp.add(instance.prototype);
+            fp.add(instance.material);
+            for (int c = 0; c < 3; ++c) addVec(fp, instance.toWorld.linear[c]);
+            addVec(fp, instance.toWorld.translation);
+        }
+    }
     addVec(fp, s.background);
     if (!s.environment.empty()) {  // scenes without one keep their fingerprints
         const EnvironmentMap& e = s.environment;

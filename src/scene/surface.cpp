@@ -67,9 +67,48 @@ SurfacePoint sphereSurface(const Scene& scene, const Ray& ray, const Hit& hit) {
     return sp;
 }
 
+// A hit on an instance: the prototype's surface point, moved to world space. The
+// point's error bound (pbrt-v3 sec. 3.9.3, a transformed point with error) covers the
+// object-space bound carried through the transform and the transform's own rounding,
+// and also the rounding of moving a world point back into object space, as every ray
+// leaving the point is moved: a ray spawned past the world bound then starts past the
+// object-space one too, and never finds the surface it leaves. Normals go by the
+// inverse transpose; a mirroring transform flips the geometric normal by winding, and
+// loadObj turns a mirrored mesh's triangles round so front sides stay front, so the
+// plain inverse transpose is the flattened mesh's normal.
+SurfacePoint instanceSurface(const Scene& scene, const Hit& hit) {
+    const Instance& instance = scene.instances[hit.instanceIndex()];
+    const Scene& proto = *scene.prototypes[instance.prototype];
+    const SurfacePoint local = triangleSurface(proto, hit);
+    const Affine& m = instance.toWorld;
+    const glm::mat3 absM = m.absLinear();
+    SurfacePoint sp = local;
+    sp.p = m.point(local.p);
+    const Vec3 toWorldError = (1.0f + errorGamma(3)) * (absM * local.pError) +
+                              errorGamma(3) * (absM * glm::abs(local.p) + glm::abs(m.translation));
+    const Vec3 toObjectError =
+        errorGamma(3) * (instance.toObject.absLinear() * glm::abs(sp.p) + glm::abs(instance.toObject.translation));
+    sp.pError = (1.0f + errorGamma(4)) * (toWorldError + absM * toObjectError);
+    const glm::mat3 normalMatrix = glm::transpose(instance.toObject.linear);
+    sp.ng = glm::normalize(normalMatrix * local.ng);
+    sp.ns = sp.ng;
+    if (local.ns != local.ng) {
+        const Vec3 n = normalMatrix * local.ns;
+        const float len = glm::length(n);
+        if (len > 0.0f && std::isfinite(len)) {
+            sp.ns = n / len;
+            if (glm::dot(sp.ns, sp.ng) < 0.0f) sp.ns = -sp.ns;
+        }
+    }
+    sp.material = instance.materialOf(proto.triangles[hit.prim]);
+    sp.prim = kNoPrimitive;  // never a light: emitting instances are flattened
+    return sp;
+}
+
 }  // namespace
 
 SurfacePoint surfaceAt(const Scene& scene, const Ray& ray, const Hit& hit) {
+    if (hit.onInstance()) return instanceSurface(scene, hit);
     if (hit.prim < scene.triangles.size()) return triangleSurface(scene, hit);
     return sphereSurface(scene, ray, hit);
 }

@@ -11,7 +11,7 @@ struct SurfacePoint {
     Vec3 ng;            // unit geometric normal: triangle winding, or sphere outward
     Vec3 ns;            // unit shading normal, in ng's hemisphere (ng when flat)
     uint32_t material = 0;
-    uint32_t prim = 0;
+    uint32_t prim = 0;  // kNoPrimitive on an instance (scene/instance.h): never a light
 };
 
 // The surface point of a valid hit of ray.
