@@ -23,7 +23,7 @@ for file in "$corpus"/*; do
     esac
     # The files an error may name: this one, its material library, the meshes it names.
     names=("$name" "$stem.mtl")
-    meshes=$(sed -n 's/^mesh[[:space:]]\{1,\}\([^[:space:]]*\).*/\1/p' "$file")
+    meshes=$(sed -n 's/^\(mesh\|instance\)[[:space:]]\{1,\}\([^[:space:]]*\).*/\2/p' "$file")
     for mesh in $meshes; do [ -f "$corpus/$mesh" ] && names+=("$mesh"); done
     rm -rf outdir && mkdir outdir
     timeout 10 "$render" "${args[@]}" >stdout.txt 2>stderr.txt

@@ -27,12 +27,16 @@ struct Affine {
     glm::mat3 linear{1.0f};
     Vec3 translation{0.0f};
 
-    // The affine part of a 4x4 matrix whose last row is (0 0 0 1): the same products in
-    // the same order as the matrix times (p, 1), so a point comes out bit for bit equal.
+    // The affine part of a 4x4 matrix whose last row is (0 0 0 1).
     static Affine fromMatrix(const glm::mat4& m);
 
-    Vec3 point(const Vec3& p) const { return linear * p + translation; }
-    Vec3 vector(const Vec3& v) const { return linear * v; }
+    // The products and sums of glm's matrix times (p, 1), in its order, so a placed
+    // vertex is bit for bit the one loadObj makes with the same matrix: an instance
+    // flattened, or placed by a `mesh` line, has the same triangles.
+    Vec3 point(const Vec3& p) const {
+        return (linear[0] * p.x + linear[1] * p.y) + (linear[2] * p.z + translation);
+    }
+    Vec3 vector(const Vec3& v) const { return (linear[0] * v.x + linear[1] * v.y) + linear[2] * v.z; }
     float determinant() const;
     // Computed in double and rounded once per entry. linear must be invertible.
     Affine inverse() const;

@@ -1,5 +1,8 @@
 #include "scene/recenter.h"
 
+#include <algorithm>
+#include <vector>
+
 namespace rt {
 
 bool geometryBounds(const Scene& scene, Vec3& lo, Vec3& hi) {
@@ -14,13 +17,18 @@ bool geometryBounds(const Scene& scene, Vec3& lo, Vec3& hi) {
         lo = glm::min(lo, s.center - Vec3(s.radius));
         hi = glm::max(hi, s.center + Vec3(s.radius));
     }
+    // Instances: their triangles' vertices placed, so the box is the flattened scene's.
+    std::vector<std::vector<uint32_t>> used(scene.prototypes.size());
     for (const Instance& instance : scene.instances) {
-        // The corners of the prototype's box, placed: a box around the placed mesh.
-        Vec3 plo, phi;
-        if (!geometryBounds(*scene.prototypes[instance.prototype], plo, phi)) continue;
-        for (int corner = 0; corner < 8; ++corner) {
-            const Vec3 p = instance.toWorld.point(
-                Vec3(corner & 1 ? phi.x : plo.x, corner & 2 ? phi.y : plo.y, corner & 4 ? phi.z : plo.z));
+        const Scene& proto = *scene.prototypes[instance.prototype];
+        std::vector<uint32_t>& vertices = used[instance.prototype];
+        if (vertices.empty()) {
+            for (const Triangle& tri : proto.triangles) vertices.insert(vertices.end(), tri.v.begin(), tri.v.end());
+            std::sort(vertices.begin(), vertices.end());
+            vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+        }
+        for (const uint32_t v : vertices) {
+            const Vec3 p = instance.toWorld.point(proto.positions[v]);
             lo = glm::min(lo, p);
             hi = glm::max(hi, p);
         }

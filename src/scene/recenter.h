@@ -9,8 +9,8 @@
 
 namespace rt {
 
-// The bounding box of the triangles, spheres and instances (their prototypes' boxes
-// placed); false when there is no geometry.
+// The bounding box of the triangles, spheres and instances (their triangles' vertices
+// placed: the flattened scene's box); false when there is no geometry.
 bool geometryBounds(const Scene& scene, Vec3& lo, Vec3& hi);
 
 // The point the scene is moved to the origin from: the camera's eye clamped to the

@@ -300,7 +300,8 @@ private:
         const Placement p = placement(in, "instance", true);
         const Affine toWorld = Affine::fromMatrix(p.transform);
         const float det = toWorld.determinant();
-        if (det == 0.0f || !std::isfinite(det)) in.fail("the instance transform is singular");
+        if (det == 0.0f) in.fail("the instance transform is singular");
+        if (!std::isfinite(det)) in.fail("the instance transform overflows float");
         const uint32_t prototype = prototypeOf(meshFile(in, given));
         scene_.instances.push_back(makeInstance(prototype, toWorld, p.material.value_or(kPrototypeMaterial)));
         anyGeometry_ = true;
