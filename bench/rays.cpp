@@ -20,7 +20,8 @@
 // The last column, load, is the binary layout's best wall-clock pass over that figure:
 // 1 on an idle machine, more under load.
 //   build/bench/rays [SIZE [SCENE]]   camera rays: SIZE x SIZE pixels (default 512);
-//                                     SCENE: cornell, bunny, bunny-x16 or soup only
+//                                     SCENE: cornell, bunny, bunny-x16 or soup only,
+//                                     or a .scene or .obj file (instanced scenes: no Embree)
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -93,15 +94,19 @@ std::vector<std::unique_ptr<Accel>> buildAll(const Scene& scene, int threads) {
     std::vector<std::unique_ptr<Accel>> accels;
     for (AccelLayout layout : kAccelLayouts) accels.push_back(buildAccel(scene, layout));
 #ifdef RT_WITH_EMBREE
-    accels.push_back(std::make_unique<bench::EmbreeAccel>(scene, threads));
+    if (scene.instances.empty())  // bench/embree_accel.h knows the scene's own triangles only
+        accels.push_back(std::make_unique<bench::EmbreeAccel>(scene, threads));
 #endif
     return accels;
 }
 
 bool benchScene(const std::string& name, const Scene& scene, int size) {
-    const size_t triangles = scene.triangles.size();
+    const size_t triangles = scene.triangles.size() + instancedTriangleCount(scene);
     const int allThreads = platform::hardwareThreads();
-    std::printf("\n### %s: %zu triangles, %zu spheres\n\n", name.c_str(), triangles, scene.spheres.size());
+    std::printf("\n### %s: %zu triangles, %zu spheres", name.c_str(), triangles, scene.spheres.size());
+    if (!scene.instances.empty())
+        std::printf(" (%zu instances, two-level BVH, packets traced as single rays)", scene.instances.size());
+    std::printf("\n\n");
     // Built on 1 thread, then on all (the trees must be the same); the latter are traced.
     const std::vector<std::unique_ptr<Accel>> serial = buildAll(scene, 1);
     const std::vector<std::unique_ptr<Accel>> accels = buildAll(scene, allThreads);
@@ -190,8 +195,13 @@ int main(int argc, char** argv) {
     const int size = argc > 1 ? std::atoi(argv[1]) : 512;
     const std::string only = argc > 2 ? argv[2] : "";
     if (size < 4 || argc > 3) {
-        std::fprintf(stderr, "usage: rays [SIZE >= 4 [cornell|bunny|bunny-x16|soup]]\n");
+        std::fprintf(stderr, "usage: rays [SIZE >= 4 [cornell|bunny|bunny-x16|soup|FILE.scene|FILE.obj]]\n");
         return 2;
+    }
+    if (std::filesystem::path(only).has_extension()) {  // a scene file: that alone
+        std::vector<std::string> warnings;
+        const Scene scene = loadScene(only, warnings);
+        return benchScene(scene.name, scene, size) ? 0 : 1;
     }
     const auto wanted = [&](const char* name) { return only.empty() || only == name; };
     std::printf("## bench/rays: %s, SIMD %s (%d lanes), %d hardware threads (%s), %dx%d camera rays\n",
