@@ -297,6 +297,59 @@ TEST_CASE("instances: closest hits equal brute force, any-hit agrees with closes
     }
 }
 
+TEST_CASE("instances: packets answer as single rays, bit for bit, and leave other lanes alone") {
+    ScratchDir dir;
+    writeBlob(dir);
+    const Scene inst = instancedScene(dir);
+    std::vector<Ray> rays = testRays(flattenedScene(dir), 1600);
+    // Camera-like packets too: 16 rays from one point into a small cone.
+    for (int i = 0; i < 800; ++i)
+        rays.push_back(Ray{Vec3(0, 2.5f, -7), glm::normalize(Vec3(-0.6f + 0.0015f * (i % 800), 0.2f - 0.0005f * i, 1))});
+    for (size_t r = 0; r < rays.size(); r += 5) rays[r].tMax = 4.0f;  // some shadow-ray lengths
+    for (AccelLayout layout : kAccelLayouts) {
+        const std::string layoutName = accelLayoutName(layout);
+        CAPTURE(layoutName);
+        const std::unique_ptr<Accel> accel = buildAccel(inst, layout);
+        int compared = 0;
+        for (size_t first = 0; first + kPacketSize <= rays.size(); first += kPacketSize) {
+            RayPacket packet;
+            for (int lane = 0; lane < kPacketSize; ++lane) packet.set(lane, rays[first + size_t(lane)]);
+            const PacketMask active = first % 3 ? kAllLanes : 0x5b6du;
+            HitPacket hits;
+            for (int lane = 0; lane < kPacketSize; ++lane) hits.set(lane, Hit{-1.0f, 7, 0.5f, 0.5f, 99});
+            const PacketMask found = accel->intersectPacket(packet, active, hits);
+            const PacketMask blocked = accel->occludedPacket(packet, active);
+            for (int lane = 0; lane < kPacketSize; ++lane) {
+                const Hit h = hits.hit(lane);
+                Hit single;
+                const bool inLane = active >> lane & 1u;
+                const bool hit = inLane && accel->intersect(packet.ray(lane), single);
+                CHECK(bool(found >> lane & 1u) == hit);
+                CHECK(bool(blocked >> lane & 1u) == (inLane && accel->occluded(packet.ray(lane))));
+                if (hit) {
+                    ++compared;
+                    CHECK(h.t == single.t);
+                    CHECK(h.prim == single.prim);
+                    CHECK(h.instance == single.instance);
+                    CHECK(h.u == single.u);
+                    CHECK(h.v == single.v);
+                } else {
+                    CHECK(h.t == -1.0f);  // untouched
+                    CHECK(h.instance == 99);
+                }
+            }
+        }
+        CHECK(compared > 1000);
+    }
+    // So a render is the same image with camera packets or without.
+    test::RenderJob job;
+    job.spp = 2;
+    const Film withPackets = test::renderScene(inst, job).film;
+    job.cameraPackets = false;
+    const Film without = test::renderScene(inst, job).film;
+    CHECK(withPackets.rawSums() == without.rawSums());
+}
+
 TEST_CASE("instances: the same image as the flattened scene, pixel by pixel") {
     ScratchDir dir;
     writeBlob(dir);

@@ -1,11 +1,14 @@
 #include "accel/instance_accel.h"
 
+#include <algorithm>
 #include <array>
 #include <cassert>
+#include <optional>
 
 #include "accel/box_ray.h"
 #include "accel/bvh_build.h"
 #include "core/spawn.h"
+#include "platform/simd.h"
 #include "platform/timer.h"
 #include "scene/recenter.h"
 
@@ -102,6 +105,7 @@ private:
 
     bool closestHit(const Ray& ray, Hit& hit) const override {
         Hit closest;
+        closest.instance = kNothingYet;
         bool found = own_ && own_->intersect(ray, closest);
         found = traverse<false>(ray, found ? closest.t : ray.tMax, closest) || found;
         if (found) hit = closest;
@@ -115,17 +119,135 @@ private:
         return (own_ && own_->occluded(ray)) || traverse<true>(ray, ray.tMax, unused);
     }
 
+    // The own primitives as a packet, then the top level lane by lane down to each
+    // instance, where the lanes that reach it go on as one packet in its object space.
+    PacketMask closestHitPacket(const RayPacket& rays, PacketMask active, HitPacket& hits) const override {
+        const PacketMask found = own_ ? own_->intersectPacket(rays, active, hits) : 0;
+        float tMax[kPacketSize];
+        uint32_t current[kPacketSize];
+        for (int lane = 0; lane < kPacketSize; ++lane) {
+            const bool own = found >> lane & 1u;
+            tMax[lane] = own ? hits.t[lane] : rays.tMax[lane];
+            current[lane] = own ? 0 : kNothingYet;
+        }
+        return found | traversePacket<false>(rays, active, tMax, current, hits);
+    }
+
+    PacketMask anyHitPacket(const RayPacket& rays, PacketMask active) const override {
+        const PacketMask blocked = own_ ? own_->occludedPacket(rays, active) : 0;
+        float tMax[kPacketSize];
+        uint32_t unusedInstance[kPacketSize];
+        for (int lane = 0; lane < kPacketSize; ++lane) tMax[lane] = rays.tMax[lane];
+        HitPacket unused;
+        return blocked | traversePacket<true>(rays, active & ~blocked, tMax, unusedInstance, unused);
+    }
+
+    // Whether a hit at t of instance `instance` replaces the closest so far (at tMax, of
+    // Hit::instance `current`, kNothingYet before the first): on a tie the smaller
+    // instance (the own primitives: 0) stays, so the answer is the same in any visiting
+    // order, single rays or packets.
+    static constexpr uint32_t kNothingYet = 0xffffffffu;
+    static bool replaces(float t, uint32_t instance, float tMax, uint32_t current) {
+        return t < tMax || instance < current;
+    }
+
     // One instance: the ray in its object space, t in the world ray's units.
     template <bool kAnyHit>
     static bool intersectPlaced(const Placed& p, const Ray& ray, float& tMax, Hit& closest) {
         const Ray local{p.toObject.point(ray.org), p.toObject.vector(ray.dir), tMax};
         if (kAnyHit) return p.accel->occluded(local);
         Hit hit;
-        if (!p.accel->intersect(local, hit)) return false;
+        if (!p.accel->intersect(local, hit) || !replaces(hit.t, p.instance, tMax, closest.instance)) return false;
         hit.instance = p.instance;
         closest = hit;
         tMax = hit.t;
         return true;
+    }
+
+    // The lanes of `lanes` that go on into an instance, as one packet in its object space.
+    template <bool kAnyHit>
+    static PacketMask intersectPlacedPacket(const Placed& p, const RayPacket& rays, PacketMask lanes, float* tMax,
+                                            uint32_t* current, HitPacket& hits) {
+        RayPacket local;
+        for (uint32_t bits = lanes; bits != 0; bits &= bits - 1) {
+            const int lane = platform::lowestBit(bits);
+            const Ray ray = rays.ray(lane);
+            local.set(lane, Ray{p.toObject.point(ray.org), p.toObject.vector(ray.dir), tMax[lane]});
+        }
+        if (kAnyHit) return p.accel->occludedPacket(local, lanes);
+        HitPacket localHits;
+        PacketMask found = p.accel->intersectPacket(local, lanes, localHits);
+        for (uint32_t bits = found; bits != 0; bits &= bits - 1) {
+            const int lane = platform::lowestBit(bits);
+            Hit hit = localHits.hit(lane);
+            if (!replaces(hit.t, p.instance, tMax[lane], current[lane])) {
+                found &= ~(1u << lane);
+                continue;
+            }
+            hit.instance = p.instance;
+            hits.set(lane, hit);
+            tMax[lane] = hit.t;
+            current[lane] = p.instance;
+        }
+        return found;
+    }
+
+    // The top level for a packet: a node is visited by the lanes whose rays meet its
+    // box, the child that some lane enters first first. Returns the lanes that hit
+    // (kAnyHit: that are occluded, each dropping out when it is).
+    template <bool kAnyHit>
+    PacketMask traversePacket(const RayPacket& rays, PacketMask active, float* tMax, uint32_t* current,
+                              HitPacket& hits) const {
+        if (nodes_.empty() || active == 0) return 0;
+        std::optional<BoxRay> boxRays[kPacketSize];
+        for (uint32_t bits = active; bits != 0; bits &= bits - 1) {
+            const int lane = platform::lowestBit(bits);
+            boxRays[lane].emplace(rays.ray(lane));
+        }
+        // The lanes of `lanes` whose rays meet node's box, and the nearest entry.
+        const auto lanesIn = [&](const BvhNode& node, PacketMask lanes, float& nearest) {
+            PacketMask in = 0;
+            nearest = kInfinity;
+            for (uint32_t bits = lanes; bits != 0; bits &= bits - 1) {
+                const int lane = platform::lowestBit(bits);
+                float tEntry;
+                if (!hitBox(node.bounds, *boxRays[lane], cullDistance(tMax[lane]), tEntry)) continue;
+                in |= 1u << lane;
+                nearest = std::min(nearest, tEntry);
+            }
+            return in;
+        };
+        struct Deferred {
+            uint32_t node;
+            PacketMask lanes;
+        };
+        std::array<Deferred, kBvhMaxDepth + 1> stack;
+        size_t stackSize = 0;
+        float nearest;
+        const PacketMask rootLanes = lanesIn(nodes_[0], active, nearest);
+        if (rootLanes) stack[stackSize++] = Deferred{0, rootLanes};
+        PacketMask result = 0;
+        while (stackSize > 0) {
+            const Deferred entry = stack[--stackSize];
+            const PacketMask lanes = kAnyHit ? entry.lanes & ~result : entry.lanes;
+            if (lanes == 0) continue;
+            const BvhNode& node = nodes_[entry.node];
+            if (node.isLeaf()) {
+                for (uint32_t slot = node.first; slot < node.first + node.count; ++slot)
+                    result |= intersectPlacedPacket<kAnyHit>(placed_[slot], rays, kAnyHit ? lanes & ~result : lanes,
+                                                             tMax, current, hits);
+                continue;
+            }
+            float nearLeft, nearRight;
+            const PacketMask left = lanesIn(nodes_[node.first], lanes, nearLeft);
+            const PacketMask right = lanesIn(nodes_[node.first + 1], lanes, nearRight);
+            const bool leftFirst = nearLeft <= nearRight;
+            assert(stackSize + 2 <= stack.size());
+            const Deferred l{node.first, left}, r{node.first + 1, right};
+            if (leftFirst ? right : left) stack[stackSize++] = leftFirst ? r : l;
+            if (leftFirst ? left : right) stack[stackSize++] = leftFirst ? l : r;
+        }
+        return result;
     }
 
     // The binary BVH's traversal (accel/bvh.cpp): depth first, nearer child first, the

@@ -3,7 +3,8 @@
 // one more (built once, however many instances place it), and on top a binary BVH over
 // the instances' world boxes. A ray reaching an instance is moved into its object
 // space, direction not normalised, so t stays the world ray's parameter; the hit says
-// which instance (Hit::instance). Packets fall back to single rays.
+// which instance (Hit::instance). Packets go down the top level lane by lane and into
+// each instance as one packet, with the same answers as single rays.
 #pragma once
 #include <memory>
 
