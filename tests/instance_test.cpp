@@ -65,6 +65,16 @@ std::string ellipsoidObj(int rings, int segments) {
     return o.str();
 }
 
+// Draws in separate statements: argument evaluation order differs between compilers.
+Vec2 random2(Rng& rng) {
+    const float x = rng.next1D();
+    return Vec2(x, rng.next1D());
+}
+Vec3 random3(Rng& rng) {
+    const Vec2 xy = random2(rng);
+    return Vec3(xy, rng.next1D());
+}
+
 struct Placement {
     const char* options;  // the transform and material options of the line
     bool mirrors;         // `mesh` refuses a negative scale: loadObj places these directly
@@ -365,29 +375,58 @@ TEST_CASE("instances: the same image as the flattened scene, pixel by pixel") {
     test::checkQuadrantsAgree(test::mergedFilm(b), test::mergedFilm(a), "instanced vs flattened");
 }
 
+// Rays from random points toward random points of random placed triangles.
+std::vector<Ray> raysAtInstances(const Scene& scene, int count, float spread) {
+    Rng rng(5, 0, 0);
+    std::vector<Ray> rays;
+    for (int i = 0; i < count; ++i) {
+        const Instance& instance = scene.instances[std::min(scene.instances.size() - 1, size_t(rng.next1D() * scene.instances.size()))];
+        const Scene& proto = *scene.prototypes[instance.prototype];
+        const Triangle& tri = proto.triangles[std::min(proto.triangles.size() - 1, size_t(rng.next1D() * proto.triangles.size()))];
+        const float u1 = rng.next1D();
+        const Vec2 b = sampleUniformTriangle(Vec2(u1, rng.next1D()));
+        const Vec3 target = instance.toWorld.point((1.0f - b.x - b.y) * proto.positions[tri.v[0]] +
+                                                   b.x * proto.positions[tri.v[1]] + b.y * proto.positions[tri.v[2]]);
+        const Vec3 org = target + spread * (random3(rng) - Vec3(0.5f));
+        rays.push_back(Ray{org, glm::normalize(target - org)});
+    }
+    return rays;
+}
+
 TEST_CASE("instances: rays leaving an instance's surface never find it again") {
     ScratchDir dir;
     writeBlob(dir);
-    const Scene inst = instancedScene(dir);
-    const std::unique_ptr<Accel> accel = buildAccel(inst);
-    Rng rng(11, 0, 0);
-    int spawned = 0, again = 0;
-    for (const Ray& ray : testRays(flattenedScene(dir), 3000)) {
-        Hit hit;
-        if (!accel->intersect(ray, hit) || !hit.onInstance()) continue;
-        const SurfacePoint sp = surfaceAt(inst, ray, hit);
-        for (int k = 0; k < 4; ++k) {
-            const float u1 = rng.next1D();
-            const Vec3 w = sampleUniformSphere(Vec2(u1, rng.next1D()));  // both sides
-            Hit next;
-            ++spawned;
-            if (accel->intersect(Ray{offsetRayOrigin(sp.p, sp.pError, sp.ng, w), w}, next) &&
-                next.instance == hit.instance && next.prim == hit.prim)
-                ++again;
+    Scene scene = instancedScene(dir);
+    // Near the origin at scale 1, then 300 times larger and 2e4 from the origin, where
+    // the transforms round far more than the triangle test's bound on t.
+    for (const float scale : {1.0f, 300.0f}) {
+        CAPTURE(scale);
+        if (scale > 1.0f)
+            for (Instance& i : scene.instances) {
+                Affine a = i.toWorld;
+                a.linear *= scale;
+                a.translation = scale * a.translation + Vec3(2e4f, -1e4f, 5e3f);
+                i = makeInstance(i.prototype, a, i.material);
+            }
+        const std::unique_ptr<Accel> accel = buildAccel(scene);
+        Rng rng(11, 0, 0);
+        int spawned = 0, again = 0;
+        for (const Ray& ray : raysAtInstances(scene, 3000, 8.0f * scale)) {
+            Hit hit;
+            if (!accel->intersect(ray, hit) || !hit.onInstance()) continue;
+            const SurfacePoint sp = surfaceAt(scene, ray, hit);
+            for (int k = 0; k < 4; ++k) {
+                const Vec3 w = sampleUniformSphere(random2(rng));  // both sides
+                Hit next;
+                ++spawned;
+                if (accel->intersect(Ray{offsetRayOrigin(sp.p, sp.pError, sp.ng, w), w}, next) &&
+                    next.instance == hit.instance && next.prim == hit.prim)
+                    ++again;
+            }
         }
+        CHECK(spawned > 8000);
+        CHECK(again == 0);
     }
-    CHECK(spawned > 4000);
-    CHECK(again == 0);
 }
 
 TEST_CASE("instances: an emitting instance is flattened, mirrored ones with their fronts kept") {
