@@ -105,7 +105,7 @@ bool benchScene(const std::string& name, const Scene& scene, int size) {
     const int allThreads = platform::hardwareThreads();
     std::printf("\n### %s: %zu triangles, %zu spheres", name.c_str(), triangles, scene.spheres.size());
     if (!scene.instances.empty())
-        std::printf(" (%zu instances, two-level BVH, packets traced as single rays)", scene.instances.size());
+        std::printf(" (%zu instances, two-level BVH)", scene.instances.size());
     std::printf("\n\n");
     // Built on 1 thread, then on all (the trees must be the same); the latter are traced.
     const std::vector<std::unique_ptr<Accel>> serial = buildAll(scene, 1);
