@@ -1,11 +1,10 @@
 // The scalar binary BVH (AccelLayout::binary): a binned-SAH tree (bvh_build.h) over the
 // scene's triangles and spheres, traversed near child first with an explicit stack.
-#include <array>
 #include <cassert>
 #include <cmath>
 
 #include "accel/binary_bvh.h"
-#include "accel/box_ray.h"
+#include "accel/binary_traverse.h"
 #include "accel/bvh_build.h"
 #include "accel/primitives.h"
 #include "accel/slab_test.h"
@@ -127,9 +126,7 @@ bool BvhAccel::intersectLeaf(const BvhNode& leaf, const Ray& ray, const Watertig
     return found;
 }
 
-// Depth first, nearer child first; the farther one waits on the stack with its
-// entry distance, and is skipped on its turn if a closer hit has been found since.
-// A node at level L has at most L - 1 deferred siblings, so depth entries suffice.
+// traverseBinary (accel/binary_traverse.h) with the leaves' triangles and spheres.
 template <bool kAnyHit>
 bool BvhAccel::traverse(const Ray& ray, float tMax, Hit& closest) const {
     if (nodes_.empty()) return false;
@@ -137,43 +134,9 @@ bool BvhAccel::traverse(const Ray& ray, float tMax, Hit& closest) const {
     float tEntry;
     if (!hitBox(nodes_[0].bounds, boxRay, cullDistance(tMax), tEntry)) return false;
     const WatertightRay triangleRay(ray.org, ray.dir);
-
-    struct Deferred {
-        uint32_t node;
-        float tEntry;
-    };
-    std::array<Deferred, kBvhMaxDepth> stack;
-    size_t stackSize = 0;
-    bool found = false;
-    uint32_t nodeIndex = 0;
-    for (;;) {
-        const BvhNode& node = nodes_[nodeIndex];
-        if (node.isLeaf()) {
-            if (intersectLeaf<kAnyHit>(node, ray, triangleRay, tMax, closest)) {
-                if (kAnyHit) return true;
-                found = true;
-            }
-        } else {
-            float tLeft, tRight;
-            const bool hitLeft = hitBox(nodes_[node.first].bounds, boxRay, cullDistance(tMax), tLeft);
-            const bool hitRight = hitBox(nodes_[node.first + 1].bounds, boxRay, cullDistance(tMax), tRight);
-            if (hitLeft && hitRight) {
-                const bool leftFirst = tLeft <= tRight;
-                assert(stackSize < stack.size());
-                stack[stackSize++] = leftFirst ? Deferred{node.first + 1, tRight} : Deferred{node.first, tLeft};
-                nodeIndex = leftFirst ? node.first : node.first + 1;
-                continue;
-            }
-            if (hitLeft || hitRight) {
-                nodeIndex = hitLeft ? node.first : node.first + 1;
-                continue;
-            }
-        }
-        do {
-            if (stackSize == 0) return found;
-        } while (stack[--stackSize].tEntry > cullDistance(tMax));
-        nodeIndex = stack[stackSize].node;
-    }
+    return traverseBinary<kAnyHit>(nodes_.data(), boxRay, tMax, [&](const BvhNode& leaf) {
+        return intersectLeaf<kAnyHit>(leaf, ray, triangleRay, tMax, closest);
+    });
 }
 
 }  // namespace

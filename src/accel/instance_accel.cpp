@@ -5,7 +5,7 @@
 #include <cassert>
 #include <optional>
 
-#include "accel/box_ray.h"
+#include "accel/binary_traverse.h"
 #include "accel/bvh_build.h"
 #include "core/spawn.h"
 #include "platform/simd.h"
@@ -250,50 +250,21 @@ private:
         return result;
     }
 
-    // The binary BVH's traversal (accel/bvh.cpp): depth first, nearer child first, the
-    // farther one deferred with its entry distance.
+    // traverseBinary (accel/binary_traverse.h) over the instances' boxes.
     template <bool kAnyHit>
     bool traverse(const Ray& ray, float tMax, Hit& closest) const {
         const BoxRay boxRay(ray);
         float tEntry;
         if (nodes_.empty() || !hitBox(nodes_[0].bounds, boxRay, cullDistance(tMax), tEntry)) return false;
-        struct Deferred {
-            uint32_t node;
-            float tEntry;
-        };
-        std::array<Deferred, kBvhMaxDepth> stack;
-        size_t stackSize = 0;
-        bool found = false;
-        uint32_t nodeIndex = 0;
-        for (;;) {
-            const BvhNode& node = nodes_[nodeIndex];
-            if (node.isLeaf()) {
-                for (uint32_t slot = node.first; slot < node.first + node.count; ++slot) {
-                    if (!intersectPlaced<kAnyHit>(placed_[slot], ray, tMax, closest)) continue;
-                    if (kAnyHit) return true;
-                    found = true;
-                }
-            } else {
-                float tLeft, tRight;
-                const bool hitLeft = hitBox(nodes_[node.first].bounds, boxRay, cullDistance(tMax), tLeft);
-                const bool hitRight = hitBox(nodes_[node.first + 1].bounds, boxRay, cullDistance(tMax), tRight);
-                if (hitLeft && hitRight) {
-                    const bool leftFirst = tLeft <= tRight;
-                    assert(stackSize < stack.size());
-                    stack[stackSize++] = leftFirst ? Deferred{node.first + 1, tRight} : Deferred{node.first, tLeft};
-                    nodeIndex = leftFirst ? node.first : node.first + 1;
-                    continue;
-                }
-                if (hitLeft || hitRight) {
-                    nodeIndex = hitLeft ? node.first : node.first + 1;
-                    continue;
-                }
+        return traverseBinary<kAnyHit>(nodes_.data(), boxRay, tMax, [&](const BvhNode& leaf) {
+            bool found = false;
+            for (uint32_t slot = leaf.first; slot < leaf.first + leaf.count; ++slot) {
+                if (!intersectPlaced<kAnyHit>(placed_[slot], ray, tMax, closest)) continue;
+                if (kAnyHit) return true;
+                found = true;
             }
-            do {
-                if (stackSize == 0) return found;
-            } while (stack[--stackSize].tEntry > cullDistance(tMax));
-            nodeIndex = stack[stackSize].node;
-        }
+            return found;
+        });
     }
 
     std::unique_ptr<Accel> own_;  // the scene's own primitives; null when it has none
