@@ -27,22 +27,15 @@
 #include "platform/simd.h"
 #include "platform/threads.h"
 #include "scene/input_error.h"
+#include "random_draws.h"
 
 using namespace rt;
 
 namespace {
 
-// Draws in separate statements: the order in which function arguments are
-// evaluated differs between compilers, and the tests must not.
-Vec2 random2(Rng& rng) {
-    const float x = rng.next1D();
-    return Vec2(x, rng.next1D());
-}
-Vec3 random3(Rng& rng) {
-    const Vec2 xy = random2(rng);
-    return Vec3(xy, rng.next1D());
-}
-Vec3 randomDirection(Rng& rng) { return sampleUniformSphere(random2(rng)); }
+using test::random2;
+using test::random3;
+using test::randomDirection;
 
 // ---- The reference -------------------------------------------------------------
 

@@ -307,12 +307,7 @@ TEST_CASE("a constant environment map: the image of the constant background") {
     test::RenderJob job;
     job.spp = 4;
     job.threads = 2;
-    const std::vector<Film> a = test::renderBatches(background, job, 16);
-    job.seed = 500;
-    const std::vector<Film> b = test::renderBatches(environment, job, 16);
-    test::checkQuadrantsAgree(test::mergedFilm(a), test::mergedFilm(b), "constant map against background");
-    test::checkImagesAgree(test::meanOfBatches(b), test::meanOfBatches(a),
-                           "constant map against background, per pixel");
+    test::checkScenesAgree(background, environment, job, 500, "constant map against background");
 }
 
 TEST_CASE("white furnace: a white convex object under a constant white map vanishes") {

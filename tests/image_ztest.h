@@ -233,4 +233,15 @@ inline void checkImagesAgree(const MeanImage& image, const MeanImage& reference,
     CHECK(r.pass());
 }
 
+// Two scenes that must give the same image within the noise: 16 batches of each (seeds
+// from job.seed for a, from otherSeed for b), compared per quadrant and per pixel.
+inline void checkScenesAgree(const Scene& a, const Scene& b, RenderJob job, uint64_t otherSeed,
+                             const std::string& what) {
+    const std::vector<Film> filmsA = renderBatches(a, job, 16);
+    job.seed = otherSeed;
+    const std::vector<Film> filmsB = renderBatches(b, job, 16);
+    checkQuadrantsAgree(mergedFilm(filmsA), mergedFilm(filmsB), what);
+    checkImagesAgree(meanOfBatches(filmsB), meanOfBatches(filmsA), what + ", per pixel");
+}
+
 }  // namespace rt::test

@@ -22,6 +22,7 @@
 #include "core/spawn.h"
 #include "core/warp.h"
 #include "image_ztest.h"
+#include "random_draws.h"
 #include "light/light_set.h"
 #include "render_harness.h"
 #include "scene/features.h"
@@ -37,6 +38,9 @@
 namespace rt {
 namespace {
 
+using test::random2;
+using test::random3;
+using test::randomDirection;
 using test::ScratchDir;
 
 // An off-centre ellipsoid with its true normals as `vn`: no symmetry a mirror could
@@ -63,16 +67,6 @@ std::string ellipsoidObj(int rings, int segments) {
             if (i + 1 < rings) o << "f " << a << "//" << a << ' ' << c << "//" << c << ' ' << b << "//" << b << "\n";
         }
     return o.str();
-}
-
-// Draws in separate statements: argument evaluation order differs between compilers.
-Vec2 random2(Rng& rng) {
-    const float x = rng.next1D();
-    return Vec2(x, rng.next1D());
-}
-Vec3 random3(Rng& rng) {
-    const Vec2 xy = random2(rng);
-    return Vec3(xy, rng.next1D());
 }
 
 struct Placement {
@@ -164,13 +158,11 @@ std::vector<Ray> testRays(const Scene& flat, int count) {
         Vec3 org;
         for (int a = 0; a < 3; ++a) org[a] = -4.0f + 8.0f * rng.next1D();
         if (i % 3 == 0) {
-            const float u1 = rng.next1D();
-            rays.push_back(Ray{org, sampleUniformSphere(Vec2(u1, rng.next1D()))});
+            rays.push_back(Ray{org, randomDirection(rng)});
             continue;
         }
         const Triangle& tri = flat.triangles[std::min(flat.triangles.size() - 1, size_t(rng.next1D() * flat.triangles.size()))];
-        const float u1 = rng.next1D();
-        const Vec2 b = sampleUniformTriangle(Vec2(u1, rng.next1D()));
+        const Vec2 b = sampleUniformTriangle(random2(rng));
         const Vec3 target = (1.0f - b.x - b.y) * flat.positions[tri.v[0]] + b.x * flat.positions[tri.v[1]] +
                             b.y * flat.positions[tri.v[2]];
         rays.push_back(Ray{org, glm::normalize(target - org)});
@@ -368,11 +360,7 @@ TEST_CASE("instances: the same image as the flattened scene, pixel by pixel") {
     test::RenderJob job;
     job.spp = 4;
     job.threads = 2;
-    const std::vector<Film> a = test::renderBatches(inst, job, 16);
-    job.seed = 1001;
-    const std::vector<Film> b = test::renderBatches(flat, job, 16);
-    test::checkImagesAgree(test::meanOfBatches(a), test::meanOfBatches(b), "instanced vs flattened");
-    test::checkQuadrantsAgree(test::mergedFilm(b), test::mergedFilm(a), "instanced vs flattened");
+    test::checkScenesAgree(flat, inst, job, 1001, "instanced against flattened");
 }
 
 // Rays from random points toward random points of random placed triangles.
@@ -383,8 +371,7 @@ std::vector<Ray> raysAtInstances(const Scene& scene, int count, float spread) {
         const Instance& instance = scene.instances[std::min(scene.instances.size() - 1, size_t(rng.next1D() * scene.instances.size()))];
         const Scene& proto = *scene.prototypes[instance.prototype];
         const Triangle& tri = proto.triangles[std::min(proto.triangles.size() - 1, size_t(rng.next1D() * proto.triangles.size()))];
-        const float u1 = rng.next1D();
-        const Vec2 b = sampleUniformTriangle(Vec2(u1, rng.next1D()));
+        const Vec2 b = sampleUniformTriangle(random2(rng));
         const Vec3 target = instance.toWorld.point((1.0f - b.x - b.y) * proto.positions[tri.v[0]] +
                                                    b.x * proto.positions[tri.v[1]] + b.y * proto.positions[tri.v[2]]);
         const Vec3 org = target + spread * (random3(rng) - Vec3(0.5f));
@@ -416,7 +403,7 @@ TEST_CASE("instances: rays leaving an instance's surface never find it again") {
             if (!accel->intersect(ray, hit) || !hit.onInstance()) continue;
             const SurfacePoint sp = surfaceAt(scene, ray, hit);
             for (int k = 0; k < 4; ++k) {
-                const Vec3 w = sampleUniformSphere(random2(rng));  // both sides
+                const Vec3 w = randomDirection(rng);  // both sides
                 Hit next;
                 ++spawned;
                 if (accel->intersect(Ray{offsetRayOrigin(sp.p, sp.pError, sp.ng, w), w}, next) &&
