@@ -113,6 +113,29 @@ if grep -q '"environment": [1-9]' sky.json; then ok; else bad "stats JSON: envir
 "$render" sky.scene --spp 4 --width 12 --height 12 --environment-sampling uniform --resume sky.film -o r.pfm --quiet 2>stderr.txt
 rc=$?
 if [ $rc -eq 2 ] && grep -q "refusing to resume" stderr.txt; then ok; else bad "resume across --environment-sampling: rc $rc $(cat stderr.txt)"; fi
+# Instances: --explain and the stats JSON count them (the emitting one flattened), a moved
+# placement is another scene to a checkpoint, and radiosity refuses them in one line.
+cp "$scenes/meshes/star-prism.obj" "$scenes/meshes/star-prism.mtl" .
+inst() {
+    printf 'camera eye 0 1 -4 target 0 0 2 fov 60\nmaterial white kd 0.5\nmaterial lamp ke 4\n'
+    printf 'quad -3 3 0  3 3 0  3 3 5  -3 3 5 lamp\ninstance star-prism.obj translate %s 0 2\n' "$1"
+    printf 'instance star-prism.obj material white scale -1.5 translate 1.5 0 2\n'
+    printf 'instance star-prism.obj material lamp scale 0.5 translate -1.5 0 2\n'
+}
+inst 0 >inst.scene
+inst 0.25 >moved.scene
+"$render" inst.scene --explain >explain.txt 2>&1
+if grep -q "instances: 2 placing 72 triangles" explain.txt && grep -q "1 emitting instances flattened" explain.txt
+then ok; else bad "--explain with instances: $(cat explain.txt)"; fi
+"$render" inst.scene --spp 2 --width 12 --height 12 -o inst.png -o inst.film --stats inst.json --quiet 2>stderr.txt
+if [ -s inst.png ] && grep -q '"instances": 2, "instanced_triangles": 72, "instances_flattened": 1' inst.json
+then ok; else bad "render with instances: $(cat stderr.txt) $(cat inst.json)"; fi
+"$render" moved.scene --spp 4 --width 12 --height 12 --resume inst.film -o r.pfm --quiet 2>stderr.txt
+rc=$?
+if [ $rc -eq 2 ] && grep -q "refusing to resume" stderr.txt; then ok; else bad "resume a moved instance: rc $rc $(cat stderr.txt)"; fi
+expect_error "radiosity with instances" "radiosity: the scene has instances" inst.scene --integrator radiosity
+expect_error "stochastic radiosity with instances" "radiosity: the scene has instances" inst.scene \
+    --integrator radiosity-stochastic
 if grep -q '"spp": 2' a.json && grep -q '"nonfinite_dropped": 0' a.json; then ok; else bad "stats JSON"; fi
 "$render" cornell --spp 1 --width 8 --height 8 --sampler independent --seed 7 -o s.png --stats s.json --quiet 2>/dev/null
 if grep -q '"sampler": "independent"' s.json && grep -q '"seed": 7' s.json && grep -q '"sampler": "sobol"' a.json
