@@ -1,5 +1,8 @@
 #include "scene/recenter.h"
 
+#include <algorithm>
+#include <vector>
+
 namespace rt {
 
 bool geometryBounds(const Scene& scene, Vec3& lo, Vec3& hi) {
@@ -13,6 +16,22 @@ bool geometryBounds(const Scene& scene, Vec3& lo, Vec3& hi) {
     for (const Sphere& s : scene.spheres) {
         lo = glm::min(lo, s.center - Vec3(s.radius));
         hi = glm::max(hi, s.center + Vec3(s.radius));
+    }
+    // Instances: their triangles' vertices placed, so the box is the flattened scene's.
+    std::vector<std::vector<uint32_t>> used(scene.prototypes.size());
+    for (const Instance& instance : scene.instances) {
+        const Scene& proto = *scene.prototypes[instance.prototype];
+        std::vector<uint32_t>& vertices = used[instance.prototype];
+        if (vertices.empty()) {
+            for (const Triangle& tri : proto.triangles) vertices.insert(vertices.end(), tri.v.begin(), tri.v.end());
+            std::sort(vertices.begin(), vertices.end());
+            vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+        }
+        for (const uint32_t v : vertices) {
+            const Vec3 p = instance.toWorld.point(proto.positions[v]);
+            lo = glm::min(lo, p);
+            hi = glm::max(hi, p);
+        }
     }
     return lo.x <= hi.x && lo.y <= hi.y && lo.z <= hi.z;
 }
@@ -33,6 +52,11 @@ Vec3 moveToRenderOrigin(Scene& scene) {
     for (Vec3& p : scene.positions) p -= origin;
     for (Sphere& s : scene.spheres) s.center -= origin;
     for (PointLight& l : scene.pointLights) l.position -= origin;
+    for (Instance& instance : scene.instances) {  // the prototypes stay in their own space
+        Affine toWorld = instance.toWorld;
+        toWorld.translation -= origin;
+        instance = makeInstance(instance.prototype, toWorld, instance.material);
+    }
     scene.camera.eye -= origin;
     return origin;
 }

@@ -11,7 +11,7 @@ struct SurfacePoint {
     Vec3 ng;            // unit geometric normal: triangle winding, or sphere outward
     Vec3 ns;            // unit shading normal, in ng's hemisphere (ng when flat)
     uint32_t material = 0;
-    uint32_t prim = 0;
+    uint32_t prim = 0;  // kNoPrimitive on an instance (scene/instance.h): never a light
 };
 
 // The surface point of a valid hit of ray.
@@ -22,6 +22,10 @@ float primitiveArea(const Scene& scene, uint32_t prim);
 
 // The material of a valid hit, surfaceAt(...).material without the rest of the point.
 inline uint32_t materialAt(const Scene& scene, const Hit& hit) {
+    if (hit.onInstance()) {
+        const Instance& instance = scene.instances[hit.instanceIndex()];
+        return instance.materialOf(scene.prototypes[instance.prototype]->triangles[hit.prim]);
+    }
     return hit.prim < scene.triangles.size() ? scene.triangles[hit.prim].material
                                              : scene.spheres[hit.prim - scene.triangles.size()].material;
 }
