@@ -132,7 +132,7 @@ cli-test: $(BUILD)/render $(MPI_BIN)
 # radiosity solve, reports and the app keep libm. NM: the target's nm (make test-cross).
 NM ?= nm
 LOOP_OBJ := $(addprefix $(BUILD)/obj/src/,render/renderer.o render/tile_render.o render/streamed_render.o \
-    render/camera.o render/film.o core/warp.o core/distribution.o material/bsdf.o light/light_set.o \
+    render/camera.o render/film.o core/warp.o core/distribution.o material/bsdf.o material/microfacet_bsdf.o light/light_set.o \
     light/light_tree.o light/environment_light.o scene/environment.o accel/accel.o accel/bvh.o \
     accel/wide_bvh.o $(patsubst %,integrator/%.o,kernel path pt_uniform direct_light whitted local \
     distributed radiosity))

@@ -8,6 +8,7 @@ struct FeatureText {
     KernelFeature feature;
     const char* nameWithout;  // in kernelName when the feature is left out
     Omission omission;
+    unsigned within = 0;      // the feature this one builds on: without that one, the name says enough
 };
 
 const FeatureText kFeatureTexts[] = {
@@ -16,6 +17,9 @@ const FeatureText kFeatureTexts[] = {
     {kKernelDeltaOrBackground, "area-lights",
      {"point, directional and background light paths", "the lights are area emitters only"}},
     {kKernelLightChoice, "one-light", {"light selection per shadow ray", "the scene has exactly one light"}},
+    {kKernelMicrofacet, "smooth",
+     {"GGX microfacet lobes (rough mirror, rough glass, metallic-roughness)", "no material is rough or metallic-roughness"},
+     kKernelFullBsdf},
 };
 
 }  // namespace
@@ -25,13 +29,15 @@ unsigned kernelNeeds(const Features& f) {
     if (f.glossy || f.specular()) needs |= kKernelFullBsdf;
     if (f.deltaLights() || f.background || f.environment) needs |= kKernelDeltaOrBackground;
     if (f.lightCount != 1) needs |= kKernelLightChoice;
+    if (f.microfacet) needs |= kKernelMicrofacet | kKernelFullBsdf;
     return needs;
 }
 
 std::string kernelName(unsigned kernel) {
     std::string name;
     for (const FeatureText& t : kFeatureTexts)
-        if (!(kernel & t.feature)) name += (name.empty() ? "" : "+") + std::string(t.nameWithout);
+        if (!(kernel & t.feature) && (kernel & t.within) == t.within)
+            name += (name.empty() ? "" : "+") + std::string(t.nameWithout);
     return name.empty() ? "generic" : name;
 }
 

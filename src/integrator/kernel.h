@@ -15,16 +15,22 @@ enum KernelFeature : unsigned {
     kKernelFullBsdf = 1u << 0,       // Phong, mirror or glass lobes: the general Bsdf; else DiffuseBsdf
     kKernelDeltaOrBackground = 1u << 1,  // point, directional or background lights (else area lights only)
     kKernelLightChoice = 1u << 2,    // not exactly one light: a light is selected per shadow ray
+    kKernelMicrofacet = 1u << 3,     // GGX lobes (MicrofacetBsdf), on top of the general Bsdf: needs kKernelFullBsdf
 };
-constexpr unsigned kGenericKernel = kKernelFullBsdf | kKernelDeltaOrBackground | kKernelLightChoice;
+constexpr unsigned kGenericKernel = kKernelFullBsdf | kKernelDeltaOrBackground | kKernelLightChoice | kKernelMicrofacet;
+
+// Whether a mask is a kernel: the microfacet lobes only come with the general Bsdf.
+constexpr bool isKernel(unsigned kernel) { return !(kernel & kKernelMicrofacet) || (kernel & kKernelFullBsdf); }
 
 // The features this build's kernels are compiled with: all of them, unless a build for a
 // small target leaves some out (make KERNEL_FEATURES=MASK, bench/README.md). Only the
 // kernels within it are instantiated; a scene that needs more is refused.
 #ifndef RT_KERNEL_FEATURES
-#define RT_KERNEL_FEATURES 7
+#define RT_KERNEL_FEATURES 15
 #endif
-constexpr unsigned kCompiledKernelFeatures = (RT_KERNEL_FEATURES) & kGenericKernel;
+constexpr unsigned kRequestedKernelFeatures = (RT_KERNEL_FEATURES) & kGenericKernel;
+constexpr unsigned kCompiledKernelFeatures =
+    isKernel(kRequestedKernelFeatures) ? kRequestedKernelFeatures : kRequestedKernelFeatures & ~kKernelMicrofacet;
 
 // The features of features' scene that a path-tracing kernel must have.
 unsigned kernelNeeds(const Features& features);

@@ -10,6 +10,7 @@
 #include "integrator/shadow_ray.h"
 #include "material/bsdf.h"
 #include "material/diffuse_bsdf.h"
+#include "material/microfacet_bsdf.h"
 #include "scene/surface.h"
 
 namespace rt {
@@ -30,7 +31,8 @@ class PathIntegrator final : public CameraPathIntegrator {
     static constexpr bool kFullBsdf = Kernel & kKernelFullBsdf;
     static constexpr bool kDeltaOrBackground = Kernel & kKernelDeltaOrBackground;
     static constexpr bool kLightChoice = Kernel & kKernelLightChoice;
-    using BsdfType = std::conditional_t<kFullBsdf, Bsdf, DiffuseBsdf>;
+    static constexpr bool kMicrofacet = Kernel & kKernelMicrofacet;
+    using BsdfType = std::conditional_t<kMicrofacet, MicrofacetBsdf, std::conditional_t<kFullBsdf, Bsdf, DiffuseBsdf>>;
 
 public:
     PathIntegrator(LightStrategy strategy, const SceneView& view, const IntegratorSettings& settings)
@@ -194,7 +196,7 @@ namespace {
 template <unsigned Kernel>
 void makeIfCompiled(unsigned kernel, LightStrategy strategy, const SceneView& view, const IntegratorSettings& settings,
                     std::unique_ptr<Integrator>& made) {
-    if constexpr ((Kernel & ~kCompiledKernelFeatures) == 0)
+    if constexpr ((Kernel & ~kCompiledKernelFeatures) == 0 && isKernel(Kernel))
         if (kernel == Kernel) made = std::make_unique<PathIntegrator<Kernel>>(strategy, view, settings);
 }
 

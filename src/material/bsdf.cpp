@@ -17,7 +17,7 @@ constexpr float kOneMinusEpsilon = 0x1.fffffep-1f;
 }  // namespace
 
 Bsdf::Bsdf(const Material& material, const Vec3& geometricNormal, const Vec3& shadingNormal,
-           const Vec3& wo)
+           const Vec3& wo, bool withoutMicrofacet)
     : m_(material), wo_(wo) {
     const SurfaceSide side(geometricNormal, shadingNormal, wo);
     const float cosGeometric = side.cosGeometric;
@@ -28,15 +28,18 @@ Bsdf::Bsdf(const Material& material, const Vec3& geometricNormal, const Vec3& sh
     // Selection proportional to each lobe's largest reflectance (SmallVCM
     // GetComponentProbabilities without the Fresnel split, which sampleSpecular does).
     const bool glossyOn = std::fabs(cosGeometric) > kEpsCosine;
+    const bool withKd = !(withoutMicrofacet && m_.metallicRoughness());
+    const bool withKm = !(withoutMicrofacet && m_.roughSpecular());
     float lobeWeight[kLobeCount];
-    lobeWeight[kDiffuse] = glossyOn ? maxOf(0.0f, maxComponent(m_.kd)) : 0.0f;
+    lobeWeight[kDiffuse] = glossyOn && withKd ? maxOf(0.0f, maxComponent(m_.kd)) : 0.0f;
     lobeWeight[kPhong] = glossyOn ? maxOf(0.0f, maxComponent(m_.ks)) : 0.0f;
-    lobeWeight[kSpecular] = maxOf(0.0f, maxComponent(m_.km));
+    lobeWeight[kSpecular] = withKm ? maxOf(0.0f, maxComponent(m_.km)) : 0.0f;
     totalWeight_ = lobeWeight[kDiffuse] + lobeWeight[kPhong] + lobeWeight[kSpecular];
     for (int l = 0; l < kLobeCount; ++l)
         lobeProb_[l] = totalWeight_ > 0.0f ? lobeWeight[l] / totalWeight_ : 0.0f;
 
-    continuation_ = minOf(1.0f, maxOf(0.0f, maxComponent(m_.kd + m_.ks + m_.km)));
+    const Spectrum rho = (withKd ? m_.kd : Spectrum(0.0f)) + m_.ks + (withKm ? m_.km : Spectrum(0.0f));
+    continuation_ = minOf(1.0f, maxOf(0.0f, maxComponent(rho)));
     // Only the Phong lobe uses its axis.
     if (lobeProb_[kPhong] > 0.0f) mirrorDir_ = glm::normalize(reflect(wo, frame_.n));
 }

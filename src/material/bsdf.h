@@ -51,9 +51,11 @@ struct BsdfSample {
 class Bsdf {
 public:
     // geometricNormal and shadingNormal are unit; they may face either way, the
-    // Bsdf works out the side from wo.
+    // Bsdf works out the side from wo. withoutMicrofacet leaves out what MicrofacetBsdf
+    // (material/microfacet_bsdf.h) renders itself: a rough km, and kd of a
+    // metallic-roughness material. Without it they are the smooth km and a diffuse kd.
     Bsdf(const Material& material, const Vec3& geometricNormal, const Vec3& shadingNormal,
-         const Vec3& wo);
+         const Vec3& wo, bool withoutMicrofacet = false);
 
     // f(wi, wo) |cos(theta_i)| summed over the non-delta lobes; *pdfW (if given) is the
     // density with which sample() returns wi through a non-delta lobe, lobe choice included.
@@ -67,12 +69,16 @@ public:
     // Whether some lobe is not a delta: only then can light sampling reach it.
     bool hasNonDelta() const { return lobeProb_[kDiffuse] + lobeProb_[kPhong] > 0.0f; }
     bool isBlack() const { return totalWeight_ <= 0.0f; }
+    // The sum of the lobes' selection weights (the largest reflectance of each).
+    float selectionWeight() const { return totalWeight_; }
 
     // The reflectance rho used as the Russian-roulette survival probability of the
     // lecture: max over channels of kd + ks + km, at most 1.
     float continuationProbability() const { return continuation_; }
 
     const Frame& frame() const { return frame_; }
+    const Vec3& geometricNormal() const { return geometricNormal_; }  // flipped to the side of wo
+    bool outside() const { return outside_; }  // wo on the front side of the un-flipped geometric normal
 
 private:
     enum Lobe { kDiffuse, kPhong, kSpecular, kLobeCount };

@@ -11,9 +11,11 @@ namespace rt {
 namespace {
 
 void addLobes(const Material& m, Features& f) {
-    f.diffuse = f.diffuse || !isBlack(m.kd);
+    // A metal's kd is its specular colour.
+    f.diffuse = f.diffuse || (!isBlack(m.kd) && !(m.metallicRoughness() && m.metallic >= 1.0f));
     f.glossy = f.glossy || !isBlack(m.ks);
     if (!isBlack(m.km)) (m.ior > 0.0f ? f.dielectric : f.mirror) = true;
+    f.microfacet = f.microfacet || m.microfacet();
 }
 
 // The names whose flag is set, comma-separated; "none" if no flag is.
@@ -83,7 +85,8 @@ std::vector<Omission> storageOmissions(const Features& f) {
 }
 
 std::string bsdfKindsText(const Features& f) {
-    return namesOf({{f.diffuse, "diffuse"}, {f.glossy, "glossy"}, {f.mirror, "mirror"}, {f.dielectric, "dielectric"}});
+    return namesOf({{f.diffuse, "diffuse"}, {f.glossy, "glossy"}, {f.mirror, "mirror"}, {f.dielectric, "dielectric"},
+                    {f.microfacet, "microfacet"}});
 }
 
 std::string lightKindsText(const Features& f) {

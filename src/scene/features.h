@@ -19,6 +19,7 @@ struct Features {
     bool glossy = false;      // ks, the Phong lobe
     bool mirror = false;      // km with ior <= 0
     bool dielectric = false;  // km with ior > 0 (Fresnel, refraction)
+    bool microfacet = false;  // GGX lobes: a rough km, or a metallic-roughness material
     // Lights, as the light set counts them (power > 0, duplicate emitters once).
     bool areaTriangles = false;
     bool areaSpheres = false;

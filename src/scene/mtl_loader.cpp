@@ -19,6 +19,16 @@ bool isTextureKey(std::string_view key) {
            key == "refl" || key == "norm";
 }
 
+// The PBR extension's keys we do not map (clearcoat, sheen, anisotropy).
+bool isUnsupportedPbrKey(std::string_view key) {
+    return key == "Pc" || key == "Pcr" || key == "Ps" || key == "aniso" || key == "anisor";
+}
+
+// Unknown to tinyobjloader, so it keeps them in material_t::unknown_parameter: whether the
+// material gave Pr or Pm at all (their value 0 is also tinyobjloader's default).
+constexpr const char* kRoughnessSeen = "rt-Pr-given";
+constexpr const char* kMetallicSeen = "rt-Pm-given";
+
 float singleNumber(WordCursor& in) {
     const float x = in.number();
     in.expectEnd();
@@ -63,6 +73,21 @@ public:
             if (model < 0 || model > 10)
                 return replaced(in, "illum " + std::to_string(model) + " is not a model (0 to 10); using 2",
                                 "illum 2");
+        } else if (key == "Pr" || key == "Pm") {
+            // The MTL PBR extension (Exocortex 2016, as Blender writes it): roughness, metallic.
+            const float x = singleNumber(in);
+            const char* seen = key == "Pr" ? kRoughnessSeen : kMetallicSeen;
+            if (!(x >= 0.0f && x <= 1.0f)) {
+                const std::string used = x < 0.0f ? "0" : "1";
+                return replaced(in, std::string(key) + " " + formatNumber(x) + " is outside [0, 1]; using " + used,
+                                std::string(key) + " " + used + "\n" + seen + " 1");
+            }
+            return std::string(line) + "\n" + seen + " 1";
+        } else if (isUnsupportedPbrKey(key)) {
+            // Exporters write 0 for these on every material: only a non-zero one is news.
+            if (singleNumber(in) != 0.0f)
+                return replaced(in, std::string(key) + " is not supported (no clearcoat, sheen or anisotropy); ignored",
+                                "#");
         } else if (isTextureKey(key)) {
             texturesSeen_ = true;
         }
@@ -180,9 +205,21 @@ Material toMaterial(const tinyobj::material_t& mtl, const std::string& objPath,
         // Ni defaults to 1 in tinyobjloader, where glass would be invisible.
         if (mtl.ior < 1.0f) warn("Ni " + formatNumber(mtl.ior) + " below 1 on glass; using 1.5");
         m.ior = mtl.ior > 1.0f ? mtl.ior : 1.5f;
+        m.roughness = mtl.roughness;  // Pr: rough glass
+        if (mtl.unknown_parameter.count(kMetallicSeen) && mtl.metallic > 0.0f)
+            warn("Pm on glass (illum " + std::to_string(model) + ") is ignored");
         return m;
     }
-    if (model == 5) {
+    const bool metallicGiven = mtl.unknown_parameter.count(kMetallicSeen) > 0;
+    const bool roughnessGiven = mtl.unknown_parameter.count(kRoughnessSeen) > 0;
+    if (metallicGiven || (roughnessGiven && model != 3 && model != 5)) {
+        // The PBR extension's model is glTF's metallic-roughness: Kd is the base colour.
+        if (!isBlack(m.ks)) warn("Ks is ignored by the metallic-roughness model (Pr, Pm): Kd is the base colour");
+        if (model == 3 || model == 5) warn("illum " + std::to_string(model) + "'s mirror is replaced by Pm (metallic)");
+        m.ks = Spectrum(0.0f);
+        m.metallic = mtl.metallic;
+        m.roughness = mtl.roughness;
+    } else if (model == 5) {
         m.km = isBlack(m.ks) ? Spectrum(1.0f) : m.ks;
         m.ks = Spectrum(0.0f);
     } else if (model == 3) {
@@ -194,6 +231,7 @@ Material toMaterial(const tinyobj::material_t& mtl, const std::string& objPath,
         warn("Ks is ignored under illum " + std::to_string(model) + " (no highlights)");
         m.ks = Spectrum(0.0f);
     }
+    if (!m.metallicRoughness()) m.roughness = mtl.roughness;  // Pr on illum 3 or 5: a rough mirror
     if (transparent) warn("partial opacity (d < 1 or Tr > 0) is not supported; rendered opaque");
     // Uniform scaling keeps the hue while restoring kd + ks + km <= 1 per channel.
     const float sum = maxComponent(m.kd + m.ks + m.km);

@@ -19,6 +19,15 @@ namespace rt {
 //   glass    ior > 0: smooth dielectric with exact Fresnel, reflection F*km, transmission (1-F)*km
 //   emission ke from the front side (by winding / outward normal), both sides if twoSidedEmission
 // kd + ks + km must not exceed 1 per channel (checked by the loaders).
+// Rough surfaces (GGX microfacets, material/microfacet_bsdf.h), with roughness r in [0, 1] and
+// GGX alpha = r^2 (the glTF / Disney convention; r = 0 is exactly the smooth lobe):
+//   rough mirror  km, ior <= 0, r > 0: a conductor reflecting km (no Fresnel, as the mirror)
+//   rough glass   km, ior > 0, r > 0: Walter et al. 2007, reflection F*km, transmission (1-F)*km
+//   metallic-roughness (metallic >= 0): glTF 2.0's model (spec appendix B) with base colour kd,
+//                 mix(dielectric, metal, metallic): (1-metallic) kd/pi (1-F) under a GGX layer
+//                 with Schlick's F, F0 = mix(0.04, kd, metallic); ks and km are 0, ior unused.
+// Only the path tracers (pt-*) render the GGX lobes; the other methods see a rough km as
+// smooth and a metallic-roughness material as its diffuse kd.
 struct Material {
     std::string name;
     Spectrum kd{0.0f};
@@ -28,9 +37,16 @@ struct Material {
     float ior = -1.0f;
     Spectrum ke{0.0f};
     bool twoSidedEmission = false;
+    float roughness = 0.0f;
+    float metallic = -1.0f;  // < 0: not a metallic-roughness material
 
     bool emits() const { return !isBlack(ke); }
-    bool reflects() const { return !isBlack(kd) || !isBlack(ks) || !isBlack(km); }
+    // A black metallic-roughness base still reflects: its Fresnel goes to 1 at grazing.
+    bool reflects() const { return !isBlack(kd) || !isBlack(ks) || !isBlack(km) || metallicRoughness(); }
+    bool metallicRoughness() const { return metallic >= 0.0f; }
+    bool roughSpecular() const { return roughness > 0.0f && !isBlack(km); }
+    // Whether the material has GGX lobes (material/microfacet_bsdf.h).
+    bool microfacet() const { return metallicRoughness() || roughSpecular(); }
 };
 
 // Vertex indices into Scene::positions.

@@ -58,7 +58,8 @@ private:
             {"film", "film WIDTH HEIGHT", &SceneFileParser::film},
             {"background", "background R G B", &SceneFileParser::background},
             {"environment", "environment PATH.hdr|PATH.pfm [scale S] [rotate DEGREES]", &SceneFileParser::environment},
-            {"material", "material NAME [kd C] [ks C] [ns N] [km C] [ior X] [ke C] [two-sided]",
+            {"material",
+             "material NAME [kd C] [ks C] [ns N] [km C] [ior X] [roughness R] [metallic M] [ke C] [two-sided]",
              &SceneFileParser::material},
             {"mesh", "mesh PATH [material NAME] [scale S] [rotate AX AY AZ DEGREES] [translate X Y Z]",
              &SceneFileParser::mesh},
@@ -95,6 +96,12 @@ private:
         const Spectrum c = in.color();
         if (c.x < 0.0f || c.y < 0.0f || c.z < 0.0f) in.fail(std::string("negative ") + what);
         return c;
+    }
+
+    static float unitInterval(WordCursor& in, const char* what) {
+        const float x = in.number();
+        if (!(x >= 0.0f && x <= 1.0f)) in.fail(std::string(what) + " must be in [0, 1]");
+        return x;
     }
 
     static Vec3 direction(WordCursor& in, const char* what) {
@@ -222,11 +229,19 @@ private:
             } else if (opt == "ior") {
                 m.ior = in.number();
                 if (!(m.ior > 0.0f)) in.fail("ior must be > 0");
+            } else if (opt == "roughness") {
+                m.roughness = unitInterval(in, "roughness");
+            } else if (opt == "metallic") {
+                m.metallic = unitInterval(in, "metallic");
             } else {
                 in.fail("unknown material option " + inQuotes(opt));
             }
         }
+        if (m.metallicRoughness() && (seen.count("ks") || seen.count("km") || seen.count("ior") || seen.count("ns")))
+            in.fail("metallic makes kd the base colour of glTF's metallic-roughness model: no ks, ns, km or ior");
         if (m.ior > 0.0f && !kmGiven) m.km = Spectrum(1.0f);  // "ior" alone means clear glass
+        if (seen.count("roughness") && !m.metallicRoughness() && !(m.ior > 0.0f) && !kmGiven)
+            in.fail("roughness needs km, ior or metallic (a rough mirror, rough glass or metallic-roughness)");
         const Spectrum sum = m.kd + m.ks + m.km;
         // A little slack for sums like 0.3 + 0.7 that round above 1.
         if (maxComponent(sum) > 1.0f + 1e-5f)

@@ -24,6 +24,11 @@ void addToFingerprint(Fingerprint& fp, const Scene& s) {
         fp.add(m.ior);
         addVec(fp, m.ke);
         fp.add(m.twoSidedEmission);
+        // Only where they change the image, so that smooth scenes keep their fingerprints.
+        if (m.microfacet()) {
+            fp.add(m.roughness);
+            fp.add(m.metallic);
+        }
     }
     for (const Vec3& p : s.positions) addVec(fp, p);
     for (const PackedNormal& n : s.normals) fp.add(n.bits);
