@@ -167,12 +167,17 @@ bool MicrofacetBsdf::sample(float uLobe, Vec2 u, BsdfSample& out) const {
         Vec3 m;
         if (!ggx_.sampleVisible(woLocal_, u, m)) return false;
         Vec3 wiLocal = reflect(woLocal_, m);
+        bool refracted = false;
         if (lobe == kDielectric) {
             // Reflect with probability F(wo.m), else refract through m.
             const float cosOM = glm::dot(woLocal_, m);
             float cosT;
-            if (uChoice >= fresnelDielectric(cosOM, eta_, cosT)) wiLocal = refract(woLocal_, m, eta_, cosOM, cosT);
+            refracted = uChoice >= fresnelDielectric(cosOM, eta_, cosT);
+            if (refracted) wiLocal = refract(woLocal_, m, eta_, cosOM, cosT);
         }
+        // A microfacet can send wi to the other side of the macro surface, where eval
+        // reads wi as the other event (through another microfacet normal): absorbed.
+        if (refracted ? wiLocal.z >= 0.0f : wiLocal.z <= 0.0f) return false;
         wi = frame().toWorld(wiLocal);
     }
     float lobePdfW[kLobeCount];
