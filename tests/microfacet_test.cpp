@@ -364,3 +364,169 @@ TEST_CASE("microfacet: reciprocity of f, with (eta_o / eta_i)^2 across the diele
         CHECK(bad == 0);
     }
 }
+
+namespace {
+
+// Midpoint rule in (1 - cos theta_i, phi) over the sphere about n of closedF |cos_i|,
+// scaled by eta_i^2 / eta_o^2 on the far side of glass: the energy that leaves.
+double closedAlbedo(const Material& m, const DVec3& n, const DVec3& wo) {
+    constexpr int kU = 3000, kPhi = 384;
+    const Frame frame{Vec3(n)};
+    const DVec3 s(frame.s), t(frame.t);
+    double sum = 0.0;
+    for (int i = 0; i < kU; ++i) {
+        const double u = (i + 0.5) * 2.0 / kU, cosI = 1.0 - u;
+        const double sinI = std::sqrt(std::fmax(0.0, 1.0 - cosI * cosI));
+        const double scale = cosI < 0.0 ? sqr(double(m.ior)) : 1.0;
+        for (int j = 0; j < kPhi; ++j) {
+            const double phi = (j + 0.5) * 2.0 * kPiD / kPhi;
+            const DVec3 wi = sinI * (std::cos(phi) * s + std::sin(phi) * t) + cosI * n;
+            sum += closedF(m, n, wo, wi).x * std::fabs(cosI) * scale;
+        }
+    }
+    return sum * (2.0 / kU) * (2.0 * kPiD / kPhi);
+}
+
+}  // namespace
+
+TEST_CASE("microfacet: white furnace, single scattering's energy against its bounds") {
+    // With F = 1 (a rough mirror with km = 1, a metal of base colour 1) and for the rough
+    // dielectric counting what it transmits as energy (times eta_wi^2 / eta_wo^2, undoing
+    // radiance's scaling), the VNDF sample's weight is G2(wo, wi) / G1(wo) (Heitz 2018
+    // sec. 2), and for the height-correlated G2 = 1 / (1 + L_o + L_i):
+    //   G1(wo) G1(wi) = 1 / ((1 + L_o)(1 + L_i)) <= G2 <= 1 / (1 + L_o) = G1(wo),
+    // so every weight lies in [G1(wi), 1], and the directional albedo E(wo) in
+    // [E[G1(wi)], 1]: single scattering never creates energy, and loses at most what
+    // masking of the outgoing direction hides. The loss (1 - E) is what light scattered
+    // more than once between microfacets would carry; scenes/README.md gives it.
+    const Frame frame(kNormal);
+    const std::vector<std::pair<std::string, Material>> materials = {
+        {"rough mirror km=1", roughMirror(Spectrum(1.0f), 0.0f)},
+        {"metal base 1", metallicRoughness(Spectrum(1.0f), 1.0f, 0.0f)},
+        {"rough glass 1.5", roughGlass(1.5f, 0.0f)},
+    };
+    for (const auto& [name, base] : materials) {
+        for (float r : {0.05f, 0.3f, 0.6f, 1.0f}) {
+            Material m = base;
+            m.roughness = r;
+            const Closed closed{double(ggxAlpha(r))};
+            std::string row = name + " r=" + std::to_string(r).substr(0, 4) + ": E =";
+            for (float theta : {0.0f, 45.0f, 80.0f, 135.0f}) {
+                if (theta > 90.0f && !(m.ior > 0.0f)) continue;
+                INFO(name << " r=" << r << " wo at " << theta);
+                const Vec3 wo = directionAt(kNormal, theta, 200.0f);
+                const MicrofacetBsdf bsdf(m, kNormal, kNormal, wo);
+                const bool outside = glm::dot(wo, kNormal) > 0.0f;
+                const Vec3 n = outside ? kNormal : -kNormal;
+                const double eta = m.ior > 0.0f ? (outside ? m.ior : 1.0 / m.ior) : 1.0;
+                Rng rng(41, uint64_t(theta * 10 + r * 1000), 0);
+                double sum = 0.0, sumSq = 0.0;
+                int outOfBounds = 0;
+                for (int i = 0; i < kSamples; ++i) {
+                    BsdfSample s;
+                    const float uLobe = rng.next1D();
+                    if (!bsdf.sample(uLobe, next2D(rng), s)) continue;
+                    const double cosI = glm::dot(DVec3(s.wi), DVec3(n));
+                    const double w = s.weight.x * (cosI < 0.0 ? eta * eta : 1.0);
+                    sum += w;
+                    sumSq += w * w;
+                    if (w > 1.0 + 1e-5 || w < closed.g1(std::fabs(cosI)) * (1.0 - 1e-4) - 1e-6) ++outOfBounds;
+                }
+                CHECK(outOfBounds == 0);
+                const double mean = sum / kSamples;
+                const double stdError = std::sqrt(std::fmax(0.0, sumSq / kSamples - mean * mean) / kSamples);
+                CHECK(mean <= 1.0 + kZ * stdError + 1e-6);
+                // alpha = 1 at normal incidence: D = 1 / pi everywhere, G1(wo) = 1 and
+                // G2 = G1(wi) = 2 cos / (1 + cos), so E = (1 / 4 pi) int G2 dw = int_0^1 mu / (1 + mu)
+                // dmu = 1 - ln 2 = 0.307: two thirds of the energy are lost.
+                if (r == 1.0f && theta == 0.0f && !(m.ior > 0.0f))
+                    CHECK(std::fabs(mean - (1.0 - std::log(2.0))) <= kZ * stdError);
+                // Against the closed form's own quadrature (error ~1e-3 where the grid of 1/3000
+                // in cos resolves the lobe: alpha >= 0.09 reflected, >= 0.36 refracted).
+                if (outside && r >= (m.ior > 0.0f ? 0.6f : 0.3f))
+                    CHECK(std::fabs(mean - closedAlbedo(m, DVec3(n), DVec3(wo))) <= kZ * stdError + 2e-3);
+                char text[32];
+                std::snprintf(text, sizeof text, " %.4f (%g deg)", mean, double(theta));
+                row += text;
+            }
+            MESSAGE(row);
+        }
+    }
+}
+
+TEST_CASE("microfacet: roughness 0 and smooth materials are Bsdf's results bit for bit") {
+    // Scenes without GGX lobes keep their images when a scene beside them has some (the
+    // microfacet kernel runs every material through MicrofacetBsdf).
+    Material phongGlass;
+    phongGlass.ks = Spectrum(0.3f);
+    phongGlass.ns = 20.0f;
+    phongGlass.km = Spectrum(0.6f);
+    phongGlass.ior = 1.6f;
+    Material diffuseMirror;
+    diffuseMirror.kd = Spectrum(0.3f, 0.2f, 0.1f);
+    diffuseMirror.km = Spectrum(0.6f);
+    // Glass of index 1 bends nothing and stays smooth whatever its roughness (scene.h).
+    const Material materials[] = {roughMirror(Spectrum(0.9f), 0.0f), roughGlass(1.5f, 0.0f), roughGlass(1.0f, 0.5f),
+                                  phongGlass, diffuseMirror};
+    const Vec3 shading = directionAt(kNormal, 25.0f, 60.0f);
+    Rng rng(43, 0, 0);
+    for (const Material& m : materials) {
+        REQUIRE_FALSE(m.microfacet());
+        int differences = 0;
+        for (int k = 0; k < 20000; ++k) {
+            const Vec3 wo = sampleUniformSphere(next2D(rng)), wi = sampleUniformSphere(next2D(rng));
+            const Bsdf smooth(m, kNormal, shading, wo);
+            const MicrofacetBsdf micro(m, kNormal, shading, wo);
+            float pdfA, pdfB;
+            const Spectrum a = smooth.eval(wi, &pdfA), b = micro.eval(wi, &pdfB);
+            const float uLobe = rng.next1D();
+            const Vec2 u = next2D(rng);
+            BsdfSample sa, sb;
+            const bool okA = smooth.sample(uLobe, u, sa), okB = micro.sample(uLobe, u, sb);
+            const bool same = a == b && floatToBits(pdfA) == floatToBits(pdfB) && okA == okB &&
+                              (!okA || (sa.wi == sb.wi && sa.weight == sb.weight &&
+                                        floatToBits(sa.pdfW) == floatToBits(sb.pdfW) && sa.delta == sb.delta)) &&
+                              smooth.continuationProbability() == micro.continuationProbability() &&
+                              smooth.hasNonDelta() == micro.hasNonDelta() && smooth.isBlack() == micro.isBlack();
+            if (!same) ++differences;
+        }
+        CHECK(differences == 0);
+    }
+}
+
+TEST_CASE("microfacet: no NaN or Inf for random and edge (wo, wi, u), roughness down to the float limit") {
+    std::vector<Material> materials;
+    for (float r : {0.0f, 0.005f, 0.01f, 0.05f, 0.5f, 1.0f}) {
+        materials.push_back(roughMirror(Spectrum(0.9f), r));
+        materials.push_back(roughGlass(1.5f, r));
+        materials.push_back(roughGlass(1.0001f, r));  // nearly index matched: Walter's half vector nears 0
+        for (float metallic : {0.0f, 0.5f, 1.0f}) materials.push_back(metallicRoughness(Spectrum(0.8f), metallic, r));
+        materials.push_back(metallicRoughness(Spectrum(0.0f), 0.0f, r));
+    }
+    const Vec3 shading = directionAt(kNormal, 25.0f, 60.0f);
+    const Frame frame(kNormal);
+    // Edge directions: the normal itself, the tangent plane, just above and below it.
+    const Vec3 edges[] = {kNormal, -kNormal, frame.s, frame.toWorld(glm::normalize(Vec3(1.0f, 0.0f, 1e-7f))),
+                          frame.toWorld(glm::normalize(Vec3(1.0f, 0.0f, -1e-7f)))};
+    Rng rng(47, 0, 0);
+    int bad = 0;
+    for (const Material& m : materials) {
+        for (int k = 0; k < 4000; ++k) {
+            const Vec3 wo = k < 5 ? edges[k] : sampleUniformSphere(next2D(rng));
+            const Vec3 wi = k % 7 < 5 ? edges[k % 7] : sampleUniformSphere(next2D(rng));
+            for (const Vec3& ns : {kNormal, shading}) {
+                const MicrofacetBsdf bsdf(m, kNormal, ns, wo);
+                float pdfW;
+                const Spectrum f = bsdf.eval(wi, &pdfW);
+                if (!isFinite(f) || !std::isfinite(pdfW) || pdfW < 0.0f || f.x < 0.0f) ++bad;
+                const float uLobe = k % 3 == 0 ? 0x1.fffffep-1f : rng.next1D();
+                const Vec2 u = k % 5 == 0 ? Vec2(0.0f, 0x1.fffffep-1f) : next2D(rng);
+                BsdfSample s;
+                if (bsdf.sample(uLobe, u, s) && (!isFinite(s.weight) || !(s.pdfW > 0.0f) || !isFinite(s.wi)))
+                    ++bad;
+                if (!std::isfinite(bsdf.continuationProbability())) ++bad;
+            }
+        }
+    }
+    CHECK(bad == 0);
+}

@@ -44,7 +44,9 @@ struct Material {
     // A black metallic-roughness base still reflects: its Fresnel goes to 1 at grazing.
     bool reflects() const { return !isBlack(kd) || !isBlack(ks) || !isBlack(km) || metallicRoughness(); }
     bool metallicRoughness() const { return metallic >= 0.0f; }
-    bool roughSpecular() const { return roughness > 0.0f && !isBlack(km); }
+    // Glass of index 1 bends nothing, rough or not: it stays the smooth lobe (a rough one's
+    // density would be a delta, Walter et al.'s half vector 0).
+    bool roughSpecular() const { return roughness > 0.0f && !isBlack(km) && ior != 1.0f; }
     // Whether the material has GGX lobes (material/microfacet_bsdf.h).
     bool microfacet() const { return metallicRoughness() || roughSpecular(); }
 };
