@@ -86,7 +86,7 @@ expect_error "--lights nearest" "--lights: 'nearest' is not auto, tree, power, u
 "$render" cornell-sun --explain >explain.txt 2>&1
 if grep -q "kernel: one-light" explain.txt && grep -q "light-selection table" explain.txt &&
     ! grep -q "sphere arrays" explain.txt && ! grep -q "Phong" explain.txt; then ok; else bad "--explain cornell-sun: $(cat explain.txt)"; fi
-if grep -q '"kernel": "area-lights"' a.json && grep -q '"peak_resident_bytes": [1-9]' a.json &&
+if grep -q '"kernel": "area-lights+smooth"' a.json && grep -q '"peak_resident_bytes": [1-9]' a.json &&
     grep -q '"what": "texture coordinates' a.json && ! grep -q '"what": "sphere arrays' a.json; then ok; else bad "stats JSON: kernel, memory, left_out"; fi
 "$render" cornell-mirror-area --spp 2 --width 12 --height 12 -o auto.pfm --quiet 2>/dev/null
 "$render" cornell-mirror-area --spp 2 --width 12 --height 12 --kernel generic -o generic.pfm --quiet 2>/dev/null

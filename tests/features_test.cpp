@@ -45,12 +45,12 @@ struct Expected {
 
 const Expected kBuiltins[] = {
     {"cornell", "diffuse", "area triangles", 2, false, "diffuse+area-lights"},
-    {"cornell-sun", "diffuse, glossy, mirror, dielectric", "directional", 1, true, "one-light"},
-    {"cornell-mirror-area", "diffuse, glossy, mirror", "area triangles", 2, true, "area-lights"},
-    {"cornell-point", "diffuse, glossy, mirror, dielectric", "point", 1, true, "one-light"},
-    {"cornell-background", "diffuse, glossy, mirror, dielectric", "background", 1, true, "one-light"},
+    {"cornell-sun", "diffuse, glossy, mirror, dielectric", "directional", 1, true, "one-light+smooth"},
+    {"cornell-mirror-area", "diffuse, glossy, mirror", "area triangles", 2, true, "area-lights+smooth"},
+    {"cornell-point", "diffuse, glossy, mirror, dielectric", "point", 1, true, "one-light+smooth"},
+    {"cornell-background", "diffuse, glossy, mirror, dielectric", "background", 1, true, "one-light+smooth"},
     {"cornell-area-diffuse", "diffuse", "area triangles", 2, false, "diffuse+area-lights"},
-    {"cornell-area-spheres", "diffuse, glossy, mirror, dielectric", "area triangles", 2, true, "area-lights"},
+    {"cornell-area-spheres", "diffuse, glossy, mirror, dielectric", "area triangles", 2, true, "area-lights+smooth"},
     {"many-lights", "diffuse", "area triangles", 2688, false, "diffuse+area-lights"},
     {"cornell-tessellated", "diffuse", "area triangles", 8192, false, "diffuse+area-lights"},
 };

@@ -249,5 +249,83 @@ TEST_CASE("film: fixed point rounds, saturates and drops non-finite samples") {
     CHECK(rgb[4] == doctest::Approx(2.0 / 3.0));
 }
 
+// Rough materials (material/microfacet_bsdf.h) on spheres over a diffuse floor: a rough
+// gold metal, rough glass, a glTF plastic, a half-metal and diffuse under a rough mirror,
+// lit by a constant sky or a spherical lamp. Rough enough (alpha >= 0.1) that light
+// sampling alone finds their lobes: sharper ones are tests/microfacet_test.cpp's.
+enum class Lighting { Sky, Lamp };
+Scene roughMaterialsScene(int size, Lighting lighting) {
+    Scene s;
+    const auto material = [&](Spectrum kd, float metallic, float roughness, Spectrum km, float ior) {
+        Material m;
+        m.kd = kd;
+        m.metallic = metallic;
+        m.roughness = roughness;
+        m.km = km;
+        m.ior = ior;
+        return s.addMaterial(m);
+    };
+    Material lamp;
+    lamp.ke = Spectrum(6.0f);
+    const uint32_t lampId = s.addMaterial(lamp);
+    const uint32_t floor = material(Spectrum(0.5f), -1.0f, 0.0f, Spectrum(0.0f), -1.0f);
+    const uint32_t gold = material(Spectrum(1.0f, 0.78f, 0.34f), 1.0f, 0.35f, Spectrum(0.0f), -1.0f);
+    const uint32_t glass = material(Spectrum(0.0f), -1.0f, 0.5f, Spectrum(1.0f), 1.5f);
+    const uint32_t plastic = material(Spectrum(0.1f, 0.3f, 0.8f), 0.0f, 0.5f, Spectrum(0.0f), -1.0f);
+    const uint32_t halfMetal = material(Spectrum(0.8f), 0.5f, 0.6f, Spectrum(0.0f), -1.0f);
+    const uint32_t coated = material(Spectrum(0.3f, 0.1f, 0.1f), -1.0f, 0.4f, Spectrum(0.6f), -1.0f);
+    s.spheres = {{Vec3(0.0f, -1000.0f, 0.0f), 1000.0f, floor},  {Vec3(-1.3f, 1.0f, 0.0f), 1.0f, gold},
+                 {Vec3(1.3f, 1.0f, 0.2f), 1.0f, glass},          {Vec3(0.0f, 0.5f, 1.6f), 0.5f, plastic},
+                 {Vec3(-2.2f, 0.4f, 1.8f), 0.4f, halfMetal},     {Vec3(2.0f, 0.4f, 2.0f), 0.4f, coated}};
+    if (lighting == Lighting::Lamp) s.spheres.push_back({Vec3(1.0f, 4.0f, 3.0f), 0.8f, lampId});
+    if (lighting == Lighting::Sky) s.background = Spectrum(0.6f, 0.7f, 0.8f);
+    s.camera.eye = Vec3(0.0f, 2.2f, 6.5f);
+    s.camera.forward = Vec3(0.0f, 0.9f, 0.0f) - s.camera.eye;
+    s.camera.vfovDegrees = 40.0f;
+    s.camera.width = s.camera.height = size;
+    s.cameraSet = true;
+    return s;
+}
+
+// pt-bsdf, pt-nee and pt-mis agree on rough materials per pixel and per quadrant: the GGX
+// lobes' eval (light sampling's) and sample (BSDF sampling's) describe one BSDF. pt-bsdf
+// under the sky, which it finds often enough; pt-nee under the lamp. (pt-nee under the sky
+// meets a glossy lobe only by rare uniform shadow rays, whose outliers the per-pixel test
+// flags; and the lamp beside the sky makes pt-nee dark under power-based light selection
+// whatever the materials, already without any GGX lobe: reported.) Where MIS weights
+// favour BSDF sampling, as for these lobes, a wrong pdf shows in pt-mis as much as in
+// pt-bsdf: tests/microfacet_test.cpp's chi-square tests are the ones that catch it.
+void checkRoughAgree(const Scene& scene, const char* other, const std::string& what) {
+    std::vector<std::vector<Film>> batches;
+    for (const char* integrator : {"pt-mis", other}) {
+        test::RenderJob job;
+        job.integrator = integrator;
+        job.spp = 16;
+        job.seed = 7 + 100 * batches.size();
+        job.threads = 2;
+        batches.push_back(test::renderBatches(scene, job, 16));
+    }
+    const std::string label = what + ": " + other + " vs pt-mis";
+    test::checkImagesAgree(test::meanOfBatches(batches[1]), test::meanOfBatches(batches[0]), label + ", per pixel");
+    test::checkQuadrantsAgree(test::mergedFilm(batches[0]), test::mergedFilm(batches[1]), label);
+}
+
+TEST_CASE("rough materials: BSDF-only, light-only and MIS agree per pixel") {
+    checkRoughAgree(roughMaterialsScene(24, Lighting::Sky), "pt-bsdf", "rough materials under a sky");
+    checkRoughAgree(roughMaterialsScene(24, Lighting::Lamp), "pt-nee", "rough materials under a lamp");
+}
+
+// The microfacet kernel chosen for the scene and the generic one give the same film.
+TEST_CASE("rough materials: the specialised kernel is the generic one bit for bit") {
+    const Scene scene = roughMaterialsScene(16, Lighting::Lamp);  // one light: no light choice
+    test::RenderJob job;
+    job.spp = 4;
+    const Film specialised = test::renderScene(scene, job).film;
+    job.integratorSettings.forceGeneric = true;
+    const Film generic = test::renderScene(scene, job).film;
+    CHECK(specialised.rawSums() == generic.rawSums());
+    CHECK(specialised.rawCounts() == generic.rawCounts());
+}
+
 }  // namespace
 }  // namespace rt
