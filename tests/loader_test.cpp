@@ -562,6 +562,71 @@ TEST_CASE("MTL: harmless out-of-range values are warnings naming the line, and t
     CHECK(warnings.size() == std::size(expected));
 }
 
+TEST_CASE("MTL: the PBR extension: Pr and Pm give glTF's metallic-roughness; Pr roughens mirror and glass") {
+    ScratchDir dir;
+    std::vector<std::string> warnings;
+    const Scene s = loadMaterials(dir,
+                                  "newmtl metal\nKd 0.9 0.6 0.3\nKs 0.5 0.5 0.5\nPm 1\nPr 0.4\n"  // lines 1-5
+                                  "newmtl plastic\nKd 0.2 0.4 0.8\nPr 0.5\n"                   // 6-8
+                                  "newmtl rough-mirror\nillum 5\nKs 0.8 0.8 0.8\nPr 0.3\n"    // 9-12
+                                  "newmtl rough-glass\nillum 7\nNi 1.5\nPr 0.2\n"             // 13-16
+                                  "newmtl clamped\nKd 0.5 0.5 0.5\nPr 1.5\nPm -1\n"           // 17-20
+                                  "newmtl unsupported\nKd 0.5 0.5 0.5\naniso 0.5\nPc 0\n"     // 21-24
+                                  "newmtl classic\nKd 0.5 0.5 0.5\n",                         // 25-26
+                                  warnings);
+    const Material& metal = materialNamed(s, "metal");
+    CHECK(metal.metallic == 1.0f);
+    CHECK(metal.roughness == doctest::Approx(0.4f));
+    checkColor(metal.kd, Vec3(0.9f, 0.6f, 0.3f));
+    CHECK(isBlack(metal.ks));
+    CHECK(isBlack(metal.km));
+    // Pr alone on a plain material is a glTF dielectric (metallic 0), Kd its base.
+    const Material& plastic = materialNamed(s, "plastic");
+    CHECK(plastic.metallic == 0.0f);
+    CHECK(plastic.roughness == doctest::Approx(0.5f));
+    checkColor(plastic.kd, Vec3(0.2f, 0.4f, 0.8f));
+    const Material& mirror = materialNamed(s, "rough-mirror");
+    CHECK_FALSE(mirror.metallicRoughness());
+    checkColor(mirror.km, Vec3(0.8f));
+    CHECK(mirror.roughness == doctest::Approx(0.3f));
+    const Material& glass = materialNamed(s, "rough-glass");
+    CHECK_FALSE(glass.metallicRoughness());
+    CHECK(glass.ior == doctest::Approx(1.5f));
+    CHECK(glass.roughness == doctest::Approx(0.2f));
+    CHECK(glass.microfacet());
+    CHECK(materialNamed(s, "clamped").roughness == 1.0f);
+    CHECK(materialNamed(s, "clamped").metallic == 0.0f);
+    CHECK_FALSE(materialNamed(s, "unsupported").microfacet());
+    CHECK_FALSE(materialNamed(s, "classic").microfacet());
+    const std::string expected[] = {
+        "material 'metal': Ks is ignored by the metallic-roughness model",
+        "m.mtl:19: Pr 1.5 is outside [0, 1]; using 1",
+        "m.mtl:20: Pm -1 is outside [0, 1]; using 0",
+        "m.mtl:23: aniso is not supported",
+    };
+    for (const std::string& e : expected) CHECK_MESSAGE(anyWarningHas(warnings, e), e);
+    CHECK(warnings.size() == std::size(expected));
+}
+
+TEST_CASE("scene file: roughness and metallic") {
+    ScratchDir dir;
+    std::vector<std::string> warnings;
+    const Scene s = loadScene(dir.write("r.scene",
+                                        "material gold kd 1 0.8 0.3 metallic 1 roughness 0.3\n"
+                                        "material frosted ior 1.5 roughness 0.4\n"
+                                        "material brushed km 0.9 roughness 0.2\n"
+                                        "material polished km 0.9 roughness 0\n"
+                                        "sphere 0 0 0 1 gold\n"),
+                              warnings);
+    const Material& gold = materialNamed(s, "gold");
+    CHECK(gold.metallic == 1.0f);
+    CHECK(gold.roughness == doctest::Approx(0.3f));
+    CHECK(materialNamed(s, "frosted").roughSpecular());
+    checkColor(materialNamed(s, "frosted").km, Vec3(1.0f));
+    CHECK(materialNamed(s, "brushed").roughSpecular());
+    CHECK_FALSE(materialNamed(s, "polished").microfacet());  // roughness 0 is the smooth mirror
+}
+
 TEST_CASE("MTL: a missing library gives a warning and grey diffuse") {
     ScratchDir dir;
     Scene s;
