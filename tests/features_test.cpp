@@ -195,6 +195,37 @@ TEST_CASE("normals indexed by vertex: the same film in fewer bytes, only where e
     }
 }
 
+TEST_CASE("features: GGX lobes need the microfacet kernel; smooth scenes leave it out and say so") {
+    // cornell-sun with one of its materials made rough, then metallic-roughness.
+    const Features smooth = featuresOf(builtin("cornell-sun"));
+    CHECK(!smooth.microfacet);
+    CHECK(mentions(kernelOmissions(kernelNeeds(smooth)), "GGX microfacet lobes"));
+    Scene rough = builtin("cornell-sun");
+    for (Material& m : rough.materials)
+        if (!isBlack(m.km) && !(m.ior > 0.0f)) m.roughness = 0.3f;  // the mirror
+    const Features roughF = featuresOf(rough);
+    CHECK(roughF.microfacet);
+    CHECK(bsdfKindsText(roughF) == "diffuse, glossy, mirror, dielectric, microfacet");
+    CHECK(kernelNeeds(roughF) == (kKernelFullBsdf | kKernelDeltaOrBackground | kKernelMicrofacet));
+    CHECK(kernelName(kernelNeeds(roughF)) == "one-light");
+    CHECK(!mentions(kernelOmissions(kernelNeeds(roughF)), "GGX"));
+    // A metallic-roughness material alone needs the full Bsdf under the GGX lobes, not
+    // DiffuseBsdf: a diffuse scene's kernel would have neither.
+    Scene cornell = builtin("cornell");
+    for (Material& m : cornell.materials)
+        if (!m.emits()) m.metallic = 0.0f;
+    const Features pbr = featuresOf(cornell);
+    CHECK(kernelName(kernelNeeds(pbr)) == "area-lights");
+    CHECK(kernelName(kernelNeeds(featuresOf(builtin("cornell")))) == "diffuse+area-lights");
+    // A metal's kd is no diffuse lobe (the lamp's kd included).
+    for (Material& m : cornell.materials) m.metallic = 1.0f;
+    CHECK(bsdfKindsText(featuresOf(cornell)) == "microfacet");
+    // Masks: the microfacet bit only with the full BSDF.
+    CHECK(isKernel(kKernelFullBsdf | kKernelMicrofacet));
+    CHECK(!isKernel(kKernelMicrofacet));
+    CHECK(isKernel(kCompiledKernelFeatures));
+}
+
 TEST_CASE("explain: names what cornell and cornell-sun leave out") {
     const Features cornell = featuresOf(builtin("cornell"));
     std::vector<Omission> omitted = storageOmissions(cornell);

@@ -268,6 +268,11 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
         for (const Omission& l : lightSamplingOmissions(o.integrator, features)) omitted.push_back(l);
     if (!integrator->kernel().empty())
         for (const Omission& k : kernelOmissions(pathKernel(features, o.integratorSettings))) omitted.push_back(k);
+    else if (features.microfacet) {
+        omitted.push_back(microfacetFallback(o.integrator));
+        if (rendering.reports && !o.explain)
+            std::fprintf(stderr, "render: warning: %s: %s\n", omitted.back().what.c_str(), omitted.back().why.c_str());
+    }
     if (o.explain) {
         if (rendering.reports)
             std::fputs((explainText(features, o.integrator, integrator->kernel(), omitted) + "film: " +

@@ -55,6 +55,12 @@ std::vector<Omission> kernelOmissions(unsigned kernel) {
     return out;
 }
 
+Omission microfacetFallback(const std::string& integrator) {
+    return {"GGX microfacet lobes",
+            integrator + " renders a rough km as the smooth mirror or glass and a metallic-roughness material "
+                         "as its diffuse kd (only pt-mis, pt-nee and pt-bsdf render them)"};
+}
+
 std::vector<Omission> lightSamplingOmissions(const std::string& integrator, const Features& f) {
     std::vector<Omission> out{{"light sampling (shadow rays toward lights)",
                                integrator + " counts light only where its paths hit an emitter"}};

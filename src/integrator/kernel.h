@@ -44,6 +44,10 @@ std::string missingKernelFeatures(unsigned needs);
 // What a kernel leaves out, and why (the scene's reason), for render --explain.
 std::vector<Omission> kernelOmissions(unsigned kernel);
 
+// What a method without path-tracing kernels (whitted, distributed, ...) does with a scene's
+// GGX lobes, which only MicrofacetBsdf renders: it sees them smooth (Bsdf's fallback).
+Omission microfacetFallback(const std::string& integrator);
+
 // What a method that does not sample lights (IntegratorInfo::samplesLights) leaves out.
 std::vector<Omission> lightSamplingOmissions(const std::string& integrator, const Features& features);
 
