@@ -13,24 +13,15 @@
 #include "core/warp.h"
 #include "material/bsdf.h"
 #include "material/fresnel.h"
+#include "tests/bsdf_checks.h"
 #include "tests/chi_square.h"
 
 using namespace rt;
-using rt::test::ChiSquareResult;
-using rt::test::sidakAlpha;
-using rt::test::SphericalHistogram;
+using namespace rt::test;
 
 namespace {
 
-// Statistical checks accept |estimate - expectation| <= kZ standard errors. The seeds are
-// fixed, so every check is deterministic; kZ = 4.5 (two-sided normal tail 7e-6) keeps the
-// chance that a correct Bsdf fails one of the few hundred such checks below 1% per seed.
-constexpr double kZ = 4.5;
-constexpr double kAlpha = 0.01;  // for all chi-square tests together (Sidak-corrected)
-constexpr int kSamples = 100000;
-constexpr int kConsistencySamples = 10000;  // of those, checked for weight = eval / pdf
 constexpr float kLargestBelowOne = 0x1.fffffep-1f;  // the largest value Rng::next1D returns
-constexpr double kPiD = 3.14159265358979323846;
 
 Material makeMaterial(const char* name, Spectrum kd, Spectrum ks, float ns, Spectrum km, float ior) {
     Material m;
@@ -41,31 +32,6 @@ Material makeMaterial(const char* name, Spectrum kd, Spectrum ks, float ns, Spec
     m.km = km;
     m.ior = ior;
     return m;
-}
-
-// Tilted, so that nothing leans on an axis-aligned frame.
-const Vec3 kNormal = glm::normalize(Vec3(0.3f, -0.5f, 0.8f));
-
-// The unit direction at polar angle theta (degrees) from n, azimuth phi in Frame(n);
-// theta = 0 gives n itself, bit for bit.
-Vec3 directionAt(const Vec3& n, float thetaDeg, float phiDeg) {
-    if (thetaDeg == 0.0f) return n;
-    const float theta = glm::radians(thetaDeg), phi = glm::radians(phiDeg);
-    return glm::normalize(Frame(n).toWorld(
-        Vec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta))));
-}
-
-// pdf() and eval()'s pdfW run the very code sample() runs, so they agree bitwise when
-// the compiler contracts no float expressions (the Makefile's -ffp-contract=off). This
-// allows what fused multiply-adds chosen per call site can change: a few ulps, and a
-// dot product's rounding (~2^-23) in the cosine of a near-tangent direction.
-bool sameDensity(float a, float b) {
-    return std::fabs(a - b) <= 1e-6f * std::fmax(std::fabs(a), std::fabs(b)) + 1e-7f;
-}
-
-Vec2 next2D(Rng& rng) {
-    const float x = rng.next1D();
-    return Vec2(x, rng.next1D());
 }
 
 // Lobe selection probabilities the model prescribes (bsdf.h), for the checks.
@@ -224,8 +190,8 @@ void checkSampling(const MaterialCase& mc, const Vec3& ns, float theta, uint64_t
     };
 
     Rng rng(17, stream, 0);
-    int nonDelta = 0, delta = 0, pdfMismatches = 0, badDeltas = 0;
-    double worstWeightError = 0.0;
+    int nonDelta = 0, delta = 0, badDeltas = 0;
+    SampleConsistency consistency;
     DVec3 sum(0.0), sumSq(0.0);
     for (int i = 0; i < kSamples; ++i) {
         const float uLobe = rng.next1D();
@@ -257,16 +223,10 @@ void checkSampling(const MaterialCase& mc, const Vec3& ns, float theta, uint64_t
         }
         ++nonDelta;
         add(&s.wi);
-        if (nonDelta > kConsistencySamples) continue;
-        float evalPdfW;
-        const Spectrum value = bsdf.eval(s.wi, &evalPdfW);
-        if (!sameDensity(evalPdfW, s.pdfW) || !sameDensity(bsdf.pdf(s.wi), s.pdfW)) ++pdfMismatches;
-        const Spectrum expected = value / evalPdfW;
-        worstWeightError = std::fmax(worstWeightError, maxComponent(glm::abs(s.weight - expected)) /
-                                                           std::fmax(maxComponent(expected), 1e-30f));
+        if (nonDelta <= kConsistencySamples) consistency.check(bsdf, s);
     }
-    CHECK(pdfMismatches == 0);
-    CHECK(worstWeightError <= 1e-6);
+    CHECK(consistency.pdfMismatches == 0);
+    CHECK(consistency.worstWeightError <= 1e-6);
     CHECK(badDeltas == 0);
 
     const auto pdfW = [&](const Vec3& w) { return bsdf.pdf(w); };

@@ -32,6 +32,13 @@ bool anyWarningHas(const std::vector<std::string>& warnings, const std::string& 
                        [&](const std::string& w) { return w.find(part) != std::string::npos; });
 }
 
+// Exactly these warnings, each found by a part of its text.
+template <size_t N>
+void checkWarnings(const std::vector<std::string>& warnings, const std::string (&expected)[N]) {
+    for (const std::string& e : expected) CHECK_MESSAGE(anyWarningHas(warnings, e), e);
+    CHECK(warnings.size() == N);
+}
+
 void checkColor(const Spectrum& got, const Spectrum& want) {
     CHECK(got.x == doctest::Approx(want.x));
     CHECK(got.y == doctest::Approx(want.y));
@@ -558,8 +565,7 @@ TEST_CASE("MTL: harmless out-of-range values are warnings naming the line, and t
         "material 'd-minus': partial opacity",
         "material 'tr-2': partial opacity",
     };
-    for (const std::string& e : expected) CHECK_MESSAGE(anyWarningHas(warnings, e), e);
-    CHECK(warnings.size() == std::size(expected));
+    checkWarnings(warnings, expected);
 }
 
 TEST_CASE("MTL: the PBR extension: Pr and Pm give glTF's metallic-roughness; Pr roughens mirror and glass") {
@@ -604,8 +610,7 @@ TEST_CASE("MTL: the PBR extension: Pr and Pm give glTF's metallic-roughness; Pr 
         "m.mtl:20: Pm -1 is outside [0, 1]; using 0",
         "m.mtl:23: aniso is not supported",
     };
-    for (const std::string& e : expected) CHECK_MESSAGE(anyWarningHas(warnings, e), e);
-    CHECK(warnings.size() == std::size(expected));
+    checkWarnings(warnings, expected);
 }
 
 TEST_CASE("scene file: roughness and metallic") {

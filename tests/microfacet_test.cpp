@@ -14,41 +14,13 @@
 #include "core/warp.h"
 #include "material/fresnel.h"
 #include "material/microfacet_bsdf.h"
+#include "tests/bsdf_checks.h"
 #include "tests/chi_square.h"
 
 using namespace rt;
-using rt::test::ChiSquareResult;
-using rt::test::sidakAlpha;
-using rt::test::SphericalHistogram;
+using namespace rt::test;
 
 namespace {
-
-// As tests/bsdf_test.cpp: kZ standard errors per statistical check (two-sided tail 7e-6),
-// all chi-square tests together at level kAlpha (Sidak-corrected), fixed seeds.
-constexpr double kZ = 4.5;
-constexpr double kAlpha = 0.01;
-constexpr int kSamples = 100000;
-constexpr int kConsistencySamples = 10000;
-constexpr double kPiD = 3.14159265358979323846;
-
-// Tilted, so that nothing leans on an axis-aligned frame.
-const Vec3 kNormal = glm::normalize(Vec3(0.3f, -0.5f, 0.8f));
-
-Vec3 directionAt(const Vec3& n, float thetaDeg, float phiDeg) {
-    if (thetaDeg == 0.0f) return n;
-    const float theta = glm::radians(thetaDeg), phi = glm::radians(phiDeg);
-    return glm::normalize(Frame(n).toWorld(
-        Vec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta))));
-}
-
-Vec2 next2D(Rng& rng) {
-    const float x = rng.next1D();
-    return Vec2(x, rng.next1D());
-}
-
-bool sameDensity(float a, float b) {
-    return std::fabs(a - b) <= 1e-6f * std::fmax(std::fabs(a), std::fabs(b)) + 1e-7f;
-}
 
 Material roughMirror(Spectrum km, float roughness) {
     Material m;
@@ -157,8 +129,8 @@ void checkSampling(const Case& c, float theta, uint64_t stream, ChiSquares& chiS
     }
 
     Rng rng(29, stream, 0);
-    int scattered = 0, pdfMismatches = 0;
-    double worstWeightError = 0.0;
+    int scattered = 0;
+    SampleConsistency consistency;
     for (int i = 0; i < kSamples; ++i) {
         BsdfSample s;
         const float uLobe = rng.next1D();
@@ -170,16 +142,10 @@ void checkSampling(const Case& c, float theta, uint64_t stream, ChiSquares& chiS
         if (!ok) continue;
         CHECK_FALSE(s.delta);
         ++scattered;
-        if (scattered > kConsistencySamples) continue;
-        float evalPdfW;
-        const Spectrum value = bsdf.eval(s.wi, &evalPdfW);
-        if (!sameDensity(evalPdfW, s.pdfW) || !sameDensity(bsdf.pdf(s.wi), s.pdfW)) ++pdfMismatches;
-        const Spectrum expected = value / evalPdfW;
-        worstWeightError = std::fmax(worstWeightError, maxComponent(glm::abs(s.weight - expected)) /
-                                                           std::fmax(maxComponent(expected), 1e-30f));
+        if (scattered <= kConsistencySamples) consistency.check(bsdf, s);
     }
-    CHECK(pdfMismatches == 0);
-    CHECK(worstWeightError <= 1e-6);
+    CHECK(consistency.pdfMismatches == 0);
+    CHECK(consistency.worstWeightError <= 1e-6);
 
     const auto pdfW = [&](const Vec3& w) { return bsdf.pdf(w); };
     const auto inCap = [&](const CapTest& cap) {

@@ -8,6 +8,8 @@
 #include "integrator/path.h"
 #include "image_ztest.h"
 #include "render_harness.h"
+#include "scene/load.h"
+#include "scratch_dir.h"
 
 namespace rt {
 namespace {
@@ -255,36 +257,25 @@ TEST_CASE("film: fixed point rounds, saturates and drops non-finite samples") {
 // sampling alone finds their lobes: sharper ones are tests/microfacet_test.cpp's.
 enum class Lighting { Sky, Lamp };
 Scene roughMaterialsScene(int size, Lighting lighting) {
-    Scene s;
-    const auto material = [&](Spectrum kd, float metallic, float roughness, Spectrum km, float ior) {
-        Material m;
-        m.kd = kd;
-        m.metallic = metallic;
-        m.roughness = roughness;
-        m.km = km;
-        m.ior = ior;
-        return s.addMaterial(m);
-    };
-    Material lamp;
-    lamp.ke = Spectrum(6.0f);
-    const uint32_t lampId = s.addMaterial(lamp);
-    const uint32_t floor = material(Spectrum(0.5f), -1.0f, 0.0f, Spectrum(0.0f), -1.0f);
-    const uint32_t gold = material(Spectrum(1.0f, 0.78f, 0.34f), 1.0f, 0.35f, Spectrum(0.0f), -1.0f);
-    const uint32_t glass = material(Spectrum(0.0f), -1.0f, 0.5f, Spectrum(1.0f), 1.5f);
-    const uint32_t plastic = material(Spectrum(0.1f, 0.3f, 0.8f), 0.0f, 0.5f, Spectrum(0.0f), -1.0f);
-    const uint32_t halfMetal = material(Spectrum(0.8f), 0.5f, 0.6f, Spectrum(0.0f), -1.0f);
-    const uint32_t coated = material(Spectrum(0.3f, 0.1f, 0.1f), -1.0f, 0.4f, Spectrum(0.6f), -1.0f);
-    s.spheres = {{Vec3(0.0f, -1000.0f, 0.0f), 1000.0f, floor},  {Vec3(-1.3f, 1.0f, 0.0f), 1.0f, gold},
-                 {Vec3(1.3f, 1.0f, 0.2f), 1.0f, glass},          {Vec3(0.0f, 0.5f, 1.6f), 0.5f, plastic},
-                 {Vec3(-2.2f, 0.4f, 1.8f), 0.4f, halfMetal},     {Vec3(2.0f, 0.4f, 2.0f), 0.4f, coated}};
-    if (lighting == Lighting::Lamp) s.spheres.push_back({Vec3(1.0f, 4.0f, 3.0f), 0.8f, lampId});
-    if (lighting == Lighting::Sky) s.background = Spectrum(0.6f, 0.7f, 0.8f);
-    s.camera.eye = Vec3(0.0f, 2.2f, 6.5f);
-    s.camera.forward = Vec3(0.0f, 0.9f, 0.0f) - s.camera.eye;
-    s.camera.vfovDegrees = 40.0f;
-    s.camera.width = s.camera.height = size;
-    s.cameraSet = true;
-    return s;
+    const std::string text =
+        "camera eye 0 2.2 6.5 target 0 0.9 0 fov 40\n"
+        "film " + std::to_string(size) + " " + std::to_string(size) + "\n" +
+        (lighting == Lighting::Sky ? "background 0.6 0.7 0.8\n" : "material lamp ke 6\nsphere 1 4 3 0.8 lamp\n") +
+        "material floor kd 0.5\n"
+        "material gold kd 1 0.78 0.34 metallic 1 roughness 0.35\n"
+        "material frosted ior 1.5 roughness 0.5\n"
+        "material plastic kd 0.1 0.3 0.8 metallic 0 roughness 0.5\n"
+        "material half kd 0.8 metallic 0.5 roughness 0.6\n"
+        "material coated kd 0.3 0.1 0.1 km 0.6 roughness 0.4\n"
+        "sphere 0 -1000 0 1000 floor\n"
+        "sphere -1.3 1 0 1 gold\n"
+        "sphere 1.3 1 0.2 1 frosted\n"
+        "sphere 0 0.5 1.6 0.5 plastic\n"
+        "sphere -2.2 0.4 1.8 0.4 half\n"
+        "sphere 2 0.4 2 0.4 coated\n";
+    const test::ScratchDir dir;
+    std::vector<std::string> warnings;
+    return loadScene(dir.write("rough.scene", text), warnings);
 }
 
 // pt-bsdf, pt-nee and pt-mis agree on rough materials per pixel and per quadrant: the GGX

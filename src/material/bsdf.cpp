@@ -2,6 +2,7 @@
 
 #include "core/warp.h"
 #include "material/fresnel.h"
+#include "material/lobe_choice.h"
 
 namespace rt {
 
@@ -10,9 +11,6 @@ namespace {
 // Threshold of the reference renderer (SmallVCM bsdf.hxx EPS_PHONG): the Phong lobe is
 // zero at or below this cosine to its axis.
 constexpr float kEpsPhong = 1e-3f;
-
-// The largest float below one: a remapped random number must stay in [0, 1).
-constexpr float kOneMinusEpsilon = 0x1.fffffep-1f;
 
 }  // namespace
 
@@ -87,20 +85,9 @@ float Bsdf::pdf(const Vec3& wi) const {
 
 bool Bsdf::sample(float uLobe, Vec2 u, BsdfSample& out) const {
     if (isBlack()) return false;
-    // The last lobe with a non-zero probability also takes whatever rounding leaves
-    // between the sum of the probabilities and one.
-    int lobe = kLobeCount;
-    float lobeStart = 0.0f;
-    float cdf = 0.0f;
-    for (int l = 0; l < kLobeCount; ++l) {
-        if (lobeProb_[l] <= 0.0f) continue;
-        lobe = l;
-        lobeStart = cdf;
-        cdf += lobeProb_[l];
-        if (uLobe < cdf) break;
-    }
-    if (lobe == kSpecular)
-        return sampleSpecular(minOf((uLobe - lobeStart) / lobeProb_[kSpecular], kOneMinusEpsilon), out);
+    float lobeStart;
+    const int lobe = chooseLobe(lobeProb_, uLobe, lobeStart);
+    if (lobe == kSpecular) return sampleSpecular(withinLobe(uLobe, lobeStart, lobeProb_[kSpecular]), out);
 
     const Vec3 wi = lobe == kDiffuse ? frame_.toWorld(sampleCosineHemisphere(u))
                                      : Frame(mirrorDir_).toWorld(samplePowerCosine(u, m_.ns));

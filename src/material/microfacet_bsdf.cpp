@@ -2,13 +2,11 @@
 
 #include "core/warp.h"
 #include "material/fresnel.h"
+#include "material/lobe_choice.h"
 
 namespace rt {
 
 namespace {
-
-// The largest float below one: a remapped random number must stay in [0, 1).
-constexpr float kOneMinusEpsilon = 0x1.fffffep-1f;
 
 // F0 of glTF's dielectric base (ior 1.5): ((1.5 - 1) / (1.5 + 1))^2.
 constexpr float kDielectricF0 = 0.04f;
@@ -130,27 +128,12 @@ Spectrum MicrofacetBsdf::eval(const Vec3& wi, float* pdfW) const {
     return value;
 }
 
-float MicrofacetBsdf::pdf(const Vec3& wi) const {
-    float pdfW;
-    eval(wi, &pdfW);
-    return pdfW;
-}
-
 bool MicrofacetBsdf::sample(float uLobe, Vec2 u, BsdfSample& out) const {
     if (!microfacet_) return smooth_.sample(uLobe, u, out);
     if (isBlack()) return false;
-    // As Bsdf::sample: the last lobe with a non-zero probability takes the rounding.
-    int lobe = kLobeCount;
-    float lobeStart = 0.0f;
-    float cdf = 0.0f;
-    for (int l = 0; l < kLobeCount; ++l) {
-        if (lobeProb_[l] <= 0.0f) continue;
-        lobe = l;
-        lobeStart = cdf;
-        cdf += lobeProb_[l];
-        if (uLobe < cdf) break;
-    }
-    const float uChoice = minOf((uLobe - lobeStart) / lobeProb_[lobe], kOneMinusEpsilon);
+    float lobeStart;
+    const int lobe = chooseLobe(lobeProb_, uLobe, lobeStart);
+    const float uChoice = withinLobe(uLobe, lobeStart, lobeProb_[lobe]);
 
     Vec3 wi;
     if (lobe == kSmooth) {

@@ -31,7 +31,11 @@ public:
                    const Vec3& wo);
 
     Spectrum eval(const Vec3& wi, float* pdfW = nullptr) const;
-    float pdf(const Vec3& wi) const;
+    float pdf(const Vec3& wi) const {
+        float pdfW;
+        eval(wi, &pdfW);
+        return pdfW;
+    }
     bool sample(float uLobe, Vec2 u, BsdfSample& out) const;
 
     bool hasNonDelta() const { return microfacet_ ? totalWeight_ > 0.0f : smooth_.hasNonDelta(); }
