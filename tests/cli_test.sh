@@ -133,6 +133,17 @@ if cmp -s builtin.pfm boxfile.pfm; then ok; else bad "scenes/cornell-box.scene d
 "$render" "$scenes/cornell-box.obj" --eye 278,273,-800 --target 278,273,-799 --up 0,1,0 --fov 39.3076477 \
     --spp 2 --width 48 --height 40 -o boxobj.pfm --quiet 2>/dev/null
 if cmp -s builtin.pfm boxobj.pfm; then ok; else bad "scenes/cornell-box.obj with the built-in's camera differs from cornell"; fi
+# Rough materials (scenes/README.md): the kernel with GGX lobes; a smooth scene says it left
+# them out; a method without them warns that it renders them smooth.
+"$render" "$scenes/rough-spheres.scene" --explain >explain.txt 2>&1
+if grep -q "BSDFs: diffuse, mirror, dielectric, microfacet;" explain.txt && grep -q "kernel: generic" explain.txt &&
+    ! grep -q "GGX" explain.txt; then ok; else bad "--explain rough-spheres: $(cat explain.txt)"; fi
+"$render" cornell --explain >explain.txt 2>&1
+if grep -q "GGX microfacet lobes (rough mirror, rough glass, metallic-roughness): no material is rough" explain.txt
+then ok; else bad "--explain cornell, GGX: $(cat explain.txt)"; fi
+"$render" "$scenes/rough-spheres.scene" --integrator whitted --spp 1 --width 8 --height 6 -o whitted.png 2>stderr.txt
+if [ $? -eq 0 ] && grep -q "warning: GGX microfacet lobes: whitted renders a rough km as the smooth" stderr.txt
+then ok; else bad "whitted on rough materials: $(cat stderr.txt)"; fi
 
 # SIGINT stops at the next tile, writes the image so far and exits 130.
 "$render" cornell --spp 100000 --width 64 --height 64 -o int.pfm --quiet 2>int.txt &
