@@ -9,6 +9,8 @@
 #include "render/edge_samples.h"
 #include "image_ztest.h"
 #include "render_harness.h"
+#include "scene/load.h"
+#include "scratch_dir.h"
 
 namespace rt {
 namespace {
@@ -308,6 +310,73 @@ TEST_CASE("film: fixed point rounds, saturates and drops non-finite samples") {
     CHECK(film.sampleCount(1, 0) == 3);
     CHECK(film.sums(1, 0)[0] == (uint64_t(1) << 63));  // clamped, never wrapped
     CHECK(rgb[4] == doctest::Approx(2.0 / 3.0));
+}
+
+// Rough materials (material/microfacet_bsdf.h) on spheres over a diffuse floor: a rough
+// gold metal, rough glass, a glTF plastic, a half-metal and diffuse under a rough mirror,
+// lit by a constant sky or a spherical lamp. Rough enough (alpha >= 0.1) that light
+// sampling alone finds their lobes: sharper ones are tests/microfacet_test.cpp's.
+enum class Lighting { Sky, Lamp };
+Scene roughMaterialsScene(int size, Lighting lighting) {
+    const std::string text =
+        "camera eye 0 2.2 6.5 target 0 0.9 0 fov 40\n"
+        "film " + std::to_string(size) + " " + std::to_string(size) + "\n" +
+        (lighting == Lighting::Sky ? "background 0.6 0.7 0.8\n" : "material lamp ke 6\nsphere 1 4 3 0.8 lamp\n") +
+        "material floor kd 0.5\n"
+        "material gold kd 1 0.78 0.34 metallic 1 roughness 0.35\n"
+        "material frosted ior 1.5 roughness 0.5\n"
+        "material plastic kd 0.1 0.3 0.8 metallic 0 roughness 0.5\n"
+        "material half kd 0.8 metallic 0.5 roughness 0.6\n"
+        "material coated kd 0.3 0.1 0.1 km 0.6 roughness 0.4\n"
+        "sphere 0 -1000 0 1000 floor\n"
+        "sphere -1.3 1 0 1 gold\n"
+        "sphere 1.3 1 0.2 1 frosted\n"
+        "sphere 0 0.5 1.6 0.5 plastic\n"
+        "sphere -2.2 0.4 1.8 0.4 half\n"
+        "sphere 2 0.4 2 0.4 coated\n";
+    const test::ScratchDir dir;
+    std::vector<std::string> warnings;
+    return loadScene(dir.write("rough.scene", text), warnings);
+}
+
+// pt-bsdf, pt-nee and pt-mis agree on rough materials per pixel and per quadrant: the GGX
+// lobes' eval (light sampling's) and sample (BSDF sampling's) describe one BSDF. pt-bsdf
+// under the sky, which it finds often enough; pt-nee under the lamp. (pt-nee under the sky
+// meets a glossy lobe only by rare uniform shadow rays, whose outliers the per-pixel test
+// flags; and the lamp beside the sky makes pt-nee dark under power-based light selection
+// whatever the materials, already without any GGX lobe: reported.) Where MIS weights
+// favour BSDF sampling, as for these lobes, a wrong pdf shows in pt-mis as much as in
+// pt-bsdf: tests/microfacet_test.cpp's chi-square tests are the ones that catch it.
+void checkRoughAgree(const Scene& scene, const char* other, const std::string& what) {
+    std::vector<std::vector<Film>> batches;
+    for (const char* integrator : {"pt-mis", other}) {
+        test::RenderJob job;
+        job.integrator = integrator;
+        job.spp = 16;
+        job.seed = 7 + 100 * batches.size();
+        job.threads = 2;
+        batches.push_back(test::renderBatches(scene, job, 16));
+    }
+    const std::string label = what + ": " + other + " vs pt-mis";
+    test::checkImagesAgree(test::meanOfBatches(batches[1]), test::meanOfBatches(batches[0]), label + ", per pixel");
+    test::checkQuadrantsAgree(test::mergedFilm(batches[0]), test::mergedFilm(batches[1]), label);
+}
+
+TEST_CASE("rough materials: BSDF-only, light-only and MIS agree per pixel") {
+    checkRoughAgree(roughMaterialsScene(24, Lighting::Sky), "pt-bsdf", "rough materials under a sky");
+    checkRoughAgree(roughMaterialsScene(24, Lighting::Lamp), "pt-nee", "rough materials under a lamp");
+}
+
+// The microfacet kernel chosen for the scene and the generic one give the same film.
+TEST_CASE("rough materials: the specialised kernel is the generic one bit for bit") {
+    const Scene scene = roughMaterialsScene(16, Lighting::Lamp);  // one light: no light choice
+    test::RenderJob job;
+    job.spp = 4;
+    const Film specialised = test::renderScene(scene, job).film;
+    job.integratorSettings.forceGeneric = true;
+    const Film generic = test::renderScene(scene, job).film;
+    CHECK(specialised.rawSums() == generic.rawSums());
+    CHECK(specialised.rawCounts() == generic.rawCounts());
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include "core/warp.h"
 #include "material/fresnel.h"
+#include "material/lobe_choice.h"
 
 namespace rt {
 
@@ -11,13 +12,10 @@ namespace {
 // zero at or below this cosine to its axis.
 constexpr float kEpsPhong = 1e-3f;
 
-// The largest float below one: a remapped random number must stay in [0, 1).
-constexpr float kOneMinusEpsilon = 0x1.fffffep-1f;
-
 }  // namespace
 
 Bsdf::Bsdf(const Material& material, const Vec3& geometricNormal, const Vec3& shadingNormal,
-           const Vec3& wo)
+           const Vec3& wo, bool withoutMicrofacet)
     : m_(material), wo_(wo) {
     const SurfaceSide side(geometricNormal, shadingNormal, wo);
     const float cosGeometric = side.cosGeometric;
@@ -28,15 +26,18 @@ Bsdf::Bsdf(const Material& material, const Vec3& geometricNormal, const Vec3& sh
     // Selection proportional to each lobe's largest reflectance (SmallVCM
     // GetComponentProbabilities without the Fresnel split, which sampleSpecular does).
     const bool glossyOn = std::fabs(cosGeometric) > kEpsCosine;
+    const bool withKd = !(withoutMicrofacet && m_.metallicRoughness());
+    const bool withKm = !(withoutMicrofacet && m_.roughSpecular());
     float lobeWeight[kLobeCount];
-    lobeWeight[kDiffuse] = glossyOn ? maxOf(0.0f, maxComponent(m_.kd)) : 0.0f;
+    lobeWeight[kDiffuse] = glossyOn && withKd ? maxOf(0.0f, maxComponent(m_.kd)) : 0.0f;
     lobeWeight[kPhong] = glossyOn ? maxOf(0.0f, maxComponent(m_.ks)) : 0.0f;
-    lobeWeight[kSpecular] = maxOf(0.0f, maxComponent(m_.km));
+    lobeWeight[kSpecular] = withKm ? maxOf(0.0f, maxComponent(m_.km)) : 0.0f;
     totalWeight_ = lobeWeight[kDiffuse] + lobeWeight[kPhong] + lobeWeight[kSpecular];
     for (int l = 0; l < kLobeCount; ++l)
         lobeProb_[l] = totalWeight_ > 0.0f ? lobeWeight[l] / totalWeight_ : 0.0f;
 
-    continuation_ = minOf(1.0f, maxOf(0.0f, maxComponent(m_.kd + m_.ks + m_.km)));
+    const Spectrum rho = (withKd ? m_.kd : Spectrum(0.0f)) + m_.ks + (withKm ? m_.km : Spectrum(0.0f));
+    continuation_ = minOf(1.0f, maxOf(0.0f, maxComponent(rho)));
     // Only the Phong lobe uses its axis.
     if (lobeProb_[kPhong] > 0.0f) mirrorDir_ = glm::normalize(reflect(wo, frame_.n));
 }
@@ -84,20 +85,9 @@ float Bsdf::pdf(const Vec3& wi) const {
 
 bool Bsdf::sample(float uLobe, Vec2 u, BsdfSample& out) const {
     if (isBlack()) return false;
-    // The last lobe with a non-zero probability also takes whatever rounding leaves
-    // between the sum of the probabilities and one.
-    int lobe = kLobeCount;
-    float lobeStart = 0.0f;
-    float cdf = 0.0f;
-    for (int l = 0; l < kLobeCount; ++l) {
-        if (lobeProb_[l] <= 0.0f) continue;
-        lobe = l;
-        lobeStart = cdf;
-        cdf += lobeProb_[l];
-        if (uLobe < cdf) break;
-    }
-    if (lobe == kSpecular)
-        return sampleSpecular(minOf((uLobe - lobeStart) / lobeProb_[kSpecular], kOneMinusEpsilon), out);
+    float lobeStart;
+    const int lobe = chooseLobe(lobeProb_, uLobe, lobeStart);
+    if (lobe == kSpecular) return sampleSpecular(withinLobe(uLobe, lobeStart, lobeProb_[kSpecular]), out);
 
     const Vec3 wi = lobe == kDiffuse ? frame_.toWorld(sampleCosineHemisphere(u))
                                      : Frame(mirrorDir_).toWorld(samplePowerCosine(u, m_.ns));
