@@ -133,7 +133,7 @@ cli-test: $(BUILD)/render $(MPI_BIN)
 NM ?= nm
 LOOP_OBJ := $(addprefix $(BUILD)/obj/src/,render/renderer.o render/tile_render.o render/streamed_render.o \
     render/camera.o render/film.o core/warp.o core/distribution.o material/bsdf.o light/light_set.o \
-    light/light_tree.o light/environment_light.o scene/environment.o accel/accel.o accel/bvh.o \
+    light/light_tree.o light/environment_light.o scene/environment.o scene/texture.o scene/texture_shading.o accel/accel.o accel/bvh.o \
     accel/wide_bvh.o $(patsubst %,integrator/%.o,kernel path pt_uniform direct_light whitted local \
     distributed radiosity))
 LIBM_ROUNDING := a?(sin|cos|tan)h?|atan2|sincos|exp2?|expm1|log(2|10|1p)?|pow|sqrt|cbrt|hypot|erfc?|[lt]gamma

@@ -39,12 +39,12 @@ std::string featuresJson(const RunFacts& f) {
                   "  \"features\": {\"bsdfs\": %s, \"lights\": %s, \"light_selection\": %s, \"light_tree_nodes\": %zu, "
                   "\"smooth_normals\": %s, \"thin_lens\": %s},\n"
                   "  \"kernel\": %s,\n"
-                  "  \"memory\": {\"peak_resident_bytes\": %zu, \"geometry\": %zu, \"normals\": %zu, \"uvs\": 0, "
+                  "  \"memory\": {\"peak_resident_bytes\": %zu, \"geometry\": %zu, \"normals\": %zu, \"textures\": %zu, "
                   "\"materials\": %zu, \"environment\": %zu, \"bvh\": %zu, \"light_tables\": %zu, \"film\": %zu},\n",
                   jsonString(bsdfKindsText(f.features)).c_str(), jsonString(lightKindsText(f.features)).c_str(),
                   jsonString(f.features.lightSelection).c_str(), f.features.lightTreeNodes, f.features.smoothNormals ? "true" : "false", f.features.thinLens ? "true" : "false",
                   f.kernel.empty() ? "null" : jsonString(f.kernel).c_str(), f.peakResidentBytes, b.geometry,
-                  b.normals, b.materials, b.environment, f.accel.bytes, f.lightTableBytes, f.filmBytes);
+                  b.normals, b.textures, b.materials, b.environment, f.accel.bytes, f.lightTableBytes, f.filmBytes);
     return buf + ("  \"left_out\": [\n" + omitted + "\n  ]\n");
 }
 

@@ -6,7 +6,7 @@ namespace {
 
 struct FeatureText {
     KernelFeature feature;
-    const char* nameWithout;  // in kernelName when the feature is left out
+    const char* nameWithout;  // in kernelName when the feature is left out (textures: see kernelName)
     Omission omission;
 };
 
@@ -16,6 +16,8 @@ const FeatureText kFeatureTexts[] = {
     {kKernelDeltaOrBackground, "area-lights",
      {"point, directional and background light paths", "the lights are area emitters only"}},
     {kKernelLightChoice, "one-light", {"light selection per shadow ray", "the scene has exactly one light"}},
+    {kKernelTextures, nullptr,
+     {"texture lookups, ray cones and alpha cut-outs", "no material has a texture map"}},
 };
 
 }  // namespace
@@ -25,14 +27,16 @@ unsigned kernelNeeds(const Features& f) {
     if (f.glossy || f.specular()) needs |= kKernelFullBsdf;
     if (f.deltaLights() || f.background || f.environment) needs |= kKernelDeltaOrBackground;
     if (f.lightCount != 1) needs |= kKernelLightChoice;
+    if (f.textures) needs |= kKernelTextures;
     return needs;
 }
 
 std::string kernelName(unsigned kernel) {
     std::string name;
     for (const FeatureText& t : kFeatureTexts)
-        if (!(kernel & t.feature)) name += (name.empty() ? "" : "+") + std::string(t.nameWithout);
-    return name.empty() ? "generic" : name;
+        if (t.nameWithout && !(kernel & t.feature)) name += (name.empty() ? "" : "+") + std::string(t.nameWithout);
+    if (!(kernel & kKernelTextures)) return name.empty() ? "untextured" : name;
+    return name.empty() ? "generic" : name + "+textures";
 }
 
 std::string missingKernelFeatures(unsigned needs) {

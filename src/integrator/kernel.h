@@ -15,21 +15,24 @@ enum KernelFeature : unsigned {
     kKernelFullBsdf = 1u << 0,       // Phong, mirror or glass lobes: the general Bsdf; else DiffuseBsdf
     kKernelDeltaOrBackground = 1u << 1,  // point, directional or background lights (else area lights only)
     kKernelLightChoice = 1u << 2,    // not exactly one light: a light is selected per shadow ray
+    kKernelTextures = 1u << 3,       // some material has a texture: uvs, ray cones, maps, cut-outs
 };
-constexpr unsigned kGenericKernel = kKernelFullBsdf | kKernelDeltaOrBackground | kKernelLightChoice;
+constexpr unsigned kGenericKernel = kKernelFullBsdf | kKernelDeltaOrBackground | kKernelLightChoice | kKernelTextures;
 
 // The features this build's kernels are compiled with: all of them, unless a build for a
 // small target leaves some out (make KERNEL_FEATURES=MASK, bench/README.md). Only the
 // kernels within it are instantiated; a scene that needs more is refused.
 #ifndef RT_KERNEL_FEATURES
-#define RT_KERNEL_FEATURES 7
+#define RT_KERNEL_FEATURES 15
 #endif
 constexpr unsigned kCompiledKernelFeatures = (RT_KERNEL_FEATURES) & kGenericKernel;
 
 // The features of features' scene that a path-tracing kernel must have.
 unsigned kernelNeeds(const Features& features);
 
-// "generic", or what the kernel leaves out joined by '+' ("diffuse+area-lights+one-light").
+// "generic", or what the kernel leaves out joined by '+' ("diffuse+area-lights+one-light"),
+// then "+textures" when it has textures (so kernels of untextured scenes keep their
+// names); "untextured" for the generic kernel without textures.
 std::string kernelName(unsigned kernel);
 
 // What of `needs` this build's kernels leave out, joined by "; " (empty when covered).

@@ -11,6 +11,7 @@
 #include "material/bsdf.h"
 #include "material/diffuse_bsdf.h"
 #include "scene/surface.h"
+#include "scene/texture_shading.h"
 
 namespace rt {
 
@@ -30,13 +31,17 @@ class PathIntegrator final : public CameraPathIntegrator {
     static constexpr bool kFullBsdf = Kernel & kKernelFullBsdf;
     static constexpr bool kDeltaOrBackground = Kernel & kKernelDeltaOrBackground;
     static constexpr bool kLightChoice = Kernel & kKernelLightChoice;
+    static constexpr bool kTextures = Kernel & kKernelTextures;
     using BsdfType = std::conditional_t<kFullBsdf, Bsdf, DiffuseBsdf>;
 
 public:
     PathIntegrator(LightStrategy strategy, const SceneView& view, const IntegratorSettings& settings)
         : strategy_(strategy), view_(view), settings_(settings),
           maxSegments_(settings.maxDepth > 0 ? std::min(settings.maxDepth, kMaxPathSegments)
-                                             : kMaxPathSegments) {}
+                                             : kMaxPathSegments),
+          spreadAngle_(pixelSpreadAngle(view.scene.camera)) {
+        for (const Material& m : view.scene.materials) cutouts_ = cutouts_ || m.textures.alpha.present();
+    }
 
     std::string kernel() const override { return kernelName(Kernel); }
 
@@ -51,10 +56,24 @@ private:
         // sample can reproduce, or with density prevPdfW (roulette included).
         bool prevDelta = true;
         float prevPdfW = 0.0f;
+        float pathLength = 0.0f;  // from the camera, for the ray cone's width
+        Material textured;        // the hit's material with its maps applied (kept: no allocation)
 
         for (int segments = 1;; ++segments) {
             Hit hit;
-            if (!segmentHit(view_.accel, ray, segments, first, hit, counters)) {
+            // The ray from the last opaque hit on: `ray` when nothing was cut out.
+            Ray past = ray;
+            bool found = segmentHit(view_.accel, ray, segments, first, hit, counters);
+            if constexpr (kTextures) {
+                while (found && cutouts_ && cutOut(hit)) {
+                    pathLength += hit.t;
+                    past.org = pastCutOut(past, hit);
+                    ++counters.rays;
+                    found = view_.accel.intersect(past, hit);
+                }
+                if (found) pathLength += hit.t;
+            }
+            if (!found) {
                 if (kDeltaOrBackground) {
                     const Spectrum Lb = scene.escapedRadiance(ray.dir);
                     if (!isBlack(Lb))
@@ -64,8 +83,19 @@ private:
                 }
                 break;
             }
-            const SurfacePoint sp = surfaceAt(scene, ray, hit);
-            const Material& material = scene.materials[sp.material];
+            const SurfacePoint sp = surfaceAt(scene, past, hit);
+            const Material* hitMaterial = &scene.materials[sp.material];
+            if constexpr (kTextures) {
+                if (hitMaterial->textures.any()) {
+                    const float width = uvFootprint(scene, hit.prim, ray.dir, spreadAngle_ * pathLength);
+                    // Emission competes with light sampling unless the ray was a delta
+                    // one: then both read it at the finest level (emissionTextureAt).
+                    applyTextures(scene, *hitMaterial, uvAt(scene, hit.prim, hit.u, hit.v), width,
+                                  prevDelta ? width : 0.0f, textured);
+                    hitMaterial = &textured;
+                }
+            }
+            const Material& material = *hitMaterial;
             const Vec3 wo = -ray.dir;
             if (material.emits()) {
                 const Spectrum Le = emittedRadiance(material, sp.ng, wo);
@@ -169,7 +199,7 @@ private:
 
         ++counters.rays;
         // Area lights are always finite.
-        if (view_.accel.occluded(shadowRay(sp, ls, !kDeltaOrBackground || ls.finite))) return Spectrum(0.0f);
+        if (occluded(shadowRay(sp, ls, !kDeltaOrBackground || ls.finite), counters)) return Spectrum(0.0f);
         float w = 1.0f;
         if (strategy_ == LightStrategy::Mis && (!kDeltaOrBackground || !ls.delta) && pdfBsdfW > 0.0f) {
             // The BSDF technique reaches this direction with density q * pdf
@@ -177,13 +207,44 @@ private:
             const float q = survival.probability(f / pdfBsdfW);
             w = misWeight(settings_.mis, ls.pdf, q * pdfBsdfW);
         }
+        if constexpr (kTextures) return f * ls.emitted * emissionTextureAt(view_.scene, ls.prim, ls.target) * (w / ls.pdf);
         return f * ls.emitted * (w / ls.pdf);
+    }
+
+    // Whether hit is in a hole of its material's map_d.
+    bool cutOut(const Hit& hit) const {
+        const Scene& scene = view_.scene;
+        if (hit.prim >= scene.triangles.size()) return false;
+        return cutOutAt(scene, scene.materials[scene.triangles[hit.prim].material], uvAt(scene, hit.prim, hit.u, hit.v));
+    }
+
+    // The origin of ray continued past a hole at hit.
+    Vec3 pastCutOut(const Ray& ray, const Hit& hit) const {
+        const SurfacePoint sp = surfaceAt(view_.scene, ray, hit);
+        return offsetRayOrigin(sp.p, sp.pError, sp.ng, ray.dir);
+    }
+
+    // Any-hit visibility; with cut-outs, closest hits that continue through the holes.
+    bool occluded(Ray shadow, PathCounters& counters) const {
+        if (!kTextures || !cutouts_) return view_.accel.occluded(shadow);
+        for (;;) {
+            Hit hit;
+            if (!view_.accel.intersect(shadow, hit)) return false;
+            if (!cutOut(hit)) return true;
+            const Vec3 org = pastCutOut(shadow, hit);
+            shadow.tMax -= glm::dot(org - shadow.org, shadow.dir);
+            shadow.org = org;
+            ++counters.rays;
+            if (!(shadow.tMax > 0.0f)) return false;
+        }
     }
 
     const LightStrategy strategy_;
     const SceneView view_;
     const IntegratorSettings settings_;
     const int maxSegments_;
+    const float spreadAngle_;  // the camera's pixel cone angle (texture kernels only)
+    bool cutouts_ = false;     // some material has a map_d
 };
 
 }  // namespace

@@ -465,6 +465,7 @@ bool LightSet::sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample
     out.finite = true;
     out.pdf = solidAnglePdf > 0.0f ? solidAnglePdf : dist2 / (cosLight * light.area);
     out.delta = false;
+    out.prim = light.index;
     return true;
 }
 

@@ -25,6 +25,7 @@ struct LightSample {
     Spectrum emitted{0.0f};// Le for area and background, I/d^2 for point, E for directional
     float pdf = 0.0f;      // solid-angle density (selection included); for a delta light, the selection probability
     bool delta = false;    // point and directional lights: no BSDF sample can find them
+    uint32_t prim = 0xffffffffu;  // an area light's primitive (for its map_Ke), else none
 };
 
 // How next-event estimation chooses lights (lecture sec. 6): one light picked with

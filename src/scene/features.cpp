@@ -13,6 +13,8 @@ namespace {
 void addLobes(const Material& m, Features& f) {
     f.diffuse = f.diffuse || !isBlack(m.kd);
     f.glossy = f.glossy || !isBlack(m.ks);
+    f.textures = f.textures || m.textures.any();
+    f.cutouts = f.cutouts || m.textures.alpha.present();
     if (!isBlack(m.km)) (m.ior > 0.0f ? f.dielectric : f.mirror) = true;
 }
 
@@ -33,6 +35,7 @@ Features detectFeatures(const Scene& scene, const LightSet& lights) {
     f.thinLens = scene.camera.lensRadius > 0.0f;
     f.smoothNormals = scene.smoothShaded();
     f.normalsByVertex = scene.normalsByVertex;
+    f.textureImages = scene.textures.size();
     // Only materials some primitive uses count: an MTL library may define many more.
     std::vector<bool> used(scene.materials.size(), false);
     const uint32_t primCount = static_cast<uint32_t>(scene.primitiveCount());
@@ -66,7 +69,7 @@ std::vector<Omission> storageOmissions(const Features& f) {
                        "every triangle is flat-shaded (the faces name no vertex normals)"});
     else if (f.normalsByVertex)
         out.push_back({"per-triangle normal indices", "every vertex has one normal: normals are indexed by vertex"});
-    out.push_back({"texture coordinates", "no material has a texture (the material model has none)"});
+    if (!f.textures) out.push_back({"texture coordinates and images", "no material has a texture map"});
     if (!f.environment)
         out.push_back({"environment map and its sampling distribution", "the scene has no environment map"});
     else if (std::string(f.environmentSampling) == "uniform")

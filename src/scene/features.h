@@ -37,6 +37,10 @@ struct Features {
     bool smoothNormals = false;  // some triangle interpolates vertex normals
     bool normalsByVertex = false;  // ... indexed by vertex (Scene::indexNormalsByVertex)
     bool thinLens = false;       // lens radius > 0 (else pinhole)
+    // Textures of the materials some primitive uses (scene/texture.h).
+    bool textures = false;  // any map
+    bool cutouts = false;   // a map_d: rays pass the holes
+    size_t textureImages = 0;
 
     bool deltaLights() const { return pointLights || directionalLights; }
     bool specular() const { return mirror || dielectric; }

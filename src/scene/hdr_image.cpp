@@ -1,13 +1,12 @@
 #include "scene/hdr_image.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cstdint>
 #include <cstring>
-#include <fstream>
 #include <memory>
 #include <sstream>
 
+#include "scene/image_bytes.h"
 #include "scene/input_error.h"
 
 // Only the HDR decoder, static and without stdio: the file is read here, so every error
@@ -30,49 +29,6 @@ namespace rt {
 
 namespace {
 
-std::string readAll(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(path, 0, "cannot open the image");
-    std::ostringstream s;
-    s << in.rdbuf();
-    if (in.bad()) throw InputError(path, 0, "cannot read the image");
-    return s.str();
-}
-
-void checkSize(const std::string& path, long long width, long long height) {
-    if (width < 1 || height < 1 || width > kMaxHdrImageSide || height > kMaxHdrImageSide ||
-        width * height > kMaxHdrImagePixels)
-        throw InputError(path, 0,
-                         "image size " + std::to_string(width) + "x" + std::to_string(height) +
-                             " is not 1 to " + std::to_string(kMaxHdrImageSide) + " a side and at most " +
-                             std::to_string(kMaxHdrImagePixels) + " pixels");
-}
-
-// stb reads through these callbacks so that a file that ends early is caught: stb
-// itself decodes missing bytes as zeros, but only asks for more than there are then.
-struct ByteSource {
-    const std::string& data;
-    size_t pos = 0;
-    bool overrun = false;
-
-    static int read(void* user, char* out, int size) {
-        auto& s = *static_cast<ByteSource*>(user);
-        const size_t n = std::min(size_t(size), s.data.size() - s.pos);
-        if (n == 0) s.overrun = true;
-        std::memcpy(out, s.data.data() + s.pos, n);
-        s.pos += n;
-        return int(n);
-    }
-    static void skip(void* user, int n) {
-        auto& s = *static_cast<ByteSource*>(user);
-        s.pos = n < 0 ? s.pos - std::min(s.pos, size_t(-n)) : std::min(s.data.size(), s.pos + size_t(n));
-    }
-    static int eof(void* user) {
-        const auto& s = *static_cast<ByteSource*>(user);
-        return s.pos >= s.data.size();
-    }
-};
-
 HdrImage readRadiance(const std::string& path, const std::string& data) {
     const stbi_io_callbacks io{&ByteSource::read, &ByteSource::skip, &ByteSource::eof};
     int w = 0, h = 0, channels = 0;
@@ -80,13 +36,13 @@ HdrImage readRadiance(const std::string& path, const std::string& data) {
     if (!stbi_is_hdr_from_callbacks(&io, &probe))
         throw InputError(path, 0, "not a Radiance .hdr file (no '#?RADIANCE' or '#?RGBE' line)");
     ByteSource info{data};
-    if (stbi_info_from_callbacks(&io, &info, &w, &h, &channels)) checkSize(path, w, h);
+    if (stbi_info_from_callbacks(&io, &info, &w, &h, &channels)) checkImageSize(path, w, h);
     ByteSource source{data};
     const std::unique_ptr<float, void (*)(void*)> rgb(stbi_loadf_from_callbacks(&io, &source, &w, &h, &channels, 3),
                                                       stbi_image_free);
     if (!rgb) throw InputError(path, 0, std::string("bad .hdr file (") + stbi_failure_reason() + ")");
     if (source.overrun) throw InputError(path, 0, "the .hdr data ends early (truncated file)");
-    checkSize(path, w, h);
+    checkImageSize(path, w, h);
     HdrImage image{w, h, std::vector<Spectrum>(size_t(w) * h)};
     std::memcpy(image.pixels.data(), rgb.get(), image.pixels.size() * sizeof(Spectrum));
     return image;
@@ -103,7 +59,7 @@ HdrImage readPfm(const std::string& path, const std::string& data) {
     if (magic != "PF" && magic != "Pf")
         throw InputError(path, 0, "not a PFM file (magic '" + magic.substr(0, 8) + "')");
     if (!header || scale == 0.0 || !std::isfinite(scale)) throw InputError(path, 0, "bad PFM header");
-    checkSize(path, width, height);
+    checkImageSize(path, width, height);
     const int channels = magic == "PF" ? 3 : 1;
     const size_t start = size_t(header.tellg()) + 1;
     const size_t count = size_t(width) * size_t(height) * channels;
@@ -126,21 +82,13 @@ HdrImage readPfm(const std::string& path, const std::string& data) {
     return image;
 }
 
-std::string lowerExtension(const std::string& path) {
-    const size_t dot = path.find_last_of('.');
-    if (dot == std::string::npos || path.find('/', dot) != std::string::npos) return "";
-    std::string ext = path.substr(dot);
-    for (char& ch : ext) ch = char(std::tolower(static_cast<unsigned char>(ch)));
-    return ext;
-}
-
 }  // namespace
 
 HdrImage readHdrImage(const std::string& path) {
     const std::string ext = lowerExtension(path);
     if (ext != ".hdr" && ext != ".pfm")
         throw InputError(path, 0, "unsupported image format (want .hdr or .pfm)");
-    const std::string data = readAll(path);
+    const std::string data = readImageBytes(path);
     return ext == ".hdr" ? readRadiance(path, data) : readPfm(path, data);
 }
 

@@ -1,6 +1,7 @@
 #include "scene/mtl_loader.h"
 
 #include <filesystem>
+#include <set>
 #include <sstream>
 
 #include "scene/input_error.h"
@@ -19,6 +20,11 @@ bool isTextureKey(std::string_view key) {
            key == "refl" || key == "norm";
 }
 
+// The texture maps scene/mtl_textures.cpp reads (tinyobjloader's spelling).
+bool isReadTextureKey(std::string_view key) {
+    return key == "map_Kd" || key == "map_Ks" || key == "map_Ke" || key == "map_d";
+}
+
 float singleNumber(WordCursor& in) {
     const float x = in.number();
     in.expectEnd();
@@ -31,13 +37,14 @@ float singleNumber(WordCursor& in) {
 // carries the value used.
 class MtlChecker {
 public:
-    MtlChecker(const std::string& path, std::vector<std::string>& warnings) : path_(path), warnings_(warnings) {}
+    MtlChecker(const std::string& path, std::vector<std::string>& warnings, std::vector<TextureStatement>& textures)
+        : path_(path), warnings_(warnings), textures_(textures) {}
 
     // The line to hand on in place of line, or an empty string for as is.
     std::string statement(WordCursor& in, const std::vector<std::string_view>& words, std::string_view line) {
         const std::string_view key = words[0];
         if (key == "newmtl") {
-            in.word("material name after newmtl");
+            material_ = in.word("material name after newmtl");
             // A material without illum is illum 2 (highlights on), not tinyobjloader's 0,
             // which has no Ks. An illum line later in the material overrides this one.
             return std::string(line) + "\nillum 2";
@@ -63,13 +70,15 @@ public:
             if (model < 0 || model > 10)
                 return replaced(in, "illum " + std::to_string(model) + " is not a model (0 to 10); using 2",
                                 "illum 2");
-        } else if (isTextureKey(key)) {
-            texturesSeen_ = true;
+        } else if (isReadTextureKey(key)) {
+            if (in.atEnd()) in.fail(std::string(key) + " needs a file name");
+            textures_.push_back({material_, std::string(key), path_, in.line()});
+        } else if (isTextureKey(key) && unsupported_.insert(std::string(key)).second) {
+            warnings_.push_back(path_ + ":" + std::to_string(in.line()) + ": " + std::string(key) +
+                                " is not supported; ignored");
         }
         return {};
     }
-
-    bool texturesSeen() const { return texturesSeen_; }
 
 private:
     std::string color(WordCursor& in, const std::vector<std::string_view>& words) {
@@ -94,19 +103,22 @@ private:
 
     const std::string& path_;
     std::vector<std::string>& warnings_;
-    bool texturesSeen_ = false;
+    std::vector<TextureStatement>& textures_;
+    std::string material_;
+    std::set<std::string> unsupported_;  // texture keys warned about, once per file
 };
 
 // The MTL text with every statement checked, for tinyobjloader to parse. (Its line
 // numbers do not match the file's: a line is added after each newmtl. Every message
 // with a line comes from our checks.)
-std::string checkedMtlText(const TextFile& file, std::vector<std::string>& warnings) {
+std::string checkedMtlText(const TextFile& file, std::vector<std::string>& warnings,
+                           std::vector<TextureStatement>& textures) {
     std::string out;
     out.reserve(file.text.size());
     std::vector<std::string_view> words;
     LineSplitter lines(file.text);
     std::string_view line;
-    MtlChecker checker(file.path, warnings);
+    MtlChecker checker(file.path, warnings, textures);
     while (lines.next(line)) {
         splitWords(line, words);
         std::string replacement;
@@ -117,7 +129,6 @@ std::string checkedMtlText(const TextFile& file, std::vector<std::string>& warni
         out += replacement.empty() ? line : std::string_view(replacement);
         out += '\n';
     }
-    if (checker.texturesSeen()) warnings.push_back(file.path + ": texture maps are not supported; ignored");
     return out;
 }
 
@@ -137,7 +148,7 @@ bool MtlLibraryReader::operator()(const std::string& name, std::vector<tinyobj::
                                 "); its materials become grey diffuse");
             return false;
         }
-        const std::string text = checkedMtlText(readTextFile(path, "MTL"), warnings_);
+        const std::string text = checkedMtlText(readTextFile(path, "MTL"), warnings_, textureStatements_);
         std::istringstream in(text);
         tinyobj::LoadMtl(nameToIndex, materials, &in, warn, err);
         return true;

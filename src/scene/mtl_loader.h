@@ -11,6 +11,15 @@
 
 namespace rt {
 
+// Where an MTL file names a texture map that the renderer reads (map_Kd, map_Ks, map_Ke,
+// map_d), for the loader's messages and to find the file (relative to the MTL's folder).
+struct TextureStatement {
+    std::string material;  // the newmtl it belongs to
+    std::string key;       // "map_Kd", ...
+    std::string mtlPath;
+    int line = 0;
+};
+
 // What tinyobjloader calls for each `mtllib` file. A missing library is not an error
 // (the OBJ still renders, grey); a library that exists but is not a readable text MTL
 // file, or holds a malformed or non-finite number, is; a harmless out-of-range value
@@ -30,6 +39,7 @@ public:
         if (error_) std::rethrow_exception(error_);
     }
     bool anyMissing() const { return anyMissing_; }
+    const std::vector<TextureStatement>& textureStatements() const { return textureStatements_; }
 
 private:
     std::string objPath_;
@@ -37,6 +47,7 @@ private:
     std::vector<std::string>& warnings_;
     std::exception_ptr error_;
     bool anyMissing_ = false;
+    std::vector<TextureStatement> textureStatements_;
 };
 
 // Maps one MTL material onto kd/ks/km/ior/ke (see the table in scenes/README.md):

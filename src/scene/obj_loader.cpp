@@ -9,6 +9,7 @@
 
 #include "scene/input_error.h"
 #include "scene/mtl_loader.h"
+#include "scene/mtl_textures.h"
 #include "scene/obj_scan.h"
 #include "scene/tokens.h"
 #include "scene/triangulate.h"
@@ -26,10 +27,11 @@ public:
 // Scene material indices for the OBJ's material ids, made only for ids in use.
 class MaterialTable {
 public:
-    MaterialTable(Scene& scene, const std::vector<tinyobj::material_t>& mtl, const std::string& objPath,
+    MaterialTable(Scene& scene, const std::vector<tinyobj::material_t>& mtl,
+                  const std::vector<TextureStatement>& textureStatements, const std::string& objPath,
                   std::vector<std::string>& warnings, std::optional<uint32_t> override)
-        : scene_(scene), mtl_(mtl), objPath_(objPath), warnings_(warnings), override_(override),
-          index_(mtl.size(), kNone) {}
+        : scene_(scene), mtl_(mtl), textureStatements_(textureStatements), objPath_(objPath), warnings_(warnings),
+          override_(override), index_(mtl.size(), kNone) {}
 
     uint32_t operator()(int id) {
         if (override_) return *override_;
@@ -43,7 +45,12 @@ public:
             return default_;
         }
         uint32_t& index = index_[size_t(id)];
-        if (index == kNone) index = scene_.addMaterial(toMaterial(mtl_[size_t(id)], objPath_, warnings_));
+        if (index == kNone) {
+            const tinyobj::material_t& mtl = mtl_[size_t(id)];
+            Material m = toMaterial(mtl, objPath_, warnings_);
+            attachTextures(mtl, textureStatements_, scene_, m, warnings_);
+            index = scene_.addMaterial(m);
+        }
         return index;
     }
 
@@ -51,6 +58,7 @@ private:
     static constexpr uint32_t kNone = 0xffffffffu;
     Scene& scene_;
     const std::vector<tinyobj::material_t>& mtl_;
+    const std::vector<TextureStatement>& textureStatements_;
     const std::string& objPath_;
     std::vector<std::string>& warnings_;
     std::optional<uint32_t> override_;
@@ -75,6 +83,14 @@ std::vector<bool> appendVertices(const tinyobj::attrib_t& attrib, const glm::mat
         scene.normals.push_back(packNormal(usable.back() ? n / length : Vec3(0.0f, 0.0f, 1.0f)));
     }
     return usable;
+}
+
+// Appends the file's texture coordinates; returns the index of the first.
+uint32_t appendUvs(const tinyobj::attrib_t& attrib, Scene& scene) {
+    const auto base = uint32_t(scene.uvs.size());
+    for (size_t i = 0; i + 1 < attrib.texcoords.size(); i += 2)
+        scene.uvs.emplace_back(attrib.texcoords[i], attrib.texcoords[i + 1]);
+    return base;
 }
 
 void warnUnknownMaterials(const ObjScan& scan, const std::vector<tinyobj::material_t>& mtl,
@@ -134,7 +150,10 @@ void loadObj(const std::string& path, Scene& scene, std::vector<std::string>& wa
     const auto vertexBase = uint32_t(scene.positions.size());
     const auto normalBase = uint32_t(scene.normals.size());
     const std::vector<bool> usableNormal = appendVertices(attrib, options.transform, scene);
-    MaterialTable materialOf(scene, mtl, path, warnings, options.material);
+    MaterialTable materialOf(scene, mtl, reader.textureStatements(), path, warnings, options.material);
+    // The file's texture coordinates go into the scene with its first textured triangle.
+    uint32_t uvBase = kNoUv;
+    bool warnedNoUvs = false;
     const bool mirrored = det < 0.0f;
     size_t turned = 0;  // triangles whose winding was turned to follow their normals
 
@@ -159,27 +178,43 @@ void loadObj(const std::string& path, Scene& scene, std::vector<std::string>& wa
                 throw InputError(path, scan.faceLines[face], untriangulable(size));
             Triangle tri;
             tri.material = materialOf(materialId);
+            const bool textured = scene.materials[tri.material].textures.any();
+            if (textured && uvBase == kNoUv) uvBase = appendUvs(attrib, scene);
             for (const std::array<uint32_t, 3>& c : corners) {
                 bool haveNormals = true;
                 NormalIndices n;
+                UvIndices uv = kNoUvs;
                 for (int j = 0; j < 3; ++j) {
                     const tinyobj::index_t& corner = idx[c[size_t(j)]];
                     tri.v[size_t(j)] = vertexBase + uint32_t(corner.vertex_index);
+                    if (textured && corner.texcoord_index >= 0) uv[size_t(j)] = uvBase + uint32_t(corner.texcoord_index);
                     n[size_t(j)] = normalBase + uint32_t(corner.normal_index);
                     if (corner.normal_index >= int(usableNormal.size())) failDisagreement(path);
                     haveNormals = haveNormals && corner.normal_index >= 0 && usableNormal[size_t(corner.normal_index)];
                 }
                 if (!haveNormals) n = kFlatNormals;
+                // A corner without vt leaves the triangle without uvs (uv 0 everywhere).
+                if (uv[0] == kNoUv || uv[1] == kNoUv || uv[2] == kNoUv) {
+                    if (textured && !warnedNoUvs) {
+                        warnedNoUvs = true;
+                        warnings.push_back(path + ":" + std::to_string(scan.faceLines[face]) +
+                                           ": a face of a textured material has no texture coordinates (vt); "
+                                           "its textures are read at uv 0");
+                    }
+                    uv = kNoUvs;
+                }
                 if (mirrored) {
                     std::swap(tri.v[1], tri.v[2]);
                     std::swap(n[1], n[2]);
+                    std::swap(uv[1], uv[2]);
                 }
                 if (haveNormals && windingAgainstNormals(scene, tri, n)) {
                     std::swap(tri.v[1], tri.v[2]);
                     std::swap(n[1], n[2]);
+                    std::swap(uv[1], uv[2]);
                     ++turned;
                 }
-                scene.addTriangle(tri, n);
+                scene.addTriangle(tri, n, uv);
             }
             first += size;
             ++face;

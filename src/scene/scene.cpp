@@ -2,7 +2,7 @@
 
 namespace rt {
 
-bool Scene::addTriangle(const Triangle& tri, const NormalIndices& normalIndices) {
+bool Scene::addTriangle(const Triangle& tri, const NormalIndices& normalIndices, const UvIndices& uvIndices) {
     const Vec3& a = positions[tri.v[0]];
     const Vec3& b = positions[tri.v[1]];
     const Vec3& c = positions[tri.v[2]];
@@ -15,6 +15,10 @@ bool Scene::addTriangle(const Triangle& tri, const NormalIndices& normalIndices)
     if (normalIndices != kFlatNormals || smoothShaded()) {
         triangleNormals.resize(triangles.size(), kFlatNormals);  // the flat ones so far
         triangleNormals.push_back(normalIndices);
+    }
+    if (uvIndices != kNoUvs || !triangleUvs.empty()) {
+        triangleUvs.resize(triangles.size(), kNoUvs);  // those without uvs so far
+        triangleUvs.push_back(uvIndices);
     }
     triangles.push_back(tri);
     return true;
@@ -35,6 +39,8 @@ SceneBytes sceneBytes(const Scene& s) {
     b.materials = arrayBytes(s.materials);
     for (const Material& m : s.materials) b.materials += m.name.capacity();
     b.environment = s.environment.bytes();
+    b.textures = arrayBytes(s.uvs) + arrayBytes(s.triangleUvs) + arrayBytes(s.textures);
+    for (const Texture& t : s.textures) b.textures += t.bytes();
     return b;
 }
 
@@ -67,6 +73,8 @@ void Scene::shrinkToFit() {
     normals.shrink_to_fit();
     triangles.shrink_to_fit();
     triangleNormals.shrink_to_fit();
+    uvs.shrink_to_fit();
+    triangleUvs.shrink_to_fit();
     spheres.shrink_to_fit();
     pointLights.shrink_to_fit();
     directionalLights.shrink_to_fit();

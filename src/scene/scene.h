@@ -9,6 +9,7 @@
 #include "core/math.h"
 #include "core/packed_normal.h"
 #include "scene/environment.h"
+#include "scene/texture.h"
 
 namespace rt {
 
@@ -28,6 +29,7 @@ struct Material {
     float ior = -1.0f;
     Spectrum ke{0.0f};
     bool twoSidedEmission = false;
+    MaterialTextures textures{};  // none unless an MTL map names one (scene/texture.h)
 
     bool emits() const { return !isBlack(ke); }
     bool reflects() const { return !isBlack(kd) || !isBlack(ks) || !isBlack(km); }
@@ -44,6 +46,11 @@ struct Triangle {
 constexpr uint32_t kNoNormal = 0xffffffffu;
 using NormalIndices = std::array<uint32_t, 3>;
 constexpr NormalIndices kFlatNormals{kNoNormal, kNoNormal, kNoNormal};
+
+// A triangle's texture-coordinate indices into Scene::uvs, or kNoUvs (uv 0 everywhere).
+constexpr uint32_t kNoUv = 0xffffffffu;
+using UvIndices = std::array<uint32_t, 3>;
+constexpr UvIndices kNoUvs{kNoUv, kNoUv, kNoUv};
 
 struct Sphere {
     Vec3 center;
@@ -85,6 +92,12 @@ struct Scene {
     // Set by indexNormalsByVertex: normals[v] is vertex v's normal (kNoPackedNormal on the
     // vertices of flat triangles), triangleNormals is empty.
     bool normalsByVertex = false;
+    // Texture coordinates and the images, only where some material has a texture (the
+    // loaders store no uvs otherwise). triangleUvs is empty until the first triangle with
+    // uvs, then has one entry per triangle.
+    std::vector<Vec2> uvs;
+    std::vector<UvIndices> triangleUvs;
+    std::vector<Texture> textures;
     std::vector<Sphere> spheres;
     std::vector<PointLight> pointLights;
     std::vector<DirectionalLight> directionalLights;
@@ -96,7 +109,8 @@ struct Scene {
 
     // Adds a triangle unless it is degenerate (zero area, or non-finite), in which
     // case it is counted in degenerateSkipped. Returns whether it was added.
-    bool addTriangle(const Triangle& tri, const NormalIndices& normalIndices = kFlatNormals);
+    bool addTriangle(const Triangle& tri, const NormalIndices& normalIndices = kFlatNormals,
+                     const UvIndices& uvIndices = kNoUvs);
     uint32_t addMaterial(const Material& m);
 
     const NormalIndices& normalIndices(size_t triangle) const {
@@ -127,6 +141,7 @@ struct SceneBytes {
     size_t normals = 0;    // vertex normals and per-triangle normal indices
     size_t materials = 0;  // materials with their names
     size_t environment = 0;  // the environment map's texels
+    size_t textures = 0;     // texture images with their mip levels, uvs and per-triangle uv indices
 };
 SceneBytes sceneBytes(const Scene& scene);
 

@@ -1,0 +1,115 @@
+#include "scene/texture_file.h"
+
+#include <array>
+#include <cmath>
+#include <memory>
+#include <utility>
+
+#include "scene/hdr_image.h"
+#include "scene/image_bytes.h"
+#include "scene/input_error.h"
+
+// The 8-bit decoders, static and without stdio (as in scene/hdr_image.cpp, whose copy
+// has only the HDR one): stb's symbols stay private to this file.
+#define STB_IMAGE_IMPLEMENTATION
+#define STB_IMAGE_STATIC
+#define STBI_NO_STDIO
+#define STBI_ONLY_PNG
+#define STBI_ONLY_JPEG
+#define STBI_ONLY_TGA
+#define STBI_ONLY_BMP
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wshadow"
+#endif
+#include <stb/stb_image.h>
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#endif
+
+namespace rt {
+
+namespace {
+
+// The sRGB transfer function's inverse (IEC 61966-2-1) for the 256 codes.
+const std::array<float, 256>& srgbToLinear() {
+    static const std::array<float, 256> table = [] {
+        std::array<float, 256> t{};
+        for (int i = 0; i < 256; ++i) {
+            const double c = i / 255.0;
+            t[size_t(i)] = float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
+        }
+        return t;
+    }();
+    return table;
+}
+
+struct Decoded {
+    int width = 0, height = 0, channels = 0;
+    std::vector<unsigned char> bytes;
+};
+
+Decoded decode8Bit(const std::string& path, const std::string& data) {
+    const stbi_io_callbacks io{&ByteSource::read, &ByteSource::skip, &ByteSource::eof};
+    Decoded d;
+    ByteSource info{data};
+    if (!stbi_info_from_callbacks(&io, &info, &d.width, &d.height, &d.channels))
+        throw InputError(path, 0, std::string("not a PNG, JPEG, TGA or BMP image, or a damaged one (") +
+                                      stbi_failure_reason() + ")");
+    checkImageSize(path, d.width, d.height);
+    ByteSource source{data};
+    int w = 0, h = 0;
+    const std::unique_ptr<unsigned char, void (*)(void*)> pixels(
+        stbi_load_from_callbacks(&io, &source, &w, &h, &d.channels, 0), stbi_image_free);
+    if (!pixels) {
+        const std::string reason = stbi_failure_reason() ? stbi_failure_reason() : "";
+        throw InputError(path, 0, "damaged or truncated image" + (reason.empty() ? "" : " (" + reason + ")"));
+    }
+    if (source.overrun) throw InputError(path, 0, "the image data ends early (truncated file)");
+    if (w != d.width || h != d.height) throw InputError(path, 0, "the image's size changed while decoding it");
+    d.bytes.assign(pixels.get(), pixels.get() + size_t(w) * h * d.channels);
+    return d;
+}
+
+Texture from8Bit(const std::string& path, TextureUse use, const Decoded& d) {
+    const size_t count = size_t(d.width) * d.height;
+    const int out = use == TextureUse::Colour ? 3 : 1;
+    std::vector<float> texels(count * out);
+    const std::array<float, 256>& linear = srgbToLinear();
+    // Grey (1), grey + alpha (2), RGB (3) or RGBA (4) bytes per texel.
+    const bool hasAlpha = d.channels == 2 || d.channels == 4;
+    for (size_t i = 0; i < count; ++i) {
+        const unsigned char* p = &d.bytes[i * d.channels];
+        if (use == TextureUse::Colour) {
+            for (int c = 0; c < 3; ++c) texels[i * 3 + c] = linear[p[d.channels >= 3 ? c : 0]];
+        } else {
+            const int channel = use == TextureUse::Alpha && hasAlpha ? d.channels - 1 : 0;
+            texels[i] = float(p[channel]) * (1.0f / 255.0f);
+        }
+    }
+    return Texture(path, use, d.width, d.height, out, std::move(texels));
+}
+
+Texture fromFloat(const std::string& path, TextureUse use, const HdrImage& image) {
+    const int out = use == TextureUse::Colour ? 3 : 1;
+    std::vector<float> texels;
+    texels.reserve(image.pixels.size() * out);
+    for (const Spectrum& p : image.pixels) {
+        if (!(p.x >= 0.0f && p.y >= 0.0f && p.z >= 0.0f && isFinite(p)))
+            throw InputError(path, 0, "a texel is negative or not finite");
+        for (int c = 0; c < out; ++c) texels.push_back(p[c]);
+    }
+    return Texture(path, use, image.width, image.height, out, std::move(texels));
+}
+
+}  // namespace
+
+Texture loadTexture(const std::string& path, TextureUse use) {
+    const std::string ext = lowerExtension(path);
+    if (ext == ".hdr" || ext == ".pfm") return fromFloat(path, use, readHdrImage(path));
+    return from8Bit(path, use, decode8Bit(path, readImageBytes(path)));
+}
+
+}  // namespace rt

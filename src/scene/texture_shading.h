@@ -1,0 +1,39 @@
+// Texture lookups at a hit, for the path-tracing kernels with textures (integrator/kernel.h):
+// the hit's texture coordinates, its footprint from the ray cone, the material with its
+// maps applied, the alpha cut-out test, and a textured emitter's radiance at a point.
+//
+// Ray cones (Akenine-Moller et al., "Improved Shader and Texture Level of Detail Using
+// Ray Cones", JCGT 2021): a camera ray's cone opens by the pixel's angle, 2 tan(fov/2) /
+// height; its width after a path length s is that angle times s. Every bounce keeps the
+// camera's angle (curvature and roughness are not followed: pbrt-v4 approximates the
+// footprint of non-specular bounces from the camera the same way). The footprint in uv
+// units is width / |cos| times sqrt(uv area / world area) of the triangle (their eq. 34).
+#pragma once
+#include "core/ray.h"
+#include "scene/scene.h"
+
+namespace rt {
+
+// The pixel's cone angle of a pinhole camera of this field of view and image height.
+float pixelSpreadAngle(const Camera& camera);
+
+// Texture coordinates of a triangle hit (uv 0 for a triangle without, or a sphere).
+Vec2 uvAt(const Scene& scene, uint32_t prim, float b1, float b2);
+
+// The uv width of a cone of world width `coneWidth` meeting primitive prim along unit dir.
+float uvFootprint(const Scene& scene, uint32_t prim, const Vec3& dir, float coneWidth);
+
+// Whether material m (with a map_d) is cut out at uv: alpha below kAlphaCutoff, read at
+// the finest level so that every ray (camera, path, shadow) sees the same holes.
+bool cutOutAt(const Scene& scene, const Material& m, Vec2 uv);
+
+// base with its maps read at uv over a footprint uvWidth (kd, ks) and emissionWidth (ke):
+// every field but the name copied into out, which the caller keeps to avoid allocation.
+void applyTextures(const Scene& scene, const Material& base, Vec2 uv, float uvWidth, float emissionWidth,
+                   Material& out);
+
+// The factor by which a map_Ke scales emitting triangle prim's Ke at world point p on it
+// (finest level, as every estimator that meets the emitter reads it); 1 without a map.
+Spectrum emissionTextureAt(const Scene& scene, uint32_t prim, const Vec3& p);
+
+}  // namespace rt
