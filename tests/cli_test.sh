@@ -119,6 +119,25 @@ if grep -q '"sampler": "independent"' s.json && grep -q '"seed": 7' s.json && gr
 then ok; else bad "stats JSON: sampler and seed"; fi
 if [ -z "$(ls -A | grep -i tmp)" ]; then ok; else bad "temporary files left: $(ls -A)"; fi
 
+# Textures (scenes/textured.obj): --explain names the texture kernel, the stats JSON counts
+# the images' bytes; 1 and 2 threads agree; a damaged image is an error naming the MTL
+# line, a missing one a warning (the constant colour is used).
+"$render" "$scenes/textured.obj" --explain >explain.txt 2>&1
+if grep -q "kernel: diffuse+area-lights+textures" explain.txt && ! grep -q "texture coordinates" explain.txt
+then ok; else bad "--explain textured.obj: $(cat explain.txt)"; fi
+"$render" "$scenes/textured.obj" --spp 2 --width 24 --height 16 --threads 1 -o tex1.pfm --stats tex.json --quiet 2>stderr.txt
+"$render" "$scenes/textured.obj" --spp 2 --width 24 --height 16 --threads 2 --tile 5 -o tex2.pfm --quiet 2>/dev/null
+if [ -s tex1.pfm ] && cmp -s tex1.pfm tex2.pfm && grep -q '"textures": [1-9]' tex.json && ! grep -q warning stderr.txt
+then ok; else bad "textured render: $(cat stderr.txt)"; fi
+mkdir -p tex && cp "$scenes/textured.obj" "$scenes/textured.mtl" tex/ && mkdir -p tex/textures &&
+    cp "$scenes"/textures/*.png tex/textures/ && printf 'not a png' >tex/textures/checker.png
+expect_error "damaged texture" "textured.mtl:5: map_Kd: " tex/textured.obj --spp 1 --width 8 --height 8
+rm tex/textures/checker.png
+"$render" tex/textured.obj --spp 1 --width 8 --height 8 -o missing.png --quiet 2>stderr.txt
+rc=$?
+if [ $rc -eq 0 ] && [ -s missing.png ] && grep -q "textured.mtl:5: map_Kd 'textures/checker.png' not found" stderr.txt
+then ok; else bad "missing texture: rc $rc $(cat stderr.txt)"; fi
+
 # Bit-identical for any thread count and tile size.
 "$render" cornell-area-spheres --spp 3 --width 32 --height 32 --threads 1 -o t1.pfm --quiet 2>/dev/null
 "$render" cornell-area-spheres --spp 3 --width 32 --height 32 --threads 2 --tile 5 -o t2.pfm --quiet 2>/dev/null

@@ -437,7 +437,8 @@ TEST_CASE("MTL: every mapping onto kd, Phong ks/ns, mirror km, glass ior, emissi
     CHECK(anyWarningHas(warnings, "material 'bright': kd+ks+km reaches 1.3 > 1"));
     for (const char* name : {"alpha", "cutout", "tr-cutout"})
         CHECK(anyWarningHas(warnings, "material '" + std::string(name) + "': partial opacity"));
-    CHECK(anyWarningHas(warnings, "all.mtl: texture maps are not supported"));
+    // A texture map whose file is missing: the constant colour, with a warning naming the line.
+    CHECK(anyWarningHas(warnings, "all.mtl:50: map_Kd 'wood.png' not found"));
     CHECK(warnings.size() == 5);
 }
 

@@ -400,3 +400,22 @@ TEST_CASE("filtering: a distant checkerboard renders to its mean, a near one sta
     generic.integratorSettings.forceGeneric = true;
     CHECK(test::renderScene(s, generic).film.rawSums() == test::renderScene(s, job).film.rawSums());
 }
+
+TEST_CASE("textured scenes: the same image for any tile size, with camera packets or without") {
+    std::vector<std::string> warnings;
+    Scene s;
+    loadObj("scenes/textured.obj", s, warnings);
+    s.camera.eye = Vec3(0.0f, 1.5f, -6.0f);
+    s.camera.width = 24;
+    s.camera.height = 16;
+    test::RenderJob job;
+    job.spp = 2;
+    const std::vector<uint64_t> reference = test::renderScene(s, job).film.rawSums();
+    test::RenderJob single = job;
+    single.cameraPackets = false;
+    CHECK(test::renderScene(s, single).film.rawSums() == reference);
+    test::RenderJob tiled = job;
+    tiled.tile = 5;
+    tiled.threads = 2;
+    CHECK(test::renderScene(s, tiled).film.rawSums() == reference);
+}

@@ -103,7 +103,7 @@ public:
     Spectrum LiTraced(const Ray& ray, const TracedHit& first, Sampler& sampler, PathCounters& counters) const final {
         return trace(ray, &first, sampler, counters);
     }
-    bool usesTracedHits() const final { return true; }
+    bool usesTracedHits() const override { return true; }
 
 protected:
     // The path from cameraRay; its first hit is `first` when given (see segmentHit).

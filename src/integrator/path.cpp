@@ -44,6 +44,10 @@ public:
     }
 
     std::string kernel() const override { return kernelName(Kernel); }
+    // Texture kernels trace camera rays one at a time: where two triangles coincide (a
+    // two-sided leaf), a packet and a single ray may find either, and their texture
+    // coordinates differ in the last bits, so the image would depend on the tiling.
+    bool usesTracedHits() const override { return !kTextures; }
 
 private:
     Spectrum trace(const Ray& cameraRay, const TracedHit* first, Sampler& sampler,
@@ -66,12 +70,10 @@ private:
             bool found = segmentHit(view_.accel, ray, segments, first, hit, counters);
             if constexpr (kTextures) {
                 while (found && cutouts_ && cutOut(hit)) {
-                    pathLength += hit.t;
                     past.org = pastCutOut(past, hit);
                     ++counters.rays;
                     found = view_.accel.intersect(past, hit);
                 }
-                if (found) pathLength += hit.t;
             }
             if (!found) {
                 if (kDeltaOrBackground) {
@@ -86,6 +88,9 @@ private:
             const SurfacePoint sp = surfaceAt(scene, past, hit);
             const Material* hitMaterial = &scene.materials[sp.material];
             if constexpr (kTextures) {
+                // From the points, not hit.t: a camera packet's t may differ from a
+                // single ray's in the last bits, its barycentrics do not.
+                pathLength += glm::length(sp.p - ray.org);
                 if (hitMaterial->textures.any()) {
                     const float width = uvFootprint(scene, hit.prim, ray.dir, spreadAngle_ * pathLength);
                     // Emission competes with light sampling unless the ray was a delta
