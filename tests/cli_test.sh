@@ -129,6 +129,8 @@ then ok; else bad "--explain textured.obj: $(cat explain.txt)"; fi
 "$render" "$scenes/textured.obj" --spp 2 --width 24 --height 16 --threads 2 --tile 5 -o tex2.pfm --quiet 2>/dev/null
 if [ -s tex1.pfm ] && cmp -s tex1.pfm tex2.pfm && grep -q '"textures": [1-9]' tex.json && ! grep -q warning stderr.txt
 then ok; else bad "textured render: $(cat stderr.txt)"; fi
+"$render" "$scenes/textured.obj" --integrator whitted --spp 1 --width 8 --height 8 -o w.png --quiet 2>stderr.txt
+if grep -q "whitted: texture maps are ignored" stderr.txt; then ok; else bad "textures with whitted: $(cat stderr.txt)"; fi
 mkdir -p tex && cp "$scenes/textured.obj" "$scenes/textured.mtl" tex/ && mkdir -p tex/textures &&
     cp "$scenes"/textures/*.png tex/textures/ && printf 'not a png' >tex/textures/checker.png
 expect_error "damaged texture" "textured.mtl:5: map_Kd: " tex/textured.obj --spp 1 --width 8 --height 8

@@ -16,6 +16,7 @@
 #include "scene/input_error.h"
 #include "scene/obj_loader.h"
 #include "scene/texture_file.h"
+#include "scene/texture_shading.h"
 #include "scratch_dir.h"
 
 #define STB_IMAGE_WRITE_IMPLEMENTATION
@@ -201,7 +202,8 @@ TEST_CASE("OBJ: one image per file, uvs only where textured, missing and bad map
               "newmtl b\nmap_Kd c.png\nmap_d c.png\nmap_bump c.png\n"
               "newmtl plain\nKd 0.5 0.5 0.5\n"
               "newmtl lost\nKd 0.25 0.25 0.25\nmap_Kd nowhere.png\n"
-              "newmtl broken\nmap_Kd bad.png\n");
+              "newmtl broken\nmap_Kd bad.png\n"
+              "newmtl shiny\nKd 0.2 0.2 0.2\nKs 0.5 0.5 0.5\nNs 80\nmap_Ns c.png\nmap_Ks c.png\n");
     {
         Scene s;
         std::vector<std::string> warnings;
@@ -225,6 +227,7 @@ TEST_CASE("OBJ: one image per file, uvs only where textured, missing and bad map
         CHECK(!b.textures.kd.clamp);
         CHECK(b.textures.alpha.present());
         CHECK(s.textures[b.textures.alpha.texture].use() == TextureUse::Alpha);
+        CHECK(!b.textures.ns.present());  // no map_Ns, and no Phong lobe to read it
         bool bumpWarned = false;
         for (const std::string& w : warnings) bumpWarned = bumpWarned || w.find("m.mtl:7: map_bump is not supported") != std::string::npos;
         CHECK(bumpWarned);
@@ -233,6 +236,19 @@ TEST_CASE("OBJ: one image per file, uvs only where textured, missing and bad map
         CHECK(f.cutouts);
         CHECK((kernelNeeds(f) & kKernelTextures) != 0);
         CHECK(kernelName(kernelNeeds(f)) == "diffuse+area-lights+textures");
+    }
+    {
+        // map_Ns is data (linear, one channel), map_Ks colour: the same file, two images.
+        Scene s;
+        std::vector<std::string> warnings;
+        loadObj(dir.write("t.obj", std::string(kQuadObj) + "mtllib m.mtl\nusemtl shiny\nf 1/1 2/2 3/3\n"), s,
+                warnings);
+        REQUIRE(s.textures.size() == 2);
+        const MaterialTextures& t = s.materials[0].textures;
+        REQUIRE((t.ns.present() && t.ks.present()));
+        CHECK(s.textures[t.ns.texture].use() == TextureUse::Data);
+        CHECK(s.textures[t.ks.texture].use() == TextureUse::Colour);
+        CHECK(s.materials[0].ns == 80.0f);
     }
     {
         // A missing map: a warning with its line, and the constant.
@@ -277,6 +293,34 @@ TEST_CASE("OBJ: one image per file, uvs only where textured, missing and bad map
         for (const Omission& o : kernelOmissions(kernelNeeds(f))) omitted = omitted || o.what.find("texture") == 0;
         CHECK(omitted);
     }
+}
+
+TEST_CASE("applyTextures: each map multiplies its constant; the rest is copied") {
+    Scene s;
+    s.textures.emplace_back("rgb", TextureUse::Colour, 1, 1, 3, std::vector<float>{0.5f, 0.25f, 1.0f});
+    s.textures.emplace_back("grey", TextureUse::Data, 1, 1, 1, std::vector<float>{0.75f});
+    Material base;
+    base.name = "a name long enough to be on the heap, not in the string";
+    base.kd = Spectrum(0.8f);
+    base.ks = Spectrum(0.1f);
+    base.ns = 40.0f;
+    base.km = Spectrum(0.05f);
+    base.ior = -1.0f;
+    base.ke = Spectrum(2.0f);
+    base.twoSidedEmission = true;
+    base.textures.kd.texture = 0;
+    base.textures.ns.texture = 1;
+    base.textures.ke.texture = 0;
+    Material out;
+    applyTextures(s, base, Vec2(0.3f, 0.7f), 0.0f, 0.0f, out);
+    checkNear(out.kd, Spectrum(0.4f, 0.2f, 0.8f));
+    checkNear(out.ks, base.ks);  // no map_Ks
+    CHECK(out.ns == doctest::Approx(30.0f));
+    checkNear(out.km, base.km);
+    CHECK(out.ior == base.ior);
+    checkNear(out.ke, Spectrum(1.0f, 0.5f, 2.0f));
+    CHECK(out.twoSidedEmission);
+    CHECK(out.name.empty());  // not copied: that could allocate per hit
 }
 
 namespace {

@@ -268,6 +268,14 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
         for (const Omission& l : lightSamplingOmissions(o.integrator, features)) omitted.push_back(l);
     if (!integrator->kernel().empty())
         for (const Omission& k : kernelOmissions(pathKernel(features, o.integratorSettings))) omitted.push_back(k);
+    else if (features.textures) {
+        // Only the path-tracing kernels read texture maps (integrator/path.cpp).
+        omitted.push_back({"texture maps", o.integrator + " shades with the materials' constant colours "
+                                                          "(pt-mis, pt-nee and pt-bsdf read the maps)"});
+        if (rendering.reports && !o.explain)
+            std::fprintf(stderr, "render: warning: %s: texture maps are ignored: %s\n", o.integrator.c_str(),
+                         omitted.back().why.c_str());
+    }
     if (o.explain) {
         if (rendering.reports)
             std::fputs((explainText(features, o.integrator, integrator->kernel(), omitted) + "film: " +

@@ -22,7 +22,7 @@ bool isTextureKey(std::string_view key) {
 
 // The texture maps scene/mtl_textures.cpp reads (tinyobjloader's spelling).
 bool isReadTextureKey(std::string_view key) {
-    return key == "map_Kd" || key == "map_Ks" || key == "map_Ke" || key == "map_d";
+    return key == "map_Kd" || key == "map_Ks" || key == "map_Ns" || key == "map_Ke" || key == "map_d";
 }
 
 float singleNumber(WordCursor& in) {

@@ -11,8 +11,8 @@
 
 namespace rt {
 
-// Where an MTL file names a texture map that the renderer reads (map_Kd, map_Ks, map_Ke,
-// map_d), for the loader's messages and to find the file (relative to the MTL's folder).
+// Where an MTL file names a texture map that the renderer reads (map_Kd, map_Ks, map_Ns,
+// map_Ke, map_d), for the loader's messages and to find the file (relative to the MTL's folder).
 struct TextureStatement {
     std::string material;  // the newmtl it belongs to
     std::string key;       // "map_Kd", ...

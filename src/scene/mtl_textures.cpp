@@ -79,6 +79,9 @@ void attachTextures(const tinyobj::material_t& mtl, const std::vector<TextureSta
                         scene, t.ks, warnings) &&
         oneIfBlack(m.ks))
         raised = "map_Ks";
+    if (phong)
+        attach(mtl, statements, "map_Ns", mtl.specular_highlight_texname, mtl.specular_highlight_texopt, TextureUse::Data,
+               scene, t.ns, warnings);
     if (attach(mtl, statements, "map_Ke", mtl.emissive_texname, mtl.emissive_texopt, TextureUse::Colour, scene,
                t.ke, warnings))
         oneIfBlack(m.ke);

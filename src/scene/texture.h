@@ -22,7 +22,7 @@ namespace rt {
 enum class TextureUse : uint8_t {
     Colour,  // RGB, sRGB-encoded in 8-bit files (map_Kd, map_Ks, map_Ke)
     Alpha,   // one channel: the alpha channel if the file has one, else its first (map_d)
-    Data,    // one channel, linear (map_Ns)
+    Data,    // one channel, linear (map_Ns, a factor on Ns)
 };
 
 class Texture {
@@ -74,14 +74,13 @@ struct TextureRef {
     Vec2 apply(Vec2 uv) const { return uv * scale + offset; }
 };
 
-// The textures of one material. A colour map replaces the material's constant (the
-// loader sets the constant to 1; -s/-o change where the map is read, not its values);
-// map_Ke is scaled by Ke where Ke is given. map_d cuts the surface out where its
-// value is below kAlphaCutoff.
+// The textures of one material: each map multiplies its constant (Kd, Ks, Ns, Ke; the
+// loader takes a constant that is not given as 1); -s/-o change where a map is read, not
+// its values. map_d cuts the surface out where its value is below kAlphaCutoff.
 struct MaterialTextures {
-    TextureRef kd, ks, ke, alpha;
+    TextureRef kd, ks, ns, ke, alpha;
 
-    bool any() const { return kd.present() || ks.present() || ke.present() || alpha.present(); }
+    bool any() const { return kd.present() || ks.present() || ns.present() || ke.present() || alpha.present(); }
 };
 
 // Alpha below this is a hole (glTF's default alphaCutoff).

@@ -61,7 +61,7 @@ void applyTextures(const Scene& scene, const Material& base, Vec2 uv, float uvWi
     const MaterialTextures& t = base.textures;
     out.kd = t.kd.present() ? base.kd * lookup(scene, t.kd, uv, uvWidth) : base.kd;
     out.ks = t.ks.present() ? base.ks * lookup(scene, t.ks, uv, uvWidth) : base.ks;
-    out.ns = base.ns;
+    out.ns = t.ns.present() ? base.ns * lookup(scene, t.ns, uv, uvWidth).x : base.ns;
     out.km = base.km;
     out.ior = base.ior;
     out.ke = t.ke.present() ? base.ke * lookup(scene, t.ke, uv, emissionWidth) : base.ke;
