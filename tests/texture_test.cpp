@@ -251,6 +251,16 @@ TEST_CASE("OBJ: one image per file, uvs only where textured, missing and bad map
         CHECK(s.materials[0].ns == 80.0f);
     }
     {
+        // A vertex with two uvs keeps the per-triangle indices.
+        Scene s;
+        std::vector<std::string> warnings;
+        loadObj(dir.write("t.obj", std::string(kQuadObj) + "mtllib m.mtl\nusemtl b\nf 1/1 2/2 3/3\nf 1/2 3/3 4/4\n"), s,
+                warnings);
+        s.indexUvsByVertex();
+        CHECK(!s.uvsByVertex);
+        CHECK(s.triangleUvs.size() == 2);
+    }
+    {
         // A missing map: a warning with its line, and the constant.
         Scene s;
         std::vector<std::string> warnings;
@@ -422,7 +432,8 @@ TEST_CASE("filtering: a distant checkerboard renders to its mean, a near one sta
     test::RenderJob job;
     job.integrator = "pt-bsdf";
     job.spp = 2;
-    const std::vector<float> rgb = test::renderScene(s, job).film.resolve();
+    const test::Rendered rendered = test::renderScene(s, job);
+    const std::vector<float> rgb = rendered.film.resolve();
     // The horizon is at row 7; rows 8 to 11 see the plane from 34 to 10 m away, where a
     // pixel spans 10 to 60 cells (along the view).
     for (int py = 8; py < 12; ++py)
@@ -439,10 +450,15 @@ TEST_CASE("filtering: a distant checkerboard renders to its mean, a near one sta
     }
     CHECK(lo < 0.2f);
     CHECK(hi > 0.8f);
-    // And the texture kernel gives the generic kernel's image, bit for bit.
+    // The texture kernel gives the generic kernel's image, bit for bit; and so do uvs
+    // indexed by vertex (12 bytes a triangle fewer).
     test::RenderJob generic = job;
     generic.integratorSettings.forceGeneric = true;
-    CHECK(test::renderScene(s, generic).film.rawSums() == test::renderScene(s, job).film.rawSums());
+    CHECK(test::renderScene(s, generic).film.rawSums() == rendered.film.rawSums());
+    s.indexUvsByVertex();
+    CHECK(s.uvsByVertex);
+    CHECK(s.triangleUvs.empty());
+    CHECK(test::renderScene(s, job).film.rawSums() == rendered.film.rawSums());
 }
 
 TEST_CASE("textured scenes: the same image for any tile size, with camera packets or without") {

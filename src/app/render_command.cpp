@@ -214,6 +214,7 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     std::vector<std::string> warnings;
     Scene scene = loadScene(o.scene, warnings);
     scene.indexNormalsByVertex();
+    scene.indexUvsByVertex();
     scene.shrinkToFit();
     applyCameraOverrides(o, scene.camera);
     moveToRenderOrigin(scene);  // after the overrides, which are in the scene's own coordinates

@@ -36,6 +36,7 @@ Features detectFeatures(const Scene& scene, const LightSet& lights) {
     f.smoothNormals = scene.smoothShaded();
     f.normalsByVertex = scene.normalsByVertex;
     f.textureImages = scene.textures.size();
+    f.uvsByVertex = scene.uvsByVertex;
     // Only materials some primitive uses count: an MTL library may define many more.
     std::vector<bool> used(scene.materials.size(), false);
     const uint32_t primCount = static_cast<uint32_t>(scene.primitiveCount());
@@ -70,6 +71,8 @@ std::vector<Omission> storageOmissions(const Features& f) {
     else if (f.normalsByVertex)
         out.push_back({"per-triangle normal indices", "every vertex has one normal: normals are indexed by vertex"});
     if (!f.textures) out.push_back({"texture coordinates and images", "no material has a texture map"});
+    else if (f.uvsByVertex)
+        out.push_back({"per-triangle uv indices", "every vertex has one uv: uvs are indexed by vertex"});
     if (!f.environment)
         out.push_back({"environment map and its sampling distribution", "the scene has no environment map"});
     else if (std::string(f.environmentSampling) == "uniform")

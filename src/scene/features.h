@@ -40,6 +40,7 @@ struct Features {
     // Textures of the materials some primitive uses (scene/texture.h).
     bool textures = false;  // any map
     bool cutouts = false;   // a map_d: rays pass the holes
+    bool uvsByVertex = false;  // uvs indexed by vertex (Scene::indexUvsByVertex)
     size_t textureImages = 0;
 
     bool deltaLights() const { return pointLights || directionalLights; }

@@ -67,6 +67,30 @@ void Scene::indexNormalsByVertex() {
     normalsByVertex = true;
 }
 
+void Scene::indexUvsByVertex() {
+    if (triangleUvs.empty()) return;
+    std::vector<uint32_t> uvOf(positions.size(), kNoUv);
+    for (size_t t = 0; t < triangleUvs.size(); ++t) {
+        if (triangleUvs[t] == kNoUvs) {
+            if (materials[triangles[t].material].textures.any()) return;  // reads uv 0, not its vertices'
+            continue;
+        }
+        for (size_t j = 0; j < 3; ++j) {
+            const uint32_t n = triangleUvs[t][j];
+            uint32_t& mine = uvOf[triangles[t].v[j]];
+            if (mine != kNoUv && mine != n && uvs[mine] != uvs[n]) return;  // two uvs at one vertex
+            mine = n;
+        }
+    }
+    if (positions.size() * sizeof(Vec2) >= uvs.size() * sizeof(Vec2) + triangleUvs.size() * sizeof(UvIndices)) return;
+    std::vector<Vec2> byVertex(positions.size(), Vec2(0.0f));
+    for (size_t v = 0; v < positions.size(); ++v)
+        if (uvOf[v] != kNoUv) byVertex[v] = uvs[uvOf[v]];
+    uvs = std::move(byVertex);
+    triangleUvs = {};
+    uvsByVertex = true;
+}
+
 void Scene::shrinkToFit() {
     materials.shrink_to_fit();
     positions.shrink_to_fit();

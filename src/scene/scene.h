@@ -97,6 +97,8 @@ struct Scene {
     // uvs, then has one entry per triangle.
     std::vector<Vec2> uvs;
     std::vector<UvIndices> triangleUvs;
+    // Set by indexUvsByVertex: uvs[v] is vertex v's uv, triangleUvs is empty.
+    bool uvsByVertex = false;
     std::vector<Texture> textures;
     std::vector<Sphere> spheres;
     std::vector<PointLight> pointLights;
@@ -119,12 +121,24 @@ struct Scene {
         return triangleNormals.empty() ? kFlatNormals : triangleNormals[triangle];
     }
     bool smoothShaded() const { return normalsByVertex || !triangleNormals.empty(); }
+    bool hasUvs(size_t triangle) const {
+        return uvsByVertex || (triangle < triangleUvs.size() && triangleUvs[triangle][0] != kNoUv);
+    }
+    // Where hasUvs(triangle).
+    const UvIndices& uvIndices(size_t triangle) const {
+        return uvsByVertex ? triangles[triangle].v : triangleUvs[triangle];
+    }
     // Once loading is done (no triangle is added after): where each vertex has one normal
     // in all of its triangles (normals computed per vertex, as scanned and subdivided
     // meshes have them) or belongs to flat triangles only, reorders the normals by vertex
     // and drops the per-triangle indices, 12 bytes a triangle, if that is smaller. Same
     // shading.
     void indexNormalsByVertex();
+    // The same for texture coordinates, once loading is done: where each vertex has one uv
+    // in all of its triangles that have uvs (and every textured triangle has them), keeps
+    // one uv per vertex and drops the per-triangle indices, 12 bytes a triangle, if that
+    // is smaller. Same uvs.
+    void indexUvsByVertex();
     // Frees the arrays' spare capacity (loaders grow them by doubling), once loading is done.
     void shrinkToFit();
 

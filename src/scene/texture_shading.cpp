@@ -19,18 +19,18 @@ float pixelSpreadAngle(const Camera& camera) {
 }
 
 Vec2 uvAt(const Scene& scene, uint32_t prim, float b1, float b2) {
-    if (prim >= scene.triangleUvs.size() || scene.triangleUvs[prim][0] == kNoUv) return Vec2(0.0f);
-    const UvIndices& t = scene.triangleUvs[prim];
+    if (prim >= scene.triangles.size() || !scene.hasUvs(prim)) return Vec2(0.0f);
+    const UvIndices& t = scene.uvIndices(prim);
     return (1.0f - b1 - b2) * scene.uvs[t[0]] + b1 * scene.uvs[t[1]] + b2 * scene.uvs[t[2]];
 }
 
 float uvFootprint(const Scene& scene, uint32_t prim, const Vec3& dir, float coneWidth) {
-    if (prim >= scene.triangleUvs.size() || scene.triangleUvs[prim][0] == kNoUv) return 0.0f;
+    if (prim >= scene.triangles.size() || !scene.hasUvs(prim)) return 0.0f;
     const Triangle& tri = scene.triangles[prim];
     const Vec3& p0 = scene.positions[tri.v[0]];
     const Vec3 cross = glm::cross(scene.positions[tri.v[1]] - p0, scene.positions[tri.v[2]] - p0);
     const float area2 = glm::length(cross);
-    const UvIndices& t = scene.triangleUvs[prim];
+    const UvIndices& t = scene.uvIndices(prim);
     const Vec2 e1 = scene.uvs[t[1]] - scene.uvs[t[0]], e2 = scene.uvs[t[2]] - scene.uvs[t[0]];
     const float uvArea2 = std::fabs(e1.x * e2.y - e1.y * e2.x);
     const float cosine = std::fabs(glm::dot(cross, dir)) / area2;

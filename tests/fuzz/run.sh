@@ -2,7 +2,8 @@
 # Runs every fuzz target (FUZZ_BUILD/fuzz_*, built by `make fuzz`) for SECONDS each.
 #   usage: tests/fuzz/run.sh FUZZ_BUILD SECONDS
 # Seeds: tests/bad/ and scenes/, a scene's mesh and a mesh's material library
-# appended as in fuzz_input.h, two small films and a render --bench result. What a run finds new is kept in
+# appended as in fuzz_input.h, two small films, a render --bench result and the images
+# of scenes/textures/. What a run finds new is kept in
 # FUZZ_BUILD/corpus/TARGET for the next run. A finding (crash, sanitizer report,
 # exception other than InputError, an input over 10 s or 2 GB) fails the run; its
 # input is saved in FUZZ_BUILD/findings/ (replay: FUZZ_BUILD/fuzz_TARGET FILE).
@@ -13,7 +14,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 seeds=$build/seeds
 rm -rf "$seeds"
-mkdir -p "$seeds/scene" "$seeds/obj" "$seeds/film" "$seeds/bench_json" "$build/findings"
+mkdir -p "$seeds/scene" "$seeds/obj" "$seeds/film" "$seeds/bench_json" "$seeds/texture" "$build/findings"
 
 cut=$'\n#8<\n'
 
@@ -57,6 +58,7 @@ for f in "$root"/tests/bad/*.scene "$root"/scenes/*.scene; do scene_seed "$f" >"
 film_seed whole.film "0 4"
 film_seed ranges.film "0 2 6 8"
 cp "$here/bench.json" "$seeds/bench_json/"
+cp "$root"/scenes/textures/*.png "$seeds/texture/"
 
 status=0
 for source in "$here"/fuzz_*.cpp; do
