@@ -147,6 +147,27 @@ if grep -q '"edge_samples": 16' a.json && sed -n 's/.*"startup_seconds": {"load"
 then ok; else bad "stats JSON: edge samples and start-up seconds: $(grep -E 'edge|startup' a.json)"; fi
 if [ -z "$(ls -A | grep -i tmp)" ]; then ok; else bad "temporary files left: $(ls -A)"; fi
 
+# Textures (scenes/textured.obj): --explain names the texture kernel, the stats JSON counts
+# the images' bytes; 1 and 2 threads agree; a damaged image is an error naming the MTL
+# line, a missing one a warning (the constant colour is used).
+"$render" "$scenes/textured.obj" --explain >explain.txt 2>&1
+if grep -q "kernel: diffuse+area-lights+textures" explain.txt && ! grep -q "texture coordinates" explain.txt
+then ok; else bad "--explain textured.obj: $(cat explain.txt)"; fi
+"$render" "$scenes/textured.obj" --spp 2 --width 24 --height 16 --threads 1 -o tex1.pfm --stats tex.json --quiet 2>stderr.txt
+"$render" "$scenes/textured.obj" --spp 2 --width 24 --height 16 --threads 2 --tile 5 -o tex2.pfm --quiet 2>/dev/null
+if [ -s tex1.pfm ] && cmp -s tex1.pfm tex2.pfm && grep -q '"textures": [1-9]' tex.json && ! grep -q warning stderr.txt
+then ok; else bad "textured render: $(cat stderr.txt)"; fi
+"$render" "$scenes/textured.obj" --integrator whitted --spp 1 --width 8 --height 8 -o w.png --quiet 2>stderr.txt
+if grep -q "whitted: texture maps are ignored" stderr.txt; then ok; else bad "textures with whitted: $(cat stderr.txt)"; fi
+mkdir -p tex && cp "$scenes/textured.obj" "$scenes/textured.mtl" tex/ && mkdir -p tex/textures &&
+    cp "$scenes"/textures/*.png tex/textures/ && printf 'not a png' >tex/textures/checker.png
+expect_error "damaged texture" "textured.mtl:5: map_Kd: " tex/textured.obj --spp 1 --width 8 --height 8
+rm tex/textures/checker.png
+"$render" tex/textured.obj --spp 1 --width 8 --height 8 -o missing.png --quiet 2>stderr.txt
+rc=$?
+if [ $rc -eq 0 ] && [ -s missing.png ] && grep -q "textured.mtl:5: map_Kd 'textures/checker.png' not found" stderr.txt
+then ok; else bad "missing texture: rc $rc $(cat stderr.txt)"; fi
+
 # Bit-identical for any thread count and tile size.
 "$render" cornell-area-spheres --spp 3 --width 32 --height 32 --threads 1 -o t1.pfm --quiet 2>/dev/null
 "$render" cornell-area-spheres --spp 3 --width 32 --height 32 --threads 2 --tile 5 -o t2.pfm --quiet 2>/dev/null
@@ -164,7 +185,7 @@ if cmp -s builtin.pfm boxobj.pfm; then ok; else bad "scenes/cornell-box.obj with
 # Rough materials (scenes/README.md): the kernel with GGX lobes; a smooth scene says it left
 # them out; a method without them warns that it renders them smooth.
 "$render" "$scenes/rough-spheres.scene" --explain >explain.txt 2>&1
-if grep -q "BSDFs: diffuse, mirror, dielectric, microfacet;" explain.txt && grep -q "kernel: generic" explain.txt &&
+if grep -q "BSDFs: diffuse, mirror, dielectric, microfacet;" explain.txt && grep -q "kernel: untextured" explain.txt &&
     ! grep -q "GGX" explain.txt; then ok; else bad "--explain rough-spheres: $(cat explain.txt)"; fi
 "$render" cornell --explain >explain.txt 2>&1
 if grep -q "GGX microfacet lobes (rough mirror, rough glass, metallic-roughness): no material is rough" explain.txt

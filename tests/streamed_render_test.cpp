@@ -82,6 +82,7 @@ public:
         return inner_.LiTraced(ray, first, sampler, counters);
     }
     bool usesTracedHits() const override { return inner_.usesTracedHits(); }
+    bool takesEdgeSamples() const override { return inner_.takesEdgeSamples(); }
 
 private:
     void tick() const {

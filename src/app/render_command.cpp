@@ -217,6 +217,7 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
     std::vector<std::string> warnings;
     Scene scene = loadScene(o.scene, warnings);
     scene.indexNormalsByVertex();
+    scene.indexUvsByVertex();
     scene.shrinkToFit();
     applyCameraOverrides(o, scene.camera);
     moveToRenderOrigin(scene);  // after the overrides, which are in the scene's own coordinates
@@ -276,10 +277,20 @@ int renderCommand(int argc, char** argv, const SampleRendering& rendering) {
         for (const Omission& l : lightSamplingOmissions(o.integrator, features)) omitted.push_back(l);
     if (!integrator->kernel().empty())
         for (const Omission& k : kernelOmissions(pathKernel(features, o.integratorSettings))) omitted.push_back(k);
-    else if (features.microfacet) {
-        omitted.push_back(microfacetFallback(o.integrator));
-        if (rendering.reports && !o.explain)
-            std::fprintf(stderr, "render: warning: %s: %s\n", omitted.back().what.c_str(), omitted.back().why.c_str());
+    else {
+        if (features.microfacet) {
+            omitted.push_back(microfacetFallback(o.integrator));
+            if (rendering.reports && !o.explain)
+                std::fprintf(stderr, "render: warning: %s: %s\n", omitted.back().what.c_str(), omitted.back().why.c_str());
+        }
+        if (features.textures) {
+            // Only the path-tracing kernels read texture maps (integrator/path.cpp).
+            omitted.push_back({"texture maps", o.integrator + " shades with the materials' constant colours "
+                                                              "(pt-mis, pt-nee and pt-bsdf read the maps)"});
+            if (rendering.reports && !o.explain)
+                std::fprintf(stderr, "render: warning: %s: texture maps are ignored: %s\n", o.integrator.c_str(),
+                             omitted.back().why.c_str());
+        }
     }
     if (o.explain) {
         if (rendering.reports)

@@ -40,13 +40,13 @@ std::string featuresJson(const RunFacts& f) {
                   "\"smooth_normals\": %s, \"thin_lens\": %s, \"instances\": %zu, \"instanced_triangles\": %zu, "
                   "\"instances_flattened\": %zu},\n"
                   "  \"kernel\": %s,\n"
-                  "  \"memory\": {\"peak_resident_bytes\": %zu, \"geometry\": %zu, \"normals\": %zu, \"uvs\": 0, "
+                  "  \"memory\": {\"peak_resident_bytes\": %zu, \"geometry\": %zu, \"normals\": %zu, \"textures\": %zu, "
                   "\"materials\": %zu, \"environment\": %zu, \"bvh\": %zu, \"light_tables\": %zu, \"film\": %zu},\n",
                   jsonString(bsdfKindsText(f.features)).c_str(), jsonString(lightKindsText(f.features)).c_str(),
                   jsonString(f.features.lightSelection).c_str(), f.features.lightTreeNodes, f.features.smoothNormals ? "true" : "false", f.features.thinLens ? "true" : "false",
                   f.features.instances, f.features.instancedTriangles, f.features.instancesFlattened,
                   f.kernel.empty() ? "null" : jsonString(f.kernel).c_str(), f.peakResidentBytes, b.geometry,
-                  b.normals, b.materials, b.environment, f.accel.bytes, f.lightTableBytes, f.filmBytes);
+                  b.normals, b.textures, b.materials, b.environment, f.accel.bytes, f.lightTableBytes, f.filmBytes);
     return buf + ("  \"left_out\": [\n" + omitted + "\n  ]\n");
 }
 

@@ -94,6 +94,9 @@ public:
     // Whether LiTraced starts from `first`: only then does the renderer trace camera
     // rays ahead in packets.
     virtual bool usesTracedHits() const { return false; }
+    // Whether LiTraced honours TracedHit::emissionElsewhere (whether or not the renderer
+    // traces camera rays ahead): only then may it take edge samples.
+    virtual bool takesEdgeSamples() const { return false; }
 };
 
 // A method that traces a path from the camera ray and can start from its traced
@@ -106,7 +109,8 @@ public:
     Spectrum LiTraced(const Ray& ray, const TracedHit& first, Sampler& sampler, PathCounters& counters) const final {
         return trace(ray, &first, sampler, counters);
     }
-    bool usesTracedHits() const final { return true; }
+    bool usesTracedHits() const override { return true; }
+    bool takesEdgeSamples() const final { return true; }
 
 protected:
     // The path from cameraRay; its first hit is `first` when given (see segmentHit).

@@ -6,7 +6,7 @@ namespace {
 
 struct FeatureText {
     KernelFeature feature;
-    const char* nameWithout;  // in kernelName when the feature is left out
+    const char* nameWithout;  // in kernelName when the feature is left out (textures: see kernelName)
     Omission omission;
     unsigned within = 0;      // the feature this one builds on: without that one, the name says enough
 };
@@ -20,6 +20,8 @@ const FeatureText kFeatureTexts[] = {
     {kKernelMicrofacet, "smooth",
      {"GGX microfacet lobes (rough mirror, rough glass, metallic-roughness)", "no material is rough or metallic-roughness"},
      kKernelFullBsdf},
+    {kKernelTextures, nullptr,
+     {"texture lookups, ray cones and alpha cut-outs", "no material has a texture map"}},
 };
 
 }  // namespace
@@ -30,15 +32,17 @@ unsigned kernelNeeds(const Features& f) {
     if (f.deltaLights() || f.background || f.environment) needs |= kKernelDeltaOrBackground;
     if (f.lightCount != 1) needs |= kKernelLightChoice;
     if (f.microfacet) needs |= kKernelMicrofacet | kKernelFullBsdf;
+    if (f.textures) needs |= kKernelTextures;
     return needs;
 }
 
 std::string kernelName(unsigned kernel) {
     std::string name;
     for (const FeatureText& t : kFeatureTexts)
-        if (!(kernel & t.feature) && (kernel & t.within) == t.within)
+        if (t.nameWithout && !(kernel & t.feature) && (kernel & t.within) == t.within)
             name += (name.empty() ? "" : "+") + std::string(t.nameWithout);
-    return name.empty() ? "generic" : name;
+    if (!(kernel & kKernelTextures)) return name.empty() ? "untextured" : name;
+    return name.empty() ? "generic" : name + "+textures";
 }
 
 std::string missingKernelFeatures(unsigned needs) {

@@ -16,8 +16,10 @@ enum KernelFeature : unsigned {
     kKernelDeltaOrBackground = 1u << 1,  // point, directional or background lights (else area lights only)
     kKernelLightChoice = 1u << 2,    // not exactly one light: a light is selected per shadow ray
     kKernelMicrofacet = 1u << 3,     // GGX lobes (MicrofacetBsdf), on top of the general Bsdf: needs kKernelFullBsdf
+    kKernelTextures = 1u << 4,       // some material has a texture: uvs, ray cones, maps, cut-outs
 };
-constexpr unsigned kGenericKernel = kKernelFullBsdf | kKernelDeltaOrBackground | kKernelLightChoice | kKernelMicrofacet;
+constexpr unsigned kGenericKernel =
+    kKernelFullBsdf | kKernelDeltaOrBackground | kKernelLightChoice | kKernelMicrofacet | kKernelTextures;
 
 // Whether a mask is a kernel: the microfacet lobes only come with the general Bsdf.
 constexpr bool isKernel(unsigned kernel) { return !(kernel & kKernelMicrofacet) || (kernel & kKernelFullBsdf); }
@@ -26,7 +28,7 @@ constexpr bool isKernel(unsigned kernel) { return !(kernel & kKernelMicrofacet) 
 // small target leaves some out (make KERNEL_FEATURES=MASK, bench/README.md). Only the
 // kernels within it are instantiated; a scene that needs more is refused.
 #ifndef RT_KERNEL_FEATURES
-#define RT_KERNEL_FEATURES 15
+#define RT_KERNEL_FEATURES 31
 #endif
 constexpr unsigned kRequestedKernelFeatures = (RT_KERNEL_FEATURES) & kGenericKernel;
 constexpr unsigned kCompiledKernelFeatures =
@@ -35,7 +37,9 @@ constexpr unsigned kCompiledKernelFeatures =
 // The features of features' scene that a path-tracing kernel must have.
 unsigned kernelNeeds(const Features& features);
 
-// "generic", or what the kernel leaves out joined by '+' ("diffuse+area-lights+one-light").
+// "generic", or what the kernel leaves out joined by '+' ("diffuse+area-lights+one-light"),
+// then "+textures" when it has textures (so kernels of untextured scenes keep their
+// names); "untextured" for the generic kernel without textures.
 std::string kernelName(unsigned kernel);
 
 // What of `needs` this build's kernels leave out, joined by "; " (empty when covered).

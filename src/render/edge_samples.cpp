@@ -22,6 +22,14 @@ bool emitsTowardCameras(const Scene& scene) {
     return false;
 }
 
+// emissionAlong reads neither emission maps nor cut-outs, so a scene with any texture
+// map keeps the path's own camera ray (in every kernel alike: the same image).
+bool hasTextureMaps(const Scene& scene) {
+    for (const Material& m : scene.materials)
+        if (m.textures.any()) return true;
+    return false;
+}
+
 }  // namespace
 
 EdgeSampler::EdgeSampler(const CameraRays& camera, const SceneView& view, const RenderSettings& settings,
@@ -29,7 +37,8 @@ EdgeSampler::EdgeSampler(const CameraRays& camera, const SceneView& view, const 
     : camera_(camera), view_(view), settings_(settings),
       // "edge" in ASCII: the sub-rays' key, apart from every path's (seed, pixel, index).
       seed_(hashKey(settings.seed, 0x65646765u, 0)),
-      active_(settings.edgeSamples > 1 && integrator.usesTracedHits() && emitsTowardCameras(view.scene)) {}
+      active_(settings.edgeSamples > 1 && integrator.takesEdgeSamples() && emitsTowardCameras(view.scene) &&
+              !hasTextureMaps(view.scene)) {}
 
 Spectrum EdgeSampler::emissionAlong(const Ray& ray, bool found, const Hit& hit) const {
     const Scene& scene = view_.scene;

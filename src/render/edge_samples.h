@@ -26,9 +26,9 @@ public:
                 const Integrator& integrator);
 
     // Whether any pixel gets edge samples: K > 1, a method that traces paths from the
-    // camera (Integrator::usesTracedHits: it can leave the camera ray's emission out,
-    // TracedHit::emissionElsewhere), and something in the scene that emits (a material,
-    // a background).
+    // camera (Integrator::takesEdgeSamples: it can leave the camera ray's emission out,
+    // TracedHit::emissionElsewhere), something in the scene that emits (a material, a
+    // background) and no texture map (emission maps and cut-outs are the path's to see).
     bool active() const { return active_; }
 
     // Bit i: pixel (x0 + i % 4, y0 + i / 4) of the block [x0, x1) x [y0, y1) (at most 4x4)

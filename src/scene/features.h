@@ -42,6 +42,11 @@ struct Features {
     size_t instances = 0;           // meshes placed by instance lines, each mesh stored once
     size_t instancedTriangles = 0;  // the triangles they place
     size_t instancesFlattened = 0;  // emitting instances made the scene's own triangles, for the light set
+    // Textures of the materials some primitive uses (scene/texture.h).
+    bool textures = false;  // any map
+    bool cutouts = false;   // a map_d: rays pass the holes
+    bool uvsByVertex = false;  // uvs indexed by vertex (Scene::indexUvsByVertex)
+    size_t textureImages = 0;
 
     bool deltaLights() const { return pointLights || directionalLights; }
     bool specular() const { return mirror || dielectric; }

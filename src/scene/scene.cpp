@@ -2,7 +2,7 @@
 
 namespace rt {
 
-bool Scene::addTriangle(const Triangle& tri, const NormalIndices& normalIndices) {
+bool Scene::addTriangle(const Triangle& tri, const NormalIndices& normalIndices, const UvIndices& uvIndices) {
     const Vec3& a = positions[tri.v[0]];
     const Vec3& b = positions[tri.v[1]];
     const Vec3& c = positions[tri.v[2]];
@@ -15,6 +15,10 @@ bool Scene::addTriangle(const Triangle& tri, const NormalIndices& normalIndices)
     if (normalIndices != kFlatNormals || smoothShaded()) {
         triangleNormals.resize(triangles.size(), kFlatNormals);  // the flat ones so far
         triangleNormals.push_back(normalIndices);
+    }
+    if (uvIndices != kNoUvs || !triangleUvs.empty()) {
+        triangleUvs.resize(triangles.size(), kNoUvs);  // those without uvs so far
+        triangleUvs.push_back(uvIndices);
     }
     triangles.push_back(tri);
     return true;
@@ -41,6 +45,8 @@ SceneBytes sceneBytes(const Scene& s) {
     b.materials = arrayBytes(s.materials);
     for (const Material& m : s.materials) b.materials += m.name.capacity();
     b.environment = s.environment.bytes();
+    b.textures = arrayBytes(s.uvs) + arrayBytes(s.triangleUvs) + arrayBytes(s.textures);
+    for (const Texture& t : s.textures) b.textures += t.bytes();
     return b;
 }
 
@@ -67,12 +73,38 @@ void Scene::indexNormalsByVertex() {
     normalsByVertex = true;
 }
 
+void Scene::indexUvsByVertex() {
+    if (triangleUvs.empty()) return;
+    std::vector<uint32_t> uvOf(positions.size(), kNoUv);
+    for (size_t t = 0; t < triangleUvs.size(); ++t) {
+        if (triangleUvs[t] == kNoUvs) {
+            if (materials[triangles[t].material].textures.any()) return;  // reads uv 0, not its vertices'
+            continue;
+        }
+        for (size_t j = 0; j < 3; ++j) {
+            const uint32_t n = triangleUvs[t][j];
+            uint32_t& mine = uvOf[triangles[t].v[j]];
+            if (mine != kNoUv && mine != n && uvs[mine] != uvs[n]) return;  // two uvs at one vertex
+            mine = n;
+        }
+    }
+    if (positions.size() * sizeof(Vec2) >= uvs.size() * sizeof(Vec2) + triangleUvs.size() * sizeof(UvIndices)) return;
+    std::vector<Vec2> byVertex(positions.size(), Vec2(0.0f));
+    for (size_t v = 0; v < positions.size(); ++v)
+        if (uvOf[v] != kNoUv) byVertex[v] = uvs[uvOf[v]];
+    uvs = std::move(byVertex);
+    triangleUvs = {};
+    uvsByVertex = true;
+}
+
 void Scene::shrinkToFit() {
     materials.shrink_to_fit();
     positions.shrink_to_fit();
     normals.shrink_to_fit();
     triangles.shrink_to_fit();
     triangleNormals.shrink_to_fit();
+    uvs.shrink_to_fit();
+    triangleUvs.shrink_to_fit();
     spheres.shrink_to_fit();
     pointLights.shrink_to_fit();
     directionalLights.shrink_to_fit();

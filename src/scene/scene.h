@@ -11,6 +11,7 @@
 #include "core/packed_normal.h"
 #include "scene/environment.h"
 #include "scene/instance.h"
+#include "scene/texture.h"
 
 namespace rt {
 
@@ -41,6 +42,7 @@ struct Material {
     bool twoSidedEmission = false;
     float roughness = 0.0f;
     float metallic = -1.0f;  // < 0: not a metallic-roughness material
+    MaterialTextures textures{};  // none unless an MTL map names one (scene/texture.h)
 
     bool emits() const { return !isBlack(ke); }
     // A black metallic-roughness base still reflects: its Fresnel goes to 1 at grazing.
@@ -64,6 +66,11 @@ struct Triangle {
 constexpr uint32_t kNoNormal = 0xffffffffu;
 using NormalIndices = std::array<uint32_t, 3>;
 constexpr NormalIndices kFlatNormals{kNoNormal, kNoNormal, kNoNormal};
+
+// A triangle's texture-coordinate indices into Scene::uvs, or kNoUvs (uv 0 everywhere).
+constexpr uint32_t kNoUv = 0xffffffffu;
+using UvIndices = std::array<uint32_t, 3>;
+constexpr UvIndices kNoUvs{kNoUv, kNoUv, kNoUv};
 
 struct Sphere {
     Vec3 center;
@@ -105,6 +112,14 @@ struct Scene {
     // Set by indexNormalsByVertex: normals[v] is vertex v's normal (kNoPackedNormal on the
     // vertices of flat triangles), triangleNormals is empty.
     bool normalsByVertex = false;
+    // Texture coordinates and the images, only where some material has a texture (the
+    // loaders store no uvs otherwise). triangleUvs is empty until the first triangle with
+    // uvs, then has one entry per triangle.
+    std::vector<Vec2> uvs;
+    std::vector<UvIndices> triangleUvs;
+    // Set by indexUvsByVertex: uvs[v] is vertex v's uv, triangleUvs is empty.
+    bool uvsByVertex = false;
+    std::vector<Texture> textures;
     std::vector<Sphere> spheres;
     std::vector<PointLight> pointLights;
     std::vector<DirectionalLight> directionalLights;
@@ -122,7 +137,8 @@ struct Scene {
 
     // Adds a triangle unless it is degenerate (zero area, or non-finite), in which
     // case it is counted in degenerateSkipped. Returns whether it was added.
-    bool addTriangle(const Triangle& tri, const NormalIndices& normalIndices = kFlatNormals);
+    bool addTriangle(const Triangle& tri, const NormalIndices& normalIndices = kFlatNormals,
+                     const UvIndices& uvIndices = kNoUvs);
     uint32_t addMaterial(const Material& m);
 
     const NormalIndices& normalIndices(size_t triangle) const {
@@ -131,12 +147,24 @@ struct Scene {
         return triangleNormals.empty() ? kFlatNormals : triangleNormals[triangle];
     }
     bool smoothShaded() const { return normalsByVertex || !triangleNormals.empty(); }
+    bool hasUvs(size_t triangle) const {
+        return uvsByVertex || (triangle < triangleUvs.size() && triangleUvs[triangle][0] != kNoUv);
+    }
+    // Where hasUvs(triangle).
+    const UvIndices& uvIndices(size_t triangle) const {
+        return uvsByVertex ? triangles[triangle].v : triangleUvs[triangle];
+    }
     // Once loading is done (no triangle is added after): where each vertex has one normal
     // in all of its triangles (normals computed per vertex, as scanned and subdivided
     // meshes have them) or belongs to flat triangles only, reorders the normals by vertex
     // and drops the per-triangle indices, 12 bytes a triangle, if that is smaller. Same
     // shading.
     void indexNormalsByVertex();
+    // The same for texture coordinates, once loading is done: where each vertex has one uv
+    // in all of its triangles that have uvs (and every textured triangle has them), keeps
+    // one uv per vertex and drops the per-triangle indices, 12 bytes a triangle, if that
+    // is smaller. Same uvs.
+    void indexUvsByVertex();
     // Frees the arrays' spare capacity (loaders grow them by doubling), once loading is done.
     void shrinkToFit();
 
@@ -153,6 +181,7 @@ struct SceneBytes {
     size_t normals = 0;    // vertex normals and per-triangle normal indices
     size_t materials = 0;  // materials with their names
     size_t environment = 0;  // the environment map's texels
+    size_t textures = 0;     // texture images with their mip levels, uvs and per-triangle uv indices
 };
 // Prototypes' arrays count in their categories, instance records in geometry.
 SceneBytes sceneBytes(const Scene& scene);
