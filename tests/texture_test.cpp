@@ -21,16 +21,10 @@
 
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #define STB_IMAGE_WRITE_STATIC
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wshadow"
-#endif
+#include "platform/third_party.h"
+RT_THIRD_PARTY_BEGIN
 #include <stb/stb_image_write.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
+RT_THIRD_PARTY_END
 
 using namespace rt;
 
@@ -169,6 +163,8 @@ TEST_CASE("texture files: damaged, truncated and huge ones are errors, never cra
     const std::string garbage = dir.write("garbage.png", "this is not an image at all");
     CHECK(loadError(garbage) == garbage + ": not a PNG, JPEG, TGA or BMP image, or a damaged one (unknown image type)");
     CHECK(loadError(dir.write("empty.png", "")).find("empty.png: not a PNG") != std::string::npos);
+    const std::string hdrAsPng = dir.write("radiance.png", "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 1\n\x80\x80\x80\x81");
+    CHECK(loadError(hdrAsPng) == hdrAsPng + ": a Radiance HDR image under another extension (name it .hdr)");
     CHECK(loadError(dir.file("absent.png")).find("cannot open") != std::string::npos);
     CHECK(loadError(dir.write("half.png", png.substr(0, png.size() / 2))).find("half.png: ") != std::string::npos);
     CHECK(loadError(dir.write("half.bmp", bmp.substr(0, bmp.size() - 10))).find("truncated") != std::string::npos);

@@ -9,21 +9,8 @@
 #include "scene/image_bytes.h"
 #include "scene/input_error.h"
 
-// Only the HDR decoder, static and without stdio: the file is read here, so every error
-// names it the same way, and stb's symbols stay private to this file.
-#define STB_IMAGE_IMPLEMENTATION
-#define STB_IMAGE_STATIC
 #define STBI_NO_STDIO
-#define STBI_ONLY_HDR
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#endif
 #include <stb/stb_image.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
 
 namespace rt {
 

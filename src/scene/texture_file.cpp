@@ -9,25 +9,8 @@
 #include "scene/image_bytes.h"
 #include "scene/input_error.h"
 
-// The 8-bit decoders, static and without stdio (as in scene/hdr_image.cpp, whose copy
-// has only the HDR one): stb's symbols stay private to this file.
-#define STB_IMAGE_IMPLEMENTATION
-#define STB_IMAGE_STATIC
 #define STBI_NO_STDIO
-#define STBI_ONLY_PNG
-#define STBI_ONLY_JPEG
-#define STBI_ONLY_TGA
-#define STBI_ONLY_BMP
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-function"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#pragma GCC diagnostic ignored "-Wshadow"
-#endif
 #include <stb/stb_image.h>
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#endif
 
 namespace rt {
 
@@ -54,7 +37,10 @@ struct Decoded {
 Decoded decode8Bit(const std::string& path, const std::string& data) {
     const stbi_io_callbacks io{&ByteSource::read, &ByteSource::skip, &ByteSource::eof};
     Decoded d;
-    ByteSource info{data};
+    ByteSource probe{data}, info{data};
+    // The one stb build also decodes HDR, which this path would quantise to 8 bits.
+    if (stbi_is_hdr_from_callbacks(&io, &probe))
+        throw InputError(path, 0, "a Radiance HDR image under another extension (name it .hdr)");
     if (!stbi_info_from_callbacks(&io, &info, &d.width, &d.height, &d.channels))
         throw InputError(path, 0, std::string("not a PNG, JPEG, TGA or BMP image, or a damaged one (") +
                                       stbi_failure_reason() + ")");
