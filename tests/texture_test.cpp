@@ -14,7 +14,9 @@
 #include "render_harness.h"
 #include "scene/features.h"
 #include "scene/input_error.h"
+#include "scene/load.h"
 #include "scene/obj_loader.h"
+#include "scene/scene_fingerprint.h"
 #include "scene/texture_file.h"
 #include "scene/texture_shading.h"
 #include "scratch_dir.h"
@@ -474,4 +476,45 @@ TEST_CASE("textured scenes: the same image for any tile size, with camera packet
     tiled.tile = 5;
     tiled.threads = 2;
     CHECK(test::renderScene(s, tiled).film.rawSums() == reference);
+}
+
+TEST_CASE("textured instances: the image of the same meshes placed by mesh lines; texels in the fingerprint") {
+    test::ScratchDir dir;
+    dir.write("c.png", encode("png", 8, 8, 1, checker(8, 2)));
+    dir.write("holes.png", encode("png", 4, 4, 1, checker(4)));
+    dir.write("m.mtl",
+              "newmtl board\nKd 0.8 0.6 0.4\nmap_Kd c.png\nmap_d holes.png\n"
+              "newmtl glow\nKe 3 3 3\nmap_Ke c.png\n");
+    dir.write("board.obj", std::string(kQuadObj) + "mtllib m.mtl\nusemtl board\nf 1/1 2/2 3/3 4/4\n");
+    dir.write("glow.obj", std::string(kQuadObj) + "mtllib m.mtl\nusemtl glow\nf 1/1 2/2 3/3 4/4\n");
+    // Two cut-out boards and a textured lamp above them (emitting: flattened when loaded).
+    auto scene = [&](const std::string& keyword) {
+        std::string text = "camera eye 0.5 0.6 -3 target 0.5 0.5 0 fov 50\nfilm 24 24\nmaterial white kd 0.7\n"
+                           "quad -3 -0.5 -3  -3 -0.5 3  3 -0.5 3  3 -0.5 -3 white\n";
+        for (const char* placement : {"board.obj scale 0.8 rotate 0 1 0 20 translate -0.4 0 0",
+                                      "board.obj rotate 1 0 0 -30 translate 0.6 -0.2 0.5",
+                                      "glow.obj scale 1.5 rotate 1 0 0 90 translate -0.2 2 -0.5"})
+            text += keyword + " " + placement + "\n";
+        std::vector<std::string> warnings;
+        return loadScene(dir.write(keyword + ".scene", text), warnings);
+    };
+    const Scene inst = scene("instance");
+    const Scene flat = scene("mesh");
+    REQUIRE(inst.instances.size() == 2);
+    CHECK(inst.instancesFlattened == 1);
+    CHECK(inst.textures.size() == 2);  // the prototypes' images, moved to the scene
+    const size_t lampTriangle = inst.triangles.size() - 1;
+    CHECK(inst.hasUvs(lampTriangle));   // flattened with its uvs
+    test::RenderJob job;
+    job.spp = 4;
+    job.threads = 2;
+    test::checkScenesAgree(flat, inst, job, 1001, "textured instances against mesh lines");
+
+    // Another image of the same size changes the fingerprint (a checkpoint of one would
+    // not resume with the other).
+    Fingerprint before, after;
+    addToFingerprint(before, inst);
+    dir.write("c.png", encode("png", 8, 8, 1, checker(8, 4)));
+    addToFingerprint(after, scene("instance"));
+    CHECK(before.value() != after.value());
 }

@@ -94,10 +94,10 @@ private:
                 // single ray's in the last bits, its barycentrics do not.
                 pathLength += glm::length(sp.p - ray.org);
                 if (hitMaterial->textures.any()) {
-                    const float width = uvFootprint(scene, hit.prim, ray.dir, spreadAngle_ * pathLength);
+                    const float width = uvFootprint(scene, hit, ray.dir, spreadAngle_ * pathLength);
                     // Emission competes with light sampling unless the ray was a delta
                     // one: then both read it at the finest level (emissionTextureAt).
-                    applyTextures(scene, *hitMaterial, uvAt(scene, hit.prim, hit.u, hit.v), width,
+                    applyTextures(scene, *hitMaterial, uvAt(scene, hit), width,
                                   prevDelta ? width : 0.0f, textured);
                     hitMaterial = &textured;
                 }
@@ -221,8 +221,8 @@ private:
     // Whether hit is in a hole of its material's map_d.
     bool cutOut(const Hit& hit) const {
         const Scene& scene = view_.scene;
-        if (hit.prim >= scene.triangles.size()) return false;
-        return cutOutAt(scene, scene.materials[scene.triangles[hit.prim].material], uvAt(scene, hit.prim, hit.u, hit.v));
+        if (!hit.onInstance() && hit.prim >= scene.triangles.size()) return false;  // a sphere
+        return cutOutAt(scene, scene.materials[materialAt(scene, hit)], uvAt(scene, hit));
     }
 
     // The origin of ray continued past a hole at hit.

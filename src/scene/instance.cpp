@@ -60,10 +60,12 @@ bool instanceEmits(const Scene& scene, const Instance& instance) {
 }
 
 void appendFlattened(Scene& scene, const Instance& instance) {
-    assert(!scene.normalsByVertex);
+    assert(!scene.normalsByVertex && !scene.uvsByVertex);
     const Scene& proto = *scene.prototypes[instance.prototype];
     const auto vertexBase = uint32_t(scene.positions.size());
     const auto normalBase = uint32_t(scene.normals.size());
+    const auto uvBase = uint32_t(scene.uvs.size());
+    scene.uvs.insert(scene.uvs.end(), proto.uvs.begin(), proto.uvs.end());
     for (const Vec3& p : proto.positions) scene.positions.push_back(instance.toWorld.point(p));
     // The inverse transpose takes normals along: (M^-1)^T = transpose(toObject.linear).
     const glm::mat3 normalMatrix = glm::transpose(instance.toObject.linear);
@@ -74,15 +76,18 @@ void appendFlattened(Scene& scene, const Instance& instance) {
         Triangle tri = proto.triangles[t];
         tri.material = instance.materialOf(tri);
         NormalIndices n = proto.normalIndices(t);
+        UvIndices uv = proto.hasUvs(t) ? proto.uvIndices(t) : kNoUvs;
         for (int j = 0; j < 3; ++j) {
             tri.v[size_t(j)] += vertexBase;
             if (n[size_t(j)] != kNoNormal) n[size_t(j)] += normalBase;
+            if (uv[size_t(j)] != kNoUv) uv[size_t(j)] += uvBase;
         }
         if (mirrored) {
             std::swap(tri.v[1], tri.v[2]);
             std::swap(n[1], n[2]);
+            std::swap(uv[1], uv[2]);
         }
-        scene.addTriangle(tri, n);
+        scene.addTriangle(tri, n, uv);
     }
 }
 

@@ -68,8 +68,8 @@ bool instanceEmits(const Scene& scene, const Instance& instance);
 // Appends the instance's triangles, transformed, to the scene's own triangles: the
 // scene then holds them twice over until the instance is removed. A mirroring
 // transform has their winding flipped back, as loadObj does, so front sides stay
-// front; normals go by the inverse transpose. Called before Scene::indexNormalsByVertex
-// (scene.normalsByVertex false).
+// front; normals go by the inverse transpose, uvs along. Called before
+// Scene::indexNormalsByVertex and Scene::indexUvsByVertex.
 void appendFlattened(Scene& scene, const Instance& instance);
 
 // Flattens every emitting instance, in order, and removes it from scene.instances;

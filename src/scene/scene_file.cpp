@@ -1,5 +1,6 @@
 #include "scene/scene_file.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -329,6 +330,22 @@ private:
         if (const auto it = prototypes_.find(key); it != prototypes_.end()) return it->second;
         Scene mesh;
         loadObj(file.string(), mesh, warnings_);
+        mesh.indexUvsByVertex();  // while the mesh has its materials
+        // Materials and textures move to the scene (so materialAt and lookups find them
+        // there), one image per file and use as in loadObj; positions, normals and uvs
+        // stay with the mesh.
+        std::vector<uint32_t> textureIndex;
+        for (Texture& t : mesh.textures) {
+            const auto same = std::find_if(scene_.textures.begin(), scene_.textures.end(), [&](const Texture& u) {
+                return u.path() == t.path() && u.use() == t.use();
+            });
+            textureIndex.push_back(uint32_t(same - scene_.textures.begin()));
+            if (same == scene_.textures.end()) scene_.textures.push_back(std::move(t));
+        }
+        mesh.textures.clear();
+        for (Material& m : mesh.materials)
+            for (TextureRef* ref : {&m.textures.kd, &m.textures.ks, &m.textures.ns, &m.textures.ke, &m.textures.alpha})
+                if (ref->present()) ref->texture = textureIndex[ref->texture];
         const auto materialBase = uint32_t(scene_.materials.size());
         scene_.materials.insert(scene_.materials.end(), mesh.materials.begin(), mesh.materials.end());
         mesh.materials.clear();

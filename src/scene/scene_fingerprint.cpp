@@ -52,6 +52,31 @@ void addToFingerprint(Fingerprint& fp, const Scene& s) {
         addVec(fp, l.direction);
         addVec(fp, l.irradiance);
     }
+    if (!s.textures.empty() || !s.uvs.empty()) {  // untextured scenes keep their fingerprints
+        for (const Material& m : s.materials)
+            for (const TextureRef* ref : {&m.textures.kd, &m.textures.ks, &m.textures.ns, &m.textures.ke, &m.textures.alpha}) {
+                fp.add(ref->texture);
+                fp.add(ref->scale.x);
+                fp.add(ref->scale.y);
+                fp.add(ref->offset.x);
+                fp.add(ref->offset.y);
+                fp.add(ref->clamp);
+            }
+        for (const Vec2& uv : s.uvs) {
+            fp.add(uv.x);
+            fp.add(uv.y);
+        }
+        fp.add(s.uvsByVertex);
+        for (size_t t = 0; t < s.triangles.size(); ++t)
+            for (size_t j = 0; j < 3; ++j) fp.add(s.hasUvs(t) ? s.uvIndices(t)[j] : kNoUv);
+        for (const Texture& t : s.textures) {
+            fp.add(uint64_t(t.use()));
+            fp.add(t.width());
+            fp.add(t.height());
+            for (int y = 0; y < t.height(); ++y)
+                for (int x = 0; x < t.width(); ++x) addVec(fp, t.texel(0, x, y));
+        }
+    }
     if (!s.instances.empty()) {  // scenes without them keep their fingerprints
         fp.add(uint64_t(s.prototypes.size()));
         for (const std::shared_ptr<const Scene>& prototype : s.prototypes) addToFingerprint(fp, *prototype);

@@ -12,6 +12,11 @@ Spectrum lookup(const Scene& scene, const TextureRef& ref, Vec2 uv, float width)
     return scene.textures[ref.texture].lookup(ref.apply(uv), width * scale, ref.clamp);
 }
 
+// The prototype an instanced hit is on.
+const Scene& prototypeOf(const Scene& scene, const Hit& hit) {
+    return *scene.prototypes[scene.instances[hit.instanceIndex()].prototype];
+}
+
 }  // namespace
 
 float pixelSpreadAngle(const Camera& camera) {
@@ -24,14 +29,23 @@ Vec2 uvAt(const Scene& scene, uint32_t prim, float b1, float b2) {
     return (1.0f - b1 - b2) * scene.uvs[t[0]] + b1 * scene.uvs[t[1]] + b2 * scene.uvs[t[2]];
 }
 
-float uvFootprint(const Scene& scene, uint32_t prim, const Vec3& dir, float coneWidth) {
-    if (prim >= scene.triangles.size() || !scene.hasUvs(prim)) return 0.0f;
-    const Triangle& tri = scene.triangles[prim];
-    const Vec3& p0 = scene.positions[tri.v[0]];
-    const Vec3 cross = glm::cross(scene.positions[tri.v[1]] - p0, scene.positions[tri.v[2]] - p0);
+Vec2 uvAt(const Scene& scene, const Hit& hit) {
+    return uvAt(hit.onInstance() ? prototypeOf(scene, hit) : scene, hit.prim, hit.u, hit.v);
+}
+
+float uvFootprint(const Scene& scene, const Hit& hit, const Vec3& dir, float coneWidth) {
+    const Scene& mesh = hit.onInstance() ? prototypeOf(scene, hit) : scene;
+    const uint32_t prim = hit.prim;
+    if (prim >= mesh.triangles.size() || !mesh.hasUvs(prim)) return 0.0f;
+    const Triangle& tri = mesh.triangles[prim];
+    Vec3 p[3];
+    for (size_t j = 0; j < 3; ++j) p[j] = mesh.positions[tri.v[j]];
+    if (hit.onInstance())  // the footprint is in world units
+        for (Vec3& q : p) q = scene.instances[hit.instanceIndex()].toWorld.point(q);
+    const Vec3 cross = glm::cross(p[1] - p[0], p[2] - p[0]);
     const float area2 = glm::length(cross);
-    const UvIndices& t = scene.uvIndices(prim);
-    const Vec2 e1 = scene.uvs[t[1]] - scene.uvs[t[0]], e2 = scene.uvs[t[2]] - scene.uvs[t[0]];
+    const UvIndices& t = mesh.uvIndices(prim);
+    const Vec2 e1 = mesh.uvs[t[1]] - mesh.uvs[t[0]], e2 = mesh.uvs[t[2]] - mesh.uvs[t[0]];
     const float uvArea2 = std::fabs(e1.x * e2.y - e1.y * e2.x);
     const float cosine = std::fabs(glm::dot(cross, dir)) / area2;
     // Grazing hits: the footprint's long axis grows without bound; 1/64 caps its blur.

@@ -17,11 +17,14 @@ namespace rt {
 // The pixel's cone angle of a pinhole camera of this field of view and image height.
 float pixelSpreadAngle(const Camera& camera);
 
-// Texture coordinates of a triangle hit (uv 0 for a triangle without, or a sphere).
+// Texture coordinates of the point with barycentrics (b1, b2) of the scene's own
+// primitive prim (uv 0 for a triangle without, or a sphere).
 Vec2 uvAt(const Scene& scene, uint32_t prim, float b1, float b2);
+// ... of a hit, on the scene's own primitives or on an instance (its prototype's uvs).
+Vec2 uvAt(const Scene& scene, const Hit& hit);
 
-// The uv width of a cone of world width `coneWidth` meeting primitive prim along unit dir.
-float uvFootprint(const Scene& scene, uint32_t prim, const Vec3& dir, float coneWidth);
+// The uv width of a cone of world width `coneWidth` meeting hit's primitive along unit dir.
+float uvFootprint(const Scene& scene, const Hit& hit, const Vec3& dir, float coneWidth);
 
 // Whether material m (with a map_d) is cut out at uv: alpha below kAlphaCutoff, read at
 // the finest level so that every ray (camera, path, shadow) sees the same holes.
