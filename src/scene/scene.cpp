@@ -41,11 +41,12 @@ SceneBytes sceneBytes(const Scene& s) {
         const SceneBytes p = sceneBytes(*prototype);
         b.geometry += sizeof(Scene) + p.geometry;
         b.normals += p.normals;
+        b.textures += p.textures;  // their uvs (the images are the scene's)
     }
     b.materials = arrayBytes(s.materials);
     for (const Material& m : s.materials) b.materials += m.name.capacity();
     b.environment = s.environment.bytes();
-    b.textures = arrayBytes(s.uvs) + arrayBytes(s.triangleUvs) + arrayBytes(s.textures);
+    b.textures += arrayBytes(s.uvs) + arrayBytes(s.triangleUvs) + arrayBytes(s.textures);
     for (const Texture& t : s.textures) b.textures += t.bytes();
     return b;
 }
