@@ -42,7 +42,7 @@ echo
 echo "| figure | value |"
 echo "|---|---:|"
 echo "| \`render\`, full build: file / stripped / code (text) bytes | $(binary "$full") |"
-echo "| \`render\`, \`KERNEL_FEATURES=0\` (1 kernel of 12): file / stripped / code bytes | $(binary "$smallest") |"
+echo "| \`render\`, \`KERNEL_FEATURES=0\` (1 kernel of 24): file / stripped / code bytes | $(binary "$smallest") |"
 echo "| peak memory, \`render cornell --width $size --height $size --spp $spp\` ($threads threads, PNG) | $(mib "$cornell_peak") |"
 echo "| film (fixed-point sums and a count) | $(per "$film" $((size * size))) bytes a pixel |"
 echo "| $(basename "$mesh") ($(grouped "$triangles") triangles): geometry + normals | $(per $((geometry + normals)) "$triangles") bytes a triangle |"

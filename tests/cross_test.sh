@@ -28,6 +28,7 @@ slow+=',light tree: picks follow the probabilities*,methods: pt-uniform agrees w
 slow+=',roulette and light-selection variants agree*,radiosity converges toward pt-mis*'
 slow+=',solid-angle light sampling: the image of area sampling*,bad input: a million-vertex face*'
 slow+=',estimator consistency: BSDF-only*'
+slow+=',microfacet: sample() matches pdf()*,microfacet: white furnace*,rough materials: BSDF-only*'
 
 echo "test-cross: $name: unit tests under ${emulator[0]} (all but the slow statistical ones)"
 if ! timeout --kill-after=10 2400 "${emulator[@]}" "$build/unit_tests" --test-case-exclude="$slow" > "$tmp/unit.log" 2>&1; then
