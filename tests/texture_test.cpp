@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "image_encode.h"
 #include "image_ztest.h"
 #include "integrator/kernel.h"
 #include "render_harness.h"
@@ -21,31 +22,10 @@
 #include "scene/texture_shading.h"
 #include "scratch_dir.h"
 
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#define STB_IMAGE_WRITE_STATIC
-#include "platform/third_party.h"
-RT_THIRD_PARTY_BEGIN
-#include <stb/stb_image_write.h>
-RT_THIRD_PARTY_END
-
 using namespace rt;
+using test::encode;
 
 namespace {
-
-void appendBytes(void* context, void* data, int size) {
-    static_cast<std::string*>(context)->append(static_cast<const char*>(data), size_t(size));
-}
-
-// An 8-bit image of `channels` bytes per texel, row 0 the top, in the format of `ext`.
-std::string encode(const std::string& ext, int w, int h, int channels, const std::vector<unsigned char>& bytes) {
-    std::string out;
-    if (ext == "png") stbi_write_png_to_func(appendBytes, &out, w, h, channels, bytes.data(), w * channels);
-    if (ext == "bmp") stbi_write_bmp_to_func(appendBytes, &out, w, h, channels, bytes.data());
-    if (ext == "tga") stbi_write_tga_to_func(appendBytes, &out, w, h, channels, bytes.data());
-    if (ext == "jpg") stbi_write_jpg_to_func(appendBytes, &out, w, h, channels, bytes.data(), 100);
-    REQUIRE(!out.empty());
-    return out;
-}
 
 // A checkerboard of n x n texels in cells of `cell` texels, grey: 255 where the cell's
 // column + row is odd, row 0 the top.
@@ -146,9 +126,7 @@ TEST_CASE("texture files: PNG, JPEG, TGA, BMP, HDR and PFM") {
     }
     // Float formats are linear as they stand: stb's HDR writer, and a PFM (rows bottom first).
     const std::vector<float> hdr{0.5f, 1.0f, 2.0f, 4.0f, 8.0f, 16.0f};
-    std::string hdrBytes;
-    stbi_write_hdr_to_func(appendBytes, &hdrBytes, 1, 2, 3, hdr.data());
-    const Texture h = loadTexture(dir.write("i.hdr", hdrBytes), TextureUse::Colour);
+    const Texture h = loadTexture(dir.write("i.hdr", test::encodeHdr(1, 2, 3, hdr)), TextureUse::Colour);
     checkNear(h.texel(0, 0, 1), Spectrum(4, 8, 16), 0.1f);
     std::string pfm = "Pf\n1 2\n-1\n";
     const float rows[2] = {3.0f, 0.25f};  // bottom row, then top
@@ -197,7 +175,7 @@ TEST_CASE("OBJ: one image per file, uvs only where textured, missing and bad map
     dir.write("bad.png", "not a png");
     dir.write("m.mtl",
               "newmtl a\nKd 0.5 0.5 0.5\nmap_Kd -s 2 3 1 -o 0.5 0.25 0 -clamp on c.png\n"
-              "newmtl b\nmap_Kd c.png\nmap_d c.png\nmap_bump c.png\n"
+              "newmtl b\nmap_Kd c.png\nmap_d c.png\ndisp c.png\n"
               "newmtl plain\nKd 0.5 0.5 0.5\n"
               "newmtl lost\nKd 0.25 0.25 0.25\nmap_Kd nowhere.png\n"
               "newmtl broken\nmap_Kd bad.png\n"
@@ -226,9 +204,9 @@ TEST_CASE("OBJ: one image per file, uvs only where textured, missing and bad map
         CHECK(b.textures.alpha.present());
         CHECK(s.textures[b.textures.alpha.texture].use() == TextureUse::Alpha);
         CHECK(!b.textures.ns.present());  // no map_Ns, and no Phong lobe to read it
-        bool bumpWarned = false;
-        for (const std::string& w : warnings) bumpWarned = bumpWarned || w.find("m.mtl:7: map_bump is not supported") != std::string::npos;
-        CHECK(bumpWarned);
+        bool dispWarned = false;
+        for (const std::string& w : warnings) dispWarned = dispWarned || w.find("m.mtl:7: disp is not supported") != std::string::npos;
+        CHECK(dispWarned);
         const Features f = detectFeatures(s, LightSet(s));
         CHECK(f.textures);
         CHECK(f.cutouts);

@@ -87,7 +87,7 @@ private:
                 }
                 break;
             }
-            const SurfacePoint sp = surfaceAt(scene, past, hit);
+            SurfacePoint sp = surfaceAt(scene, past, hit);
             const Material* hitMaterial = &scene.materials[sp.material];
             if constexpr (kTextures) {
                 // From the points, not hit.t: a camera packet's t may differ from a
@@ -97,9 +97,11 @@ private:
                     const float width = uvFootprint(scene, hit, ray.dir, spreadAngle_ * pathLength);
                     // Emission competes with light sampling unless the ray was a delta
                     // one: then both read it at the finest level (emissionTextureAt).
-                    applyTextures(scene, *hitMaterial, uvAt(scene, hit), width,
-                                  prevDelta ? width : 0.0f, textured);
+                    const Vec2 uv = uvAt(scene, hit);
+                    applyTextures(scene, *hitMaterial, uv, width, prevDelta ? width : 0.0f, textured);
                     hitMaterial = &textured;
+                    if (textured.textures.perturbsNormal())
+                        sp.ns = perturbedNormal(scene, hit, sp, textured, uv, width);
                 }
             }
             const Material& material = *hitMaterial;

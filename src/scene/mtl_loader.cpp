@@ -32,7 +32,8 @@ constexpr const char* kMetallicSeen = "rt-Pm-given";
 
 // The texture maps scene/mtl_textures.cpp reads (tinyobjloader's spelling).
 bool isReadTextureKey(std::string_view key) {
-    return key == "map_Kd" || key == "map_Ks" || key == "map_Ns" || key == "map_Ke" || key == "map_d";
+    return key == "map_Kd" || key == "map_Ks" || key == "map_Ns" || key == "map_Ke" || key == "map_d" ||
+           key == "norm" || key == "bump" || key == "map_bump" || key == "map_Bump";
 }
 
 float singleNumber(WordCursor& in) {

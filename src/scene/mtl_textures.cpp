@@ -1,6 +1,8 @@
 #include "scene/mtl_textures.h"
 
+#include <cmath>
 #include <filesystem>
+#include <string_view>
 
 #include "scene/input_error.h"
 #include "scene/texture_file.h"
@@ -10,12 +12,15 @@ namespace rt {
 
 namespace {
 
-// The statement of `key` in material `name`; the last one wins, as in tinyobjloader.
+// tinyobjloader reads bump, map_bump and map_Bump into one map: named "bump" here.
+std::string_view mapOf(std::string_view key) { return key == "map_bump" || key == "map_Bump" ? "bump" : key; }
+
+// The statement of map `key` in material `name`; the last one wins, as in tinyobjloader.
 const TextureStatement* findStatement(const std::vector<TextureStatement>& statements, const std::string& name,
                                       const char* key) {
     const TextureStatement* found = nullptr;
     for (const TextureStatement& s : statements)
-        if (s.material == name && s.key == key) found = &s;
+        if (s.material == name && mapOf(s.key) == key) found = &s;
     return found;
 }
 
@@ -43,8 +48,9 @@ bool attach(const tinyobj::material_t& mtl, const std::vector<TextureStatement>&
     const std::string path = (std::filesystem::path(s->mtlPath).parent_path() / name).string();
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) {
-        warnings.push_back(where(*s) + key + " " + inQuotes(name) + " not found (" + path +
-                           "); the material's constant is used");
+        const bool perturbs = use == TextureUse::Normal || mapOf(key) == "bump";
+        warnings.push_back(where(*s) + s->key + " " + inQuotes(name) + " not found (" + path + "); " +
+                           (perturbs ? "the normal is not perturbed" : "the material's constant is used"));
         return false;
     }
     ref.texture = textureIndex(path, use, *s, scene);
@@ -52,7 +58,7 @@ bool attach(const tinyobj::material_t& mtl, const std::vector<TextureStatement>&
     ref.offset = Vec2(options.origin_offset[0], options.origin_offset[1]);
     ref.clamp = options.clamp;
     if (!(isFinite(Vec3(ref.scale, 0.0f)) && isFinite(Vec3(ref.offset, 0.0f))))
-        throw InputError(where(*s) + key + ": -s or -o is not finite");
+        throw InputError(where(*s) + s->key + ": -s or -o is not finite");
     return true;
 }
 
@@ -91,6 +97,14 @@ void attachTextures(const tinyobj::material_t& mtl, const std::vector<TextureSta
         warnings.push_back(where(*findStatement(statements, mtl.name, "map_d")) +
                            "map_d on an emitting material is not supported; ignored");
         t.alpha = TextureRef{};
+    }
+    attach(mtl, statements, "norm", mtl.normal_texname, mtl.normal_texopt, TextureUse::Normal, scene, t.normal,
+           warnings);
+    if (attach(mtl, statements, "bump", mtl.bump_texname, mtl.bump_texopt, TextureUse::Data, scene, t.bump,
+               warnings)) {
+        t.bumpMultiplier = mtl.bump_texopt.bump_multiplier;
+        if (!std::isfinite(t.bumpMultiplier))
+            throw InputError(where(*findStatement(statements, mtl.name, "bump")) + "-bm is not finite");
     }
     // A constant raised to 1 can break kd + ks + km <= 1: scaled as toMaterial scales.
     const float sum = maxComponent(m.kd + m.ks + m.km);

@@ -344,7 +344,7 @@ private:
         }
         mesh.textures.clear();
         for (Material& m : mesh.materials)
-            for (TextureRef* ref : {&m.textures.kd, &m.textures.ks, &m.textures.ns, &m.textures.ke, &m.textures.alpha})
+            for (TextureRef* ref : m.textures.refs())
                 if (ref->present()) ref->texture = textureIndex[ref->texture];
         const auto materialBase = uint32_t(scene_.materials.size());
         scene_.materials.insert(scene_.materials.end(), mesh.materials.begin(), mesh.materials.end());

@@ -53,8 +53,9 @@ void addToFingerprint(Fingerprint& fp, const Scene& s) {
         addVec(fp, l.irradiance);
     }
     if (!s.textures.empty() || !s.uvs.empty()) {  // untextured scenes keep their fingerprints
-        for (const Material& m : s.materials)
-            for (const TextureRef* ref : {&m.textures.kd, &m.textures.ks, &m.textures.ns, &m.textures.ke, &m.textures.alpha}) {
+        for (const Material& m : s.materials) {
+            fp.add(m.textures.bumpMultiplier);
+            for (const TextureRef* ref : m.textures.refs()) {
                 fp.add(ref->texture);
                 fp.add(ref->scale.x);
                 fp.add(ref->scale.y);
@@ -62,6 +63,7 @@ void addToFingerprint(Fingerprint& fp, const Scene& s) {
                 fp.add(ref->offset.y);
                 fp.add(ref->clamp);
             }
+        }
         for (const Vec2& uv : s.uvs) {
             fp.add(uv.x);
             fp.add(uv.y);

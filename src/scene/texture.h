@@ -10,6 +10,7 @@
 // log2 of that width in texels (Akenine-Moller et al. 2021, eq. 34), trilinear between
 // levels of a box-filtered pyramid, so a distant pattern renders as its mean.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,7 +23,8 @@ namespace rt {
 enum class TextureUse : uint8_t {
     Colour,  // RGB, sRGB-encoded in 8-bit files (map_Kd, map_Ks, map_Ke)
     Alpha,   // one channel: the alpha channel if the file has one, else its first (map_d)
-    Data,    // one channel, linear (map_Ns, a factor on Ns)
+    Data,    // one channel, linear (map_Ns, a factor on Ns; bump, a height)
+    Normal,  // RGB, linear (norm: a tangent-space normal, 2c - 1)
 };
 
 class Texture {
@@ -76,11 +78,20 @@ struct TextureRef {
 
 // The textures of one material: each map multiplies its constant (Kd, Ks, Ns, Ke; the
 // loader takes a constant that is not given as 1); -s/-o change where a map is read, not
-// its values. map_d cuts the surface out where its value is below kAlphaCutoff.
+// its values. map_d cuts the surface out where its value is below kAlphaCutoff. normal
+// (norm) and bump (bump, map_bump, a height times bumpMultiplier, -bm) perturb the
+// shading normal (scene/texture_shading.h, perturbedNormal).
 struct MaterialTextures {
-    TextureRef kd, ks, ns, ke, alpha;
+    TextureRef kd, ks, ns, ke, alpha, normal, bump;
+    float bumpMultiplier = 1.0f;
 
-    bool any() const { return kd.present() || ks.present() || ns.present() || ke.present() || alpha.present(); }
+    // Every reference, for the code that renumbers or hashes them all.
+    std::array<TextureRef*, 7> refs() { return {&kd, &ks, &ns, &ke, &alpha, &normal, &bump}; }
+    std::array<const TextureRef*, 7> refs() const { return {&kd, &ks, &ns, &ke, &alpha, &normal, &bump}; }
+    bool perturbsNormal() const { return normal.present() || bump.present(); }
+    bool any() const {
+        return kd.present() || ks.present() || ns.present() || ke.present() || alpha.present() || perturbsNormal();
+    }
 };
 
 // Alpha below this is a hole (glTF's default alphaCutoff).

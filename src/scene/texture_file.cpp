@@ -59,9 +59,12 @@ Decoded decode8Bit(const std::string& path, const std::string& data) {
     return d;
 }
 
+// Colour and normal maps have three channels, the others one.
+int channelsOf(TextureUse use) { return use == TextureUse::Colour || use == TextureUse::Normal ? 3 : 1; }
+
 Texture from8Bit(const std::string& path, TextureUse use, const Decoded& d) {
     const size_t count = size_t(d.width) * d.height;
-    const int out = use == TextureUse::Colour ? 3 : 1;
+    const int out = channelsOf(use);
     std::vector<float> texels(count * out);
     const std::array<float, 256>& linear = srgbToLinear();
     // Grey (1), grey + alpha (2), RGB (3) or RGBA (4) bytes per texel.
@@ -70,6 +73,8 @@ Texture from8Bit(const std::string& path, TextureUse use, const Decoded& d) {
         const unsigned char* p = &d.bytes[i * d.channels];
         if (use == TextureUse::Colour) {
             for (int c = 0; c < 3; ++c) texels[i * 3 + c] = linear[p[d.channels >= 3 ? c : 0]];
+        } else if (use == TextureUse::Normal) {
+            for (int c = 0; c < 3; ++c) texels[i * 3 + c] = float(p[d.channels >= 3 ? c : 0]) * (1.0f / 255.0f);
         } else {
             const int channel = use == TextureUse::Alpha && hasAlpha ? d.channels - 1 : 0;
             texels[i] = float(p[channel]) * (1.0f / 255.0f);
@@ -79,7 +84,7 @@ Texture from8Bit(const std::string& path, TextureUse use, const Decoded& d) {
 }
 
 Texture fromFloat(const std::string& path, TextureUse use, const HdrImage& image) {
-    const int out = use == TextureUse::Colour ? 3 : 1;
+    const int out = channelsOf(use);
     std::vector<float> texels;
     texels.reserve(image.pixels.size() * out);
     for (const Spectrum& p : image.pixels) {

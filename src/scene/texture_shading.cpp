@@ -17,6 +17,84 @@ const Scene& prototypeOf(const Scene& scene, const Hit& hit) {
     return *scene.prototypes[scene.instances[hit.instanceIndex()].prototype];
 }
 
+// The positions (world space) and uvs of hit's triangle; false where it has no uvs.
+struct UvTriangle {
+    Vec3 p[3];
+    Vec2 uv[3];
+};
+bool uvTriangleAt(const Scene& scene, const Hit& hit, UvTriangle& out) {
+    const Scene& mesh = hit.onInstance() ? prototypeOf(scene, hit) : scene;
+    const uint32_t prim = hit.prim;
+    if (prim >= mesh.triangles.size() || !mesh.hasUvs(prim)) return false;
+    const Triangle& tri = mesh.triangles[prim];
+    const UvIndices& t = mesh.uvIndices(prim);
+    for (size_t j = 0; j < 3; ++j) {
+        out.p[j] = mesh.positions[tri.v[j]];
+        out.uv[j] = mesh.uvs[t[j]];
+    }
+    if (hit.onInstance())
+        for (Vec3& q : out.p) q = scene.instances[hit.instanceIndex()].toWorld.point(q);
+    return true;
+}
+
+// dp/du and dp/dv of hit's triangle (pbrt-v4's Triangle::InteractionFromIntersection);
+// false without uvs or where they are degenerate.
+bool uvDerivatives(const Scene& scene, const Hit& hit, Vec3& dpdu, Vec3& dpdv) {
+    UvTriangle t;
+    if (!uvTriangleAt(scene, hit, t)) return false;
+    const Vec2 duv02 = t.uv[0] - t.uv[2], duv12 = t.uv[1] - t.uv[2];
+    const Vec3 dp02 = t.p[0] - t.p[2], dp12 = t.p[1] - t.p[2];
+    const float det = duv02.x * duv12.y - duv02.y * duv12.x;
+    if (!(std::fabs(det) > 1e-12f)) return false;
+    const float inv = 1.0f / det;
+    dpdu = (duv12.y * dp02 - duv02.y * dp12) * inv;
+    dpdv = (duv02.x * dp12 - duv12.x * dp02) * inv;
+    return isFinite(dpdu) && isFinite(dpdv);
+}
+
+// v without its component along unit n.
+Vec3 tangentPart(const Vec3& v, const Vec3& n) { return v - n * glm::dot(n, v); }
+
+// The normal map's normal (not normalised) in the frame of ns and the uv derivatives;
+// ns where they give no tangent.
+Vec3 normalMapped(const Scene& scene, const TextureRef& ref, Vec2 uv, float width, const Vec3& ns, Vec3 dpdu,
+                  Vec3 dpdv) {
+    // -s with a negative factor mirrors the map along that axis.
+    if (ref.scale.x < 0.0f) dpdu = -dpdu;
+    if (ref.scale.y < 0.0f) dpdv = -dpdv;
+    const Vec3 tangent = tangentPart(dpdu, ns);
+    const float len = glm::length(tangent);
+    if (!(len > 0.0f)) return ns;
+    const Vec3 t = tangent / len;
+    const Vec3 b = glm::dot(glm::cross(ns, t), dpdv) < 0.0f ? -glm::cross(ns, t) : glm::cross(ns, t);
+    const Spectrum c = 2.0f * lookup(scene, ref, uv, width) - Spectrum(1.0f);
+    return c.x * t + c.y * b + c.z * ns;
+}
+
+// The bump map's normal (not normalised) over the surface of ns and the uv derivatives.
+Vec3 bumped(const Scene& scene, const MaterialTextures& maps, Vec2 uv, float width, const Vec3& ns, const Vec3& dpdu,
+            const Vec3& dpdv) {
+    const TextureRef& ref = maps.bump;
+    const Texture& image = scene.textures[ref.texture];
+    const float du = width > 0.0f ? 0.5f * width : 1.0f / (float(image.width()) * std::fabs(ref.scale.x));
+    const float dv = width > 0.0f ? 0.5f * width : 1.0f / (float(image.height()) * std::fabs(ref.scale.y));
+    const float bm = maps.bumpMultiplier;
+    const float h = bm * lookup(scene, ref, uv, width).x;
+    const float hu = bm * lookup(scene, ref, uv + Vec2(du, 0.0f), width).x;
+    const float hv = bm * lookup(scene, ref, uv + Vec2(0.0f, dv), width).x;
+    const Vec3 su = tangentPart(dpdu, ns), sv = tangentPart(dpdv, ns);
+    const float side = glm::dot(glm::cross(su, sv), ns);
+    if (!(std::fabs(side) > 0.0f) || !(std::isfinite(du) && std::isfinite(dv))) return ns;
+    const Vec3 n = glm::cross(su + ((hu - h) / du) * ns, sv + ((hv - h) / dv) * ns);
+    return side < 0.0f ? -n : n;
+}
+
+// n normalised, or fallback where it has no length.
+Vec3 unitOr(const Vec3& n, const Vec3& fallback) {
+    const float len = glm::length(n);
+    return len > 0.0f && std::isfinite(len) ? n / len : fallback;
+}
+
 }  // namespace
 
 float pixelSpreadAngle(const Camera& camera) {
@@ -34,18 +112,12 @@ Vec2 uvAt(const Scene& scene, const Hit& hit) {
 }
 
 float uvFootprint(const Scene& scene, const Hit& hit, const Vec3& dir, float coneWidth) {
-    const Scene& mesh = hit.onInstance() ? prototypeOf(scene, hit) : scene;
-    const uint32_t prim = hit.prim;
-    if (prim >= mesh.triangles.size() || !mesh.hasUvs(prim)) return 0.0f;
-    const Triangle& tri = mesh.triangles[prim];
-    Vec3 p[3];
-    for (size_t j = 0; j < 3; ++j) p[j] = mesh.positions[tri.v[j]];
-    if (hit.onInstance())  // the footprint is in world units
-        for (Vec3& q : p) q = scene.instances[hit.instanceIndex()].toWorld.point(q);
+    UvTriangle t;  // in world units, as the cone
+    if (!uvTriangleAt(scene, hit, t)) return 0.0f;
+    const Vec3* p = t.p;
     const Vec3 cross = glm::cross(p[1] - p[0], p[2] - p[0]);
     const float area2 = glm::length(cross);
-    const UvIndices& t = mesh.uvIndices(prim);
-    const Vec2 e1 = mesh.uvs[t[1]] - mesh.uvs[t[0]], e2 = mesh.uvs[t[2]] - mesh.uvs[t[0]];
+    const Vec2 e1 = t.uv[1] - t.uv[0], e2 = t.uv[2] - t.uv[0];
     const float uvArea2 = std::fabs(e1.x * e2.y - e1.y * e2.x);
     const float cosine = std::fabs(glm::dot(cross, dir)) / area2;
     // Grazing hits: the footprint's long axis grows without bound; 1/64 caps its blur.
@@ -84,6 +156,18 @@ void applyTextures(const Scene& scene, const Material& base, Vec2 uv, float uvWi
     out.roughness = base.roughness;
     out.metallic = base.metallic;
     out.textures = base.textures;
+}
+
+Vec3 perturbedNormal(const Scene& scene, const Hit& hit, const SurfacePoint& sp, const Material& m, Vec2 uv,
+                     float uvWidth) {
+    const MaterialTextures& maps = m.textures;
+    Vec3 dpdu, dpdv;
+    if (!maps.perturbsNormal() || !uvDerivatives(scene, hit, dpdu, dpdv)) return sp.ns;
+    Vec3 ns = sp.ns;
+    if (maps.normal.present()) ns = unitOr(normalMapped(scene, maps.normal, uv, uvWidth, ns, dpdu, dpdv), ns);
+    if (maps.bump.present()) ns = unitOr(bumped(scene, maps, uv, uvWidth, ns, dpdu, dpdv), ns);
+    // As surfaceAt keeps an interpolated normal.
+    return glm::dot(ns, sp.ng) < 0.0f ? -ns : ns;
 }
 
 Spectrum emissionTextureAt(const Scene& scene, uint32_t prim, const Vec3& p) {

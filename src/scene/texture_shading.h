@@ -11,6 +11,7 @@
 #pragma once
 #include "core/ray.h"
 #include "scene/scene.h"
+#include "scene/surface.h"
 
 namespace rt {
 
@@ -34,6 +35,17 @@ bool cutOutAt(const Scene& scene, const Material& m, Vec2 uv);
 // every field but the name copied into out, which the caller keeps to avoid allocation.
 void applyTextures(const Scene& scene, const Material& base, Vec2 uv, float uvWidth, float emissionWidth,
                    Material& out);
+
+// The shading normal at hit (sp its surface point) with material m's normal map (norm)
+// and then its bump map applied, read at uv over the footprint uvWidth; unit, in sp.ng's
+// hemisphere. sp.ns where the triangle has no uvs or degenerate ones (or on a sphere).
+// The tangent frame is the triangle's dp/du and dp/dv (world space: an instance's through
+// its toWorld), Gram-Schmidt against sp.ns. A normal map is tangent-space, OpenGL's +Y
+// (green toward +v), n = 2c - 1 along (tangent, bitangent, sp.ns). A bump map is a height
+// times m.textures.bumpMultiplier, differenced over half the footprint or, at the finest
+// level, a texel (pbrt-v4's BumpMap, without its dn/du term: triangles are flat).
+Vec3 perturbedNormal(const Scene& scene, const Hit& hit, const SurfacePoint& sp, const Material& m, Vec2 uv,
+                     float uvWidth);
 
 // The factor by which a map_Ke scales emitting triangle prim's Ke at world point p on it
 // (finest level, as every estimator that meets the emitter reads it); 1 without a map.
