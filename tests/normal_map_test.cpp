@@ -14,6 +14,7 @@
 
 #include "image_encode.h"
 #include "image_ztest.h"
+#include "placed_scene.h"
 #include "render_harness.h"
 #include "scene/input_error.h"
 #include "scene/load.h"
@@ -249,19 +250,14 @@ TEST_CASE("normal-mapped instances: the image of the same meshes placed by mesh 
               "newmtl bumpy\nKd 0.6 0.6 0.6\nbump -bm 3 h.pfm\n");
     dir.write("board.obj", quadObj("m.mtl", "board"));
     dir.write("bumpy.obj", quadObj("m.mtl", "bumpy"));
-    auto scene = [&](const std::string& keyword) {
-        std::string text = "camera eye 0.2 0.3 4 target 0 0 0 fov 50\nfilm 20 20\nbackground 0.4\n"
-                           "material lamp ke 4\nquad -1 3 1  1 3 1  1 3 3  -1 3 3 lamp\n";
-        // Turned about axes off the quads' planes, so that their tangents turn too.
-        for (const char* placement : {"board.obj scale 0.8 rotate 1 1 1 40 translate -0.9 0 0",
-                                      "board.obj scale 0.7 rotate 0 0 1 90 translate 0.8 0.6 0.5",
-                                      "bumpy.obj scale 0.9 rotate 0 0 1 60 translate 0.4 -0.9 0.2"})
-            text += keyword + " " + placement + "\n";
-        std::vector<std::string> warnings;
-        return loadScene(dir.write(keyword + ".scene", text), warnings);
-    };
-    const Scene inst = scene("instance");
-    const Scene flat = scene("mesh");
+    const std::string header = "camera eye 0.2 0.3 4 target 0 0 0 fov 50\nfilm 20 20\nbackground 0.4\n"
+                               "material lamp ke 4\nquad -1 3 1  1 3 1  1 3 3  -1 3 3 lamp\n";
+    // Turned about axes off the quads' planes, so that their tangents turn too.
+    const std::vector<std::string> placements{"board.obj scale 0.8 rotate 1 1 1 40 translate -0.9 0 0",
+                                              "board.obj scale 0.7 rotate 0 0 1 90 translate 0.8 0.6 0.5",
+                                              "bumpy.obj scale 0.9 rotate 0 0 1 60 translate 0.4 -0.9 0.2"};
+    const Scene inst = test::placedScene(dir, "instance", header, placements);
+    const Scene flat = test::placedScene(dir, "mesh", header, placements);
     REQUIRE(inst.instances.size() == 3);
     test::checkScenesAgree(flat, inst, quadJob(), 1001, "normal-mapped instances against mesh lines");
 }

@@ -11,6 +11,7 @@
 
 #include "image_encode.h"
 #include "image_ztest.h"
+#include "placed_scene.h"
 #include "integrator/kernel.h"
 #include "render_harness.h"
 #include "scene/features.h"
@@ -467,14 +468,12 @@ TEST_CASE("textured instances: the image of the same meshes placed by mesh lines
     dir.write("glow.obj", std::string(kQuadObj) + "mtllib m.mtl\nusemtl glow\nf 1/1 2/2 3/3 4/4\n");
     // Two cut-out boards and a textured lamp above them (emitting: flattened when loaded).
     auto scene = [&](const std::string& keyword) {
-        std::string text = "camera eye 0.5 0.6 -3 target 0.5 0.5 0 fov 50\nfilm 24 24\nmaterial white kd 0.7\n"
-                           "quad -3 -0.5 -3  -3 -0.5 3  3 -0.5 3  3 -0.5 -3 white\n";
-        for (const char* placement : {"board.obj scale 0.8 rotate 0 1 0 20 translate -0.4 0 0",
-                                      "board.obj rotate 1 0 0 -30 translate 0.6 -0.2 0.5",
-                                      "glow.obj scale 1.5 rotate 1 0 0 90 translate -0.2 2 -0.5"})
-            text += keyword + " " + placement + "\n";
-        std::vector<std::string> warnings;
-        return loadScene(dir.write(keyword + ".scene", text), warnings);
+        return test::placedScene(dir, keyword,
+                                 "camera eye 0.5 0.6 -3 target 0.5 0.5 0 fov 50\nfilm 24 24\nmaterial white kd 0.7\n"
+                                 "quad -3 -0.5 -3  -3 -0.5 3  3 -0.5 3  3 -0.5 -3 white\n",
+                                 {"board.obj scale 0.8 rotate 0 1 0 20 translate -0.4 0 0",
+                                  "board.obj rotate 1 0 0 -30 translate 0.6 -0.2 0.5",
+                                  "glow.obj scale 1.5 rotate 1 0 0 90 translate -0.2 2 -0.5"});
     };
     const Scene inst = scene("instance");
     const Scene flat = scene("mesh");
