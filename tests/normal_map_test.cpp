@@ -269,7 +269,9 @@ TEST_CASE("normal and bump maps: missing ones are warnings, damaged ones errors 
               "newmtl lost\nKd 0.5 0.5 0.5\nnorm nowhere.png\nmap_bump gone.png\n"
               "newmtl broken\nKd 0.5 0.5 0.5\nnorm bad.png\n"
               "newmtl broken-bump\nKd 0.5 0.5 0.5\nbump -bm 3 bad.png\n"
-              "newmtl kn\nKd 0.5 0.5 0.5\nmap_Kn bad.png\n");
+              "newmtl kn\nKd 0.5 0.5 0.5\nmap_Kn bad.png\n"
+              "newmtl huge-bm\nKd 0.5 0.5 0.5\nbump -bm 1e39 ok.pfm\n");
+    dir.write("ok.pfm", greyPfm(2, 2, [](int) { return 0.5f; }));
     std::vector<std::string> warnings;
     const Scene s = loadQuad(dir.write("a.obj", quadObj("m.mtl", "lost")), &warnings);
     CHECK(s.textures.empty());
@@ -290,7 +292,8 @@ TEST_CASE("normal and bump maps: missing ones are warnings, damaged ones errors 
     for (const std::string& w : knWarnings) knWarned = knWarned || w.find("map_Kn is not supported") != std::string::npos;
     CHECK(knWarned);
     const std::pair<const char*, const char*> damaged[] = {{"broken", "m.mtl:7: norm: "},
-                                                           {"broken-bump", "m.mtl:10: bump: "}};
+                                                           {"broken-bump", "m.mtl:10: bump: "},
+                                                           {"huge-bm", "m.mtl:16: -bm is not finite"}};
     for (const auto& [material, where] : damaged) {
         CAPTURE(material);
         std::string error;
@@ -300,7 +303,7 @@ TEST_CASE("normal and bump maps: missing ones are warnings, damaged ones errors 
             error = e.what();
         }
         CHECK(error.find(where) != std::string::npos);
-        CHECK(error.find("bad.png: ") != std::string::npos);
+        if (std::strcmp(material, "huge-bm") != 0) CHECK(error.find("bad.png: ") != std::string::npos);
         CHECK(error.find('\n') == std::string::npos);
     }
 }

@@ -14,11 +14,11 @@ namespace rt {
 
 // A map whose file is missing is a warning ("MTL:LINE: map_Kd 'x.png' not found ...")
 // and the material keeps its constant (a missing norm or bump: the normal is not
-// perturbed); a file that is there but unreadable, damaged or
-// too large is an InputError "MTL:LINE: map_Kd: FILE: problem". A map multiplies its
-// constant (Kd, Ks, Ke, as the MTL spec says); a constant that is black (not given) is
-// taken as 1. map_Ks and map_Ns (a factor on Ns) are read only where the material has a
-// Phong lobe (illum 2, 8, 10).
+// perturbed); a file that is there but unreadable, damaged or too large is an
+// InputError "MTL:LINE: map_Kd: FILE: problem". A map multiplies its constant (Kd, Ks,
+// Ke, as the MTL spec says); a constant that is black (not given) is taken as 1. map_Ks
+// and map_Ns (a factor on Ns) are read only where the material has a Phong lobe (illum
+// 2, 8, 10).
 // norm and bump apply on every material; a -bm that is not finite is an InputError.
 // map_d on an emitting material is dropped with a warning (light sampling would aim at
 // its holes).

@@ -1,7 +1,7 @@
 // Reading a texture image: PNG, JPEG, TGA and BMP through stb_image (8 bits a channel),
 // HDR and PFM through scene/hdr_image.h (linear floats). 8-bit colour is sRGB, decoded
-// to linear here; alpha, data and normal-map channels are value / 255. The texels come out row 0 the
-// top of the image, as the file shows it.
+// to linear here; alpha, data and normal-map channels are value / 255. The texels come
+// out row 0 the top of the image, as the file shows it.
 #pragma once
 #include <string>
 
