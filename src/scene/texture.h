@@ -5,10 +5,11 @@
 // Conventions: texture coordinates (u, v) as OBJ's vt: u = 0 the image's left edge, v = 0
 // its BOTTOM row, v = 1 its top; outside [0, 1] the image repeats (wrap), or with -clamp
 // on the edge texels continue. Texels are linear: colour images were decoded from sRGB at
-// load, data images (alpha, shininess) were not. The footprint of a lookup is the width
-// of the ray cone (integrator/ray_cone.h) in texture-coordinate units; the mip level is
-// log2 of that width in texels (Akenine-Moller et al. 2021, eq. 34), trilinear between
-// levels of a box-filtered pyramid, so a distant pattern renders as its mean.
+// load, data images (alpha, shininess, height, normals) were not. The footprint of a
+// lookup is the width of the ray cone (integrator/ray_cone.h) in texture-coordinate
+// units; the mip level is log2 of that width in texels (Akenine-Moller et al. 2021, eq.
+// 34), trilinear between levels of a box-filtered pyramid, so a distant pattern renders
+// as its mean.
 #pragma once
 #include <array>
 #include <cstdint>
