@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
+#include "image_encode.h"
 #include "image_ztest.h"
+#include "placed_scene.h"
 #include "integrator/kernel.h"
 #include "render_harness.h"
 #include "scene/features.h"
@@ -21,31 +23,10 @@
 #include "scene/texture_shading.h"
 #include "scratch_dir.h"
 
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#define STB_IMAGE_WRITE_STATIC
-#include "platform/third_party.h"
-RT_THIRD_PARTY_BEGIN
-#include <stb/stb_image_write.h>
-RT_THIRD_PARTY_END
-
 using namespace rt;
+using test::encode;
 
 namespace {
-
-void appendBytes(void* context, void* data, int size) {
-    static_cast<std::string*>(context)->append(static_cast<const char*>(data), size_t(size));
-}
-
-// An 8-bit image of `channels` bytes per texel, row 0 the top, in the format of `ext`.
-std::string encode(const std::string& ext, int w, int h, int channels, const std::vector<unsigned char>& bytes) {
-    std::string out;
-    if (ext == "png") stbi_write_png_to_func(appendBytes, &out, w, h, channels, bytes.data(), w * channels);
-    if (ext == "bmp") stbi_write_bmp_to_func(appendBytes, &out, w, h, channels, bytes.data());
-    if (ext == "tga") stbi_write_tga_to_func(appendBytes, &out, w, h, channels, bytes.data());
-    if (ext == "jpg") stbi_write_jpg_to_func(appendBytes, &out, w, h, channels, bytes.data(), 100);
-    REQUIRE(!out.empty());
-    return out;
-}
 
 // A checkerboard of n x n texels in cells of `cell` texels, grey: 255 where the cell's
 // column + row is odd, row 0 the top.
@@ -146,9 +127,7 @@ TEST_CASE("texture files: PNG, JPEG, TGA, BMP, HDR and PFM") {
     }
     // Float formats are linear as they stand: stb's HDR writer, and a PFM (rows bottom first).
     const std::vector<float> hdr{0.5f, 1.0f, 2.0f, 4.0f, 8.0f, 16.0f};
-    std::string hdrBytes;
-    stbi_write_hdr_to_func(appendBytes, &hdrBytes, 1, 2, 3, hdr.data());
-    const Texture h = loadTexture(dir.write("i.hdr", hdrBytes), TextureUse::Colour);
+    const Texture h = loadTexture(dir.write("i.hdr", test::encodeHdr(1, 2, 3, hdr)), TextureUse::Colour);
     checkNear(h.texel(0, 0, 1), Spectrum(4, 8, 16), 0.1f);
     std::string pfm = "Pf\n1 2\n-1\n";
     const float rows[2] = {3.0f, 0.25f};  // bottom row, then top
@@ -197,7 +176,7 @@ TEST_CASE("OBJ: one image per file, uvs only where textured, missing and bad map
     dir.write("bad.png", "not a png");
     dir.write("m.mtl",
               "newmtl a\nKd 0.5 0.5 0.5\nmap_Kd -s 2 3 1 -o 0.5 0.25 0 -clamp on c.png\n"
-              "newmtl b\nmap_Kd c.png\nmap_d c.png\nmap_bump c.png\n"
+              "newmtl b\nmap_Kd c.png\nmap_d c.png\ndisp c.png\n"
               "newmtl plain\nKd 0.5 0.5 0.5\n"
               "newmtl lost\nKd 0.25 0.25 0.25\nmap_Kd nowhere.png\n"
               "newmtl broken\nmap_Kd bad.png\n"
@@ -226,9 +205,9 @@ TEST_CASE("OBJ: one image per file, uvs only where textured, missing and bad map
         CHECK(b.textures.alpha.present());
         CHECK(s.textures[b.textures.alpha.texture].use() == TextureUse::Alpha);
         CHECK(!b.textures.ns.present());  // no map_Ns, and no Phong lobe to read it
-        bool bumpWarned = false;
-        for (const std::string& w : warnings) bumpWarned = bumpWarned || w.find("m.mtl:7: map_bump is not supported") != std::string::npos;
-        CHECK(bumpWarned);
+        bool dispWarned = false;
+        for (const std::string& w : warnings) dispWarned = dispWarned || w.find("m.mtl:7: disp is not supported") != std::string::npos;
+        CHECK(dispWarned);
         const Features f = detectFeatures(s, LightSet(s));
         CHECK(f.textures);
         CHECK(f.cutouts);
@@ -489,14 +468,12 @@ TEST_CASE("textured instances: the image of the same meshes placed by mesh lines
     dir.write("glow.obj", std::string(kQuadObj) + "mtllib m.mtl\nusemtl glow\nf 1/1 2/2 3/3 4/4\n");
     // Two cut-out boards and a textured lamp above them (emitting: flattened when loaded).
     auto scene = [&](const std::string& keyword) {
-        std::string text = "camera eye 0.5 0.6 -3 target 0.5 0.5 0 fov 50\nfilm 24 24\nmaterial white kd 0.7\n"
-                           "quad -3 -0.5 -3  -3 -0.5 3  3 -0.5 3  3 -0.5 -3 white\n";
-        for (const char* placement : {"board.obj scale 0.8 rotate 0 1 0 20 translate -0.4 0 0",
-                                      "board.obj rotate 1 0 0 -30 translate 0.6 -0.2 0.5",
-                                      "glow.obj scale 1.5 rotate 1 0 0 90 translate -0.2 2 -0.5"})
-            text += keyword + " " + placement + "\n";
-        std::vector<std::string> warnings;
-        return loadScene(dir.write(keyword + ".scene", text), warnings);
+        return test::placedScene(dir, keyword,
+                                 "camera eye 0.5 0.6 -3 target 0.5 0.5 0 fov 50\nfilm 24 24\nmaterial white kd 0.7\n"
+                                 "quad -3 -0.5 -3  -3 -0.5 3  3 -0.5 3  3 -0.5 -3 white\n",
+                                 {"board.obj scale 0.8 rotate 0 1 0 20 translate -0.4 0 0",
+                                  "board.obj rotate 1 0 0 -30 translate 0.6 -0.2 0.5",
+                                  "glow.obj scale 1.5 rotate 1 0 0 90 translate -0.2 2 -0.5"});
     };
     const Scene inst = scene("instance");
     const Scene flat = scene("mesh");

@@ -5,11 +5,13 @@
 // Conventions: texture coordinates (u, v) as OBJ's vt: u = 0 the image's left edge, v = 0
 // its BOTTOM row, v = 1 its top; outside [0, 1] the image repeats (wrap), or with -clamp
 // on the edge texels continue. Texels are linear: colour images were decoded from sRGB at
-// load, data images (alpha, shininess) were not. The footprint of a lookup is the width
-// of the ray cone (integrator/ray_cone.h) in texture-coordinate units; the mip level is
-// log2 of that width in texels (Akenine-Moller et al. 2021, eq. 34), trilinear between
-// levels of a box-filtered pyramid, so a distant pattern renders as its mean.
+// load, data images (alpha, shininess, height, normals) were not. The footprint of a
+// lookup is the width of the ray cone (integrator/ray_cone.h) in texture-coordinate
+// units; the mip level is log2 of that width in texels (Akenine-Moller et al. 2021, eq.
+// 34), trilinear between levels of a box-filtered pyramid, so a distant pattern renders
+// as its mean.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,7 +24,8 @@ namespace rt {
 enum class TextureUse : uint8_t {
     Colour,  // RGB, sRGB-encoded in 8-bit files (map_Kd, map_Ks, map_Ke)
     Alpha,   // one channel: the alpha channel if the file has one, else its first (map_d)
-    Data,    // one channel, linear (map_Ns, a factor on Ns)
+    Data,    // one channel, linear (map_Ns, a factor on Ns; bump, a height)
+    Normal,  // RGB, linear (norm: a tangent-space normal, 2c - 1)
 };
 
 class Texture {
@@ -76,11 +79,20 @@ struct TextureRef {
 
 // The textures of one material: each map multiplies its constant (Kd, Ks, Ns, Ke; the
 // loader takes a constant that is not given as 1); -s/-o change where a map is read, not
-// its values. map_d cuts the surface out where its value is below kAlphaCutoff.
+// its values. map_d cuts the surface out where its value is below kAlphaCutoff. normal
+// (norm) and bump (bump, map_bump, a height times bumpMultiplier, -bm) perturb the
+// shading normal (scene/texture_shading.h, perturbedNormal).
 struct MaterialTextures {
-    TextureRef kd, ks, ns, ke, alpha;
+    TextureRef kd, ks, ns, ke, alpha, normal, bump;
+    float bumpMultiplier = 1.0f;
 
-    bool any() const { return kd.present() || ks.present() || ns.present() || ke.present() || alpha.present(); }
+    // Every reference, for the code that renumbers or hashes them all.
+    std::array<TextureRef*, 7> refs() { return {&kd, &ks, &ns, &ke, &alpha, &normal, &bump}; }
+    std::array<const TextureRef*, 7> refs() const { return {&kd, &ks, &ns, &ke, &alpha, &normal, &bump}; }
+    bool perturbsNormal() const { return normal.present() || bump.present(); }
+    bool any() const {
+        return kd.present() || ks.present() || ns.present() || ke.present() || alpha.present() || perturbsNormal();
+    }
 };
 
 // Alpha below this is a hole (glTF's default alphaCutoff).
