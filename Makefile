@@ -52,6 +52,11 @@ ifneq ($(SANITIZE),)
   CXXFLAGS += -fsanitize=$(SANITIZE) -fno-omit-frame-pointer -fno-sanitize-recover=all
   LDFLAGS += -fsanitize=$(SANITIZE)
 endif
+# stb_image hands memcpy a null buffer with a length of 0 (a PNG whose IDAT chunk is
+# empty): harmless, and stb's to fix. That one check is off for its object (make fuzz).
+ifneq ($(findstring undefined,$(SANITIZE)),)
+$(BUILD)/obj/src/scene/stb_image.o: CXXFLAGS += -fno-sanitize=nonnull-attribute
+endif
 
 SIMD_FLAGS_auto := -march=native
 SIMD_FLAGS_scalar := -DRT_SIMD_SCALAR

@@ -146,6 +146,12 @@ TEST_CASE("texture files: damaged, truncated and huge ones are errors, never cra
     CHECK(loadError(dir.write("empty.png", "")).find("empty.png: not a PNG") != std::string::npos);
     const std::string hdrAsPng = dir.write("radiance.png", "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 1 +X 1\n\x80\x80\x80\x81");
     CHECK(loadError(hdrAsPng) == hdrAsPng + ": a Radiance HDR image under another extension (name it .hdr)");
+    // An empty IDAT chunk ahead of the data is legal and decodes as without it (stb hands
+    // memcpy a null buffer there; make fuzz found it under UBSan: Makefile, stb_image.o).
+    std::string emptyIdat = png;
+    emptyIdat.insert(png.find("IDAT") - 4, std::string("\0\0\0\0IDAT\x35\xaf\x06\x1e", 12));
+    CHECK(loadTexture(dir.write("empty-idat.png", emptyIdat), TextureUse::Data).texel(0, 3, 3).x ==
+          loadTexture(dir.write("plain.png", png), TextureUse::Data).texel(0, 3, 3).x);
     CHECK(loadError(dir.file("absent.png")).find("cannot open") != std::string::npos);
     CHECK(loadError(dir.write("half.png", png.substr(0, png.size() / 2))).find("half.png: ") != std::string::npos);
     CHECK(loadError(dir.write("half.bmp", bmp.substr(0, bmp.size() - 10))).find("truncated") != std::string::npos);
