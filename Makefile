@@ -19,8 +19,9 @@ SCENE ?= cornell
 SPP ?= 256
 
 # --- dependencies from the OS packages ---------------------------------------
-DEP_PACKAGES := libglm-dev libtinyobjloader-dev libstb-dev libpng-dev doctest-dev
-DEP_HEADERS := /usr/include/glm/glm.hpp /usr/include/tiny_obj_loader.h \
+DEP_PACKAGES := libglm-dev libtinyobjloader-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libpng-dev doctest-dev
+DEP_HEADERS := /usr/include/glm/glm.hpp /usr/include/tiny_obj_loader.h /usr/include/tiny_gltf.h \
+               /usr/include/nlohmann/json.hpp \
                /usr/include/stb/stb_image.h /usr/include/png.h /usr/include/doctest/doctest.h
 MISSING_HEADERS := $(strip $(foreach h,$(DEP_HEADERS),$(if $(wildcard $h),,$h)))
 # MPI: Debian's OpenMPI, used through its compiler wrapper's flags. make test tests
@@ -275,7 +276,7 @@ stability: $(BUILD)/bench/stability
 # Each target: arch:triple:SIMD:qemu:Debian arch.
 CROSS_TARGETS := aarch64:aarch64-linux-gnu:neon:qemu-aarch64:arm64 armhf:arm-linux-gnueabihf:scalar:qemu-arm:armhf
 cross_field = $(foreach t,$(CROSS_TARGETS),$(word $1,$(subst :, ,$t)))
-CROSS_LIBS := libtinyobjloader-dev libpng-dev
+CROSS_LIBS := libtinyobjloader-dev libtinygltf-dev libpng-dev
 CROSS_PACKAGES := qemu-user $(addprefix g++-,$(call cross_field,2)) \
     $(foreach a,$(call cross_field,5),$(addsuffix :$a,$(CROSS_LIBS)))
 CROSS_CHECKS := $(addprefix cross-,$(call cross_field,1))

@@ -7,6 +7,7 @@
 
 #include "core/trig.h"
 #include "scene/builtin.h"
+#include "scene/gltf_loader.h"
 #include "scene/input_error.h"
 #include "scene/obj_loader.h"
 #include "scene/recenter.h"
@@ -34,12 +35,18 @@ Scene loadScene(const std::string& arg, std::vector<std::string>& warnings) {
     } else if (ext == ".obj") {
         loadObj(arg, scene, warnings);
         scene.name = path.stem().string();
+    } else if (isGltfPath(arg)) {
+        if (const std::optional<Camera> camera = loadGltf(arg, scene, warnings)) {
+            scene.camera = *camera;
+            scene.cameraSet = true;
+        }
+        scene.name = path.stem().string();
     } else if (makeBuiltinScene(arg, scene)) {
         scene.name = arg;
     } else if (std::filesystem::is_directory(path)) {
         throw InputError(arg, 0, "is a directory, not a scene file");
     } else if (!ext.empty() || arg.find('/') != std::string::npos) {
-        throw InputError(arg, 0, "unsupported scene file type (give a .scene or .obj file, or a built-in scene name)");
+        throw InputError(arg, 0, "unsupported scene file type (give a .scene, .obj, .gltf or .glb file, or a built-in scene name)");
     } else {
         throw InputError("unknown scene '" + arg + "' (see --list-scenes)");
     }

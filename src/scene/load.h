@@ -8,7 +8,8 @@
 namespace rt {
 
 // arg ending in ".scene": a scene file (scene_file.h); in ".obj": that mesh alone
-// (obj_loader.h); otherwise a built-in scene's name (builtin.h). Extensions match
+// (obj_loader.h); in ".gltf" or ".glb": that glTF scene, with its camera if it has one
+// (gltf_loader.h); otherwise a built-in scene's name (builtin.h). Extensions match
 // case-insensitively. scene.name is the file's stem or the built-in name. A scene
 // without a camera gets one from frameCamera.
 // Throws InputError for load errors, "unknown scene 'x' (see --list-scenes)" for an

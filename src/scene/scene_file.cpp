@@ -10,7 +10,7 @@
 
 #include "scene/input_error.h"
 #include "scene/instance.h"
-#include "scene/obj_loader.h"
+#include "scene/mesh_file.h"
 #include "scene/tokens.h"
 #include "scene/triangulate.h"
 
@@ -307,7 +307,7 @@ private:
         ObjOptions options;
         options.material = p.material;
         options.transform = p.transform;
-        loadObj(meshFile(in, given).string(), scene_, warnings_, options);
+        loadMeshFile(meshFile(in, given).string(), scene_, warnings_, options);
         anyGeometry_ = true;
     }
 
@@ -329,7 +329,7 @@ private:
         const std::string key = file.lexically_normal().string();
         if (const auto it = prototypes_.find(key); it != prototypes_.end()) return it->second;
         Scene mesh;
-        loadObj(file.string(), mesh, warnings_);
+        loadMeshFile(file.string(), mesh, warnings_);
         mesh.indexUvsByVertex();  // while the mesh has its materials
         // Materials and textures move to the scene (so materialAt and lookups find them
         // there), one image per file and use as in loadObj; positions, normals and uvs

@@ -95,7 +95,11 @@ Texture fromFloat(const std::string& path, TextureUse use, const HdrImage& image
 Texture loadTexture(const std::string& path, TextureUse use) {
     const std::string ext = lowerExtension(path);
     if (ext == ".hdr" || ext == ".pfm") return fromFloat(path, use, readHdrImage(path));
-    return from8Bit(path, use, decode8Bit(path, readImageBytes(path)));
+    return decodeTexture(path, readImageBytes(path), use);
+}
+
+Texture decodeTexture(const std::string& name, const std::string& bytes, TextureUse use) {
+    return from8Bit(name, use, decode8Bit(name, bytes));
 }
 
 }  // namespace rt

@@ -14,4 +14,8 @@ namespace rt {
 // negative values.
 Texture loadTexture(const std::string& path, TextureUse use);
 
+// The same for an 8-bit image (PNG, JPEG, TGA, BMP) already in memory, such as one a glTF
+// file embeds; name stands for the path in the texture and in errors.
+Texture decodeTexture(const std::string& name, const std::string& bytes, TextureUse use);
+
 }  // namespace rt
