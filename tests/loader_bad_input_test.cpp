@@ -122,6 +122,31 @@ const std::map<std::string, std::string> kExpected = {
     {"point-light-keyword.scene", "point-light-keyword.scene:1: expected 'intensity', not 'power'"},
     {"truncated.scene", "truncated.scene:3: missing number (usage: camera eye"},
     {"binary.scene", "binary.scene: not a text scene file"},
+    // glTF (tinygltf's own messages where it finds the problem)
+    {"gltf-accessor-out-of-range.gltf",
+     "gltf-accessor-out-of-range.gltf: meshes[0].primitives[0].POSITION: accessor 4 out of range (the file has 1)"},
+    {"gltf-accessor-past-view.gltf",
+     "gltf-accessor-past-view.gltf: meshes[0].primitives[0].POSITION: accessors[0]: 4 elements from byteOffset 0 run "
+     "past the end of bufferViews[0] (36 bytes)"},
+    {"gltf-bad-json.gltf", "gltf-bad-json.gltf: tinygltf: [json.exception.parse_error.101] parse error at line 1"},
+    {"gltf-bad-stride.gltf", "gltf-bad-stride.gltf: meshes[0].primitives[0].POSITION: accessors[0]: bufferViews[0]: "
+                             "byteStride 4 must be from the element's size (12) to 252"},
+    {"gltf-base-colour-range.gltf", "gltf-base-colour-range.gltf: materials[0]: baseColorFactor: 2 is outside [0, 1]"},
+    {"gltf-index-out-of-range.gltf", "gltf-index-out-of-range.gltf: meshes[0].primitives[0].indices: accessors[1]: "
+                                     "index 5 (element 2) out of range (3 vertices)"},
+    {"gltf-missing-buffer.gltf", "gltf-missing-buffer.gltf: tinygltf: File not found : gltf-nothere.bin"},
+    {"gltf-nan-position.gltf",
+     "gltf-nan-position.gltf: meshes[0].primitives[0].POSITION: accessors[0]: element 1 is not finite"},
+    {"gltf-no-position.gltf", "gltf-no-position.gltf: meshes[0].primitives[0]: no POSITION attribute"},
+    {"gltf-node-cycle.gltf", "gltf-node-cycle.gltf: scenes[0].nodes: node 0 is a child of nodes[1], not a root"},
+    {"gltf-not-glb.glb", "gltf-not-glb.glb: tinygltf: Invalid magic."},
+    {"gltf-position-int.gltf", "gltf-position-int.gltf: meshes[0].primitives[0].POSITION: accessors[0]: component "
+                               "type UNSIGNED_INT is not allowed here"},
+    {"gltf-required-extension.gltf",
+     "gltf-required-extension.gltf: requires extension KHR_draco_mesh_compression, which is not supported"},
+    {"gltf-truncated.glb", "gltf-truncated.glb: tinygltf: Invalid glTF binary."},
+    {"gltf-view-past-buffer.gltf", "gltf-view-past-buffer.gltf: meshes[0].primitives[0].POSITION: accessors[0]: "
+                                   "bufferViews[0]: byteOffset 8 + byteLength 36 is past the end of its buffer"},
     // film files: what fuzzing (tests/fuzz/) and review found in readFilmFile
     {"film-fingerprint-not-hex.film", "film-fingerprint-not-hex.film: bad fingerprint line"},
     {"film-size-huge.film", "film-size-huge.film: truncated or oversized film data"},
@@ -171,6 +196,9 @@ TEST_CASE("bad input: missing files, directories and unknown names") {
     test::ScratchDir dir;
     checkError(dir.file("nothere.obj"), "nothere.obj: no such file");
     checkError(dir.file("nothere.scene"), "nothere.scene: no such file");
+    checkError(dir.file("nothere.gltf"), "nothere.gltf: no such file");
+    fs::create_directory(dir.file("folder.glb"));
+    checkError(dir.file("folder.glb"), "folder.glb: is a directory, not a file");
     fs::create_directory(dir.file("folder.obj"));
     fs::create_directory(dir.file("folder.scene"));
     checkError(dir.file("folder.obj"), "folder.obj: is a directory, not a file");
