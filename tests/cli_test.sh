@@ -168,6 +168,15 @@ rc=$?
 if [ $rc -eq 0 ] && [ -s missing.png ] && grep -q "textured.mtl:5: map_Kd 'textures/checker.png' not found" stderr.txt
 then ok; else bad "missing texture: rc $rc $(cat stderr.txt)"; fi
 
+# glTF (scenes/gltf-boxes.gltf): its own camera, no warnings, 1 and 2 threads agree; a
+# mesh line reads a glTF file.
+"$render" "$scenes/gltf-boxes.gltf" --spp 1 --width 24 --height 16 --threads 1 -o g1.pfm --quiet 2>stderr.txt
+"$render" "$scenes/gltf-boxes.gltf" --spp 1 --width 24 --height 16 --threads 2 --tile 5 -o g2.pfm --quiet 2>/dev/null
+if [ -s g1.pfm ] && cmp -s g1.pfm g2.pfm && ! grep -q warning stderr.txt; then ok; else bad "glTF render: $(cat stderr.txt)"; fi
+cp "$scenes/gltf-boxes.gltf" . && printf 'camera eye 0 1 5 target 0 0.5 0\nmesh gltf-boxes.gltf\n' >gltf-mesh.scene
+"$render" gltf-mesh.scene --spp 1 --width 8 --height 8 -o gm.png --quiet 2>stderr.txt
+if [ -s gm.png ] && ! grep -q warning stderr.txt; then ok; else bad "glTF mesh line: $(cat stderr.txt)"; fi
+
 # Bit-identical for any thread count and tile size.
 "$render" cornell-area-spheres --spp 3 --width 32 --height 32 --threads 1 -o t1.pfm --quiet 2>/dev/null
 "$render" cornell-area-spheres --spp 3 --width 32 --height 32 --threads 2 --tile 5 -o t2.pfm --quiet 2>/dev/null

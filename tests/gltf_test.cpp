@@ -283,7 +283,7 @@ TEST_CASE("glTF: nested TRS, a matrix and a mirroring scale place the vertices a
     checkNear(unpackNormal(scene.normals[scene.normalIndices(2)[0]]), Vec3(0, 0, 1));
 }
 
-TEST_CASE("glTF: the camera of a node is the .scene camera of the same eye, target and field of view") {
+TEST_CASE("glTF: the camera of a node is the .scene camera of the same eye, target and field of view; mesh and instance lines") {
     test::ScratchDir dir;
     const QuadScene q = quadScene(R"({"uri":"tex.png"})");
     dir.write("tex.png", texturePng());
@@ -309,6 +309,11 @@ TEST_CASE("glTF: the camera of a node is the .scene camera of the same eye, targ
     CHECK(g.camera.width == 768);
     CHECK(g.camera.height == 512);
     CHECK(image(g) == image(s));
+    // An instance line reads it too: one prototype with the file's triangles, its images in the scene.
+    const Scene inst = loadScene(dir.write("inst.scene", "instance cam.gltf\n"), warnings);
+    REQUIRE(inst.prototypes.size() == 1);
+    CHECK(inst.prototypes[0]->triangles.size() == 4);
+    CHECK(inst.textures.size() == 2);
 }
 
 TEST_CASE("glTF: material factors, the default material, emissive strength, textures and alpha modes") {
