@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "check_near.h"
 #include "image_encode.h"
 #include "render_harness.h"
 #include "scene/input_error.h"
@@ -16,6 +17,7 @@
 #include "scratch_dir.h"
 
 using namespace rt;
+using test::checkNear;
 
 namespace {
 
@@ -193,16 +195,6 @@ std::string errorOf(const std::string& path) {
         return e.what();
     }
     return "no error";
-}
-
-void checkNear(const Vec3& a, const Vec3& b) {
-    CAPTURE(a.x);
-    CAPTURE(a.y);
-    CAPTURE(a.z);
-    CAPTURE(b.x);
-    CAPTURE(b.y);
-    CAPTURE(b.z);
-    CHECK(glm::length(a - b) < 1e-5f);
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "check_near.h"
 #include "image_encode.h"
 #include "image_ztest.h"
 #include "integrator/kernel.h"
@@ -24,6 +25,7 @@
 
 using namespace rt;
 using test::appendBytes;
+using test::checkNear;
 using test::encode;
 
 namespace {
@@ -35,18 +37,6 @@ std::vector<unsigned char> checker(int n, int cell = 1) {
     for (int y = 0; y < n; ++y)
         for (int x = 0; x < n; ++x) t[size_t(y) * n + x] = (x / cell + y / cell) % 2 ? 255 : 0;
     return t;
-}
-
-void checkNear(const Spectrum& a, const Spectrum& b, float tolerance = 1e-5f) {
-    CAPTURE(a.x);
-    CAPTURE(a.y);
-    CAPTURE(a.z);
-    CAPTURE(b.x);
-    CAPTURE(b.y);
-    CAPTURE(b.z);
-    CHECK(std::fabs(a.x - b.x) <= tolerance);
-    CHECK(std::fabs(a.y - b.y) <= tolerance);
-    CHECK(std::fabs(a.z - b.z) <= tolerance);
 }
 
 std::string loadError(const std::string& path, TextureUse use = TextureUse::Colour) {

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <initializer_list>
 
 #include "scene/tiny_gltf_config.h"
 
@@ -11,6 +10,13 @@
 namespace rt {
 
 namespace {
+
+// The component types each use allows (spec 3.7.2.1).
+const std::vector<int> kFloat = {TINYGLTF_COMPONENT_TYPE_FLOAT};
+const std::vector<int> kUvTypes = {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                                   TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT};
+const std::vector<int> kIndexTypes = {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                                      TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT};
 
 // The bytes of one accessor's elements, found and checked: element i is at
 // data + i * stride and holds components values of componentSize bytes.
@@ -60,7 +66,7 @@ const char* typeName(int components) {
 // Checks accessor `index` is of `components` components of one of `types` (normalized
 // where `normalized`, except FLOAT) and lies inside its buffer view and buffer.
 ElementView viewOf(const tinygltf::Model& model, int index, const std::string& what, int components,
-                   std::initializer_list<int> types, bool normalized) {
+                   const std::vector<int>& types, bool normalized) {
     if (index < 0 || size_t(index) >= model.accessors.size())
         throw InputError(what + ": accessor " + std::to_string(index) + " out of range (the file has " +
                          std::to_string(model.accessors.size()) + ")");
@@ -127,7 +133,7 @@ float component(const ElementView& e, size_t i, int c) {
 }  // namespace
 
 std::vector<Vec3> readVec3Accessor(const tinygltf::Model& model, int accessor, const std::string& what) {
-    const ElementView e = viewOf(model, accessor, what, 3, {TINYGLTF_COMPONENT_TYPE_FLOAT}, false);
+    const ElementView e = viewOf(model, accessor, what, 3, kFloat, false);
     std::vector<Vec3> out(e.count);
     for (size_t i = 0; i < e.count; ++i) {
         out[i] = Vec3(component(e, i, 0), component(e, i, 1), component(e, i, 2));
@@ -137,10 +143,7 @@ std::vector<Vec3> readVec3Accessor(const tinygltf::Model& model, int accessor, c
 }
 
 std::vector<Vec2> readUvAccessor(const tinygltf::Model& model, int accessor, const std::string& what) {
-    const ElementView e = viewOf(model, accessor, what, 2,
-                                 {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
-                                  TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
-                                 true);
+    const ElementView e = viewOf(model, accessor, what, 2, kUvTypes, true);
     std::vector<Vec2> out(e.count);
     for (size_t i = 0; i < e.count; ++i) {
         out[i] = Vec2(component(e, i, 0), component(e, i, 1));
@@ -151,10 +154,7 @@ std::vector<Vec2> readUvAccessor(const tinygltf::Model& model, int accessor, con
 
 std::vector<uint32_t> readIndexAccessor(const tinygltf::Model& model, int accessor, const std::string& what,
                                         size_t vertexCount) {
-    const ElementView e = viewOf(model, accessor, what, 1,
-                                 {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
-                                  TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
-                                 false);
+    const ElementView e = viewOf(model, accessor, what, 1, kIndexTypes, false);
     std::vector<uint32_t> out(e.count);
     for (size_t i = 0; i < e.count; ++i) {
         const unsigned char* p = e.data + i * e.stride;
