@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every fuzz target (FUZZ_BUILD/fuzz_*, built by `make fuzz`) for SECONDS each.
 #   usage: tests/fuzz/run.sh FUZZ_BUILD SECONDS
-# Seeds: tests/bad/ and scenes/, a scene's mesh and a mesh's material library
+# Seeds: tests/bad/ and scenes/ (glTF files among them), a scene's mesh and a mesh's material library
 # appended as in fuzz_input.h, two small films, a render --bench result and the images
 # of scenes/textures/. What a run finds new is kept in
 # FUZZ_BUILD/corpus/TARGET for the next run. A finding (crash, sanitizer report,
@@ -14,7 +14,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 seeds=$build/seeds
 rm -rf "$seeds"
-mkdir -p "$seeds/scene" "$seeds/obj" "$seeds/film" "$seeds/bench_json" "$seeds/texture" "$build/findings"
+mkdir -p "$seeds/scene" "$seeds/obj" "$seeds/gltf" "$seeds/film" "$seeds/bench_json" "$seeds/texture" "$build/findings"
 
 cut=$'\n#8<\n'
 
@@ -55,6 +55,7 @@ film_seed() {
 
 for f in "$root"/tests/bad/*.obj "$root"/scenes/meshes/*.obj; do obj_seed "$f" >"$seeds/obj/$(basename "$f")"; done
 for f in "$root"/tests/bad/*.scene "$root"/scenes/*.scene; do scene_seed "$f" >"$seeds/scene/$(basename "$f")"; done
+cp "$root"/tests/bad/*.gltf "$root"/tests/bad/*.glb "$root"/scenes/*.gltf "$seeds/gltf/"
 film_seed whole.film "0 4"
 film_seed ranges.film "0 2 6 8"
 cp "$here/bench.json" "$seeds/bench_json/"
