@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <set>
 
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 #include "scene/tiny_gltf_config.h"
