@@ -36,23 +36,37 @@ std::string base64(const std::string& bytes) {
     return out;
 }
 
+template <typename T>
+std::string bytesOf(const std::vector<T>& values) {
+    return std::string(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+}
+
 // A glTF file under construction: one binary buffer of tightly packed accessors (each in
 // its own buffer view) and the JSON arrays as text.
 class GltfBuilder {
 public:
     int floats(const std::vector<float>& values, const char* type, size_t components) {
-        return add(values.data(), values.size() * 4, values.size() / components, 5126, type);
+        return accessor(view(bytesOf(values)), 0, values.size() / components, 5126, type);
     }
     int indices(const std::vector<uint16_t>& values) {
-        return add(values.data(), values.size() * 2, values.size(), 5123, "SCALAR");
+        return accessor(view(bytesOf(values)), 0, values.size(), 5123, "SCALAR");
     }
-    // An image in its own buffer view (for .glb files); returns the view.
-    int bytesView(const std::string& bytes) {
+    // A buffer view of its own over bytes; stride 0: tightly packed.
+    int view(const std::string& bytes, size_t stride = 0) {
         pad();
         views_.push_back(R"({"buffer":0,"byteOffset":)" + std::to_string(bin_.size()) + R"(,"byteLength":)" +
-                         std::to_string(bytes.size()) + "}");
+                         std::to_string(bytes.size()) + (stride ? R"(,"byteStride":)" + std::to_string(stride) : "") +
+                         "}");
         bin_ += bytes;
         return int(views_.size() - 1);
+    }
+    int accessor(int view, size_t byteOffset, size_t count, int componentType, const char* type,
+                 bool normalized = false) {
+        accessors_.push_back(R"({"bufferView":)" + std::to_string(view) + R"(,"byteOffset":)" +
+                             std::to_string(byteOffset) + R"(,"componentType":)" + std::to_string(componentType) +
+                             R"(,"count":)" + std::to_string(count) + R"(,"type":")" + type + "\"" +
+                             (normalized ? R"(,"normalized":true)" : "") + "}");
+        return int(accessors_.size() - 1);
     }
     // JSON with the buffer as `bufferUri` (empty: a base64 data: URI; none in a .glb) and
     // the given top-level members (materials, meshes, nodes, scenes, ...).
@@ -92,17 +106,6 @@ private:
     void pad() {
         while (bin_.size() % 4) bin_ += '\0';
     }
-    int add(const void* data, size_t bytes, size_t count, int componentType, const char* type) {
-        pad();
-        views_.push_back(R"({"buffer":0,"byteOffset":)" + std::to_string(bin_.size()) + R"(,"byteLength":)" +
-                         std::to_string(bytes) + "}");
-        bin_.append(static_cast<const char*>(data), bytes);
-        accessors_.push_back(R"({"bufferView":)" + std::to_string(views_.size() - 1) + R"(,"componentType":)" +
-                             std::to_string(componentType) + R"(,"count":)" + std::to_string(count) +
-                             R"(,"type":")" + type + "\"}");
-        return int(accessors_.size() - 1);
-    }
-
     std::string bin_;
     std::vector<std::string> views_, accessors_;
 };
@@ -365,12 +368,62 @@ TEST_CASE("glTF: material factors, the default material, emissive strength, text
         CHECK_MESSAGE(hasWarning(warnings, w), w);
 }
 
+TEST_CASE("glTF: interleaved attributes (byteStride), normalized unsigned short uvs and byte indices read as floats") {
+    test::ScratchDir dir;
+    dir.write("tex.png", texturePng());
+    const std::string members = R"("materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}],)"
+                                R"("textures":[{"source":0}],"images":[{"uri":"tex.png"}],)";
+    const std::string tail = R"(]}],"nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}])";
+    const std::vector<float> positions = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
+    GltfBuilder plain;
+    const int p = plain.floats(positions, "VEC3", 3);
+    const int uv = plain.floats({0, 0, 1, 0, 0, 1, 1, 1}, "VEC2", 2);
+    const int i = plain.indices({0, 1, 2, 2, 1, 3});
+    GltfBuilder packed;
+    // Per vertex: x y z as floats, then u v as unsigned shorts (65535 is 1): 16 bytes.
+    std::string vertices;
+    const uint16_t uvs[] = {0, 0, 65535, 0, 0, 65535, 65535, 65535};
+    for (size_t v = 0; v < 4; ++v) {
+        vertices += bytesOf(std::vector<float>(positions.begin() + long(3 * v), positions.begin() + long(3 * v + 3)));
+        vertices += bytesOf(std::vector<uint16_t>{uvs[2 * v], uvs[2 * v + 1]});
+    }
+    const int view = packed.view(vertices, 16);
+    const int pp = packed.accessor(view, 0, 4, 5126, "VEC3");
+    const int puv = packed.accessor(view, 12, 4, 5123, "VEC2", true);
+    const int pi = packed.accessor(packed.view(std::string("\0\1\2\2\1\3", 6)), 0, 6, 5121, "SCALAR");
+    std::vector<std::string> warnings;
+    const Scene a = loadScene(
+        dir.write("plain.gltf", plain.json(members + R"("meshes":[{"primitives":[)" + primitive(p, -1, uv, i, 0) + tail)),
+        warnings);
+    const Scene b = loadScene(dir.write("packed.gltf", packed.json(members + R"("meshes":[{"primitives":[)" +
+                                                                   primitive(pp, -1, puv, pi, 0) + tail)),
+                              warnings);
+    CHECK(warnings.empty());
+    REQUIRE(b.triangles.size() == 2);
+    CHECK(a.positions == b.positions);
+    CHECK(a.uvs == b.uvs);
+    CHECK(fingerprintOf(a) == fingerprintOf(b));
+    // Integer uvs must be normalized; a stride below the element's size is refused.
+    GltfBuilder bad;
+    const int badView = bad.view(vertices, 16);
+    bad.accessor(badView, 0, 4, 5126, "VEC3");
+    bad.accessor(badView, 12, 4, 5123, "VEC2");
+    bad.accessor(bad.view(vertices, 8), 0, 4, 5126, "VEC3");
+    CHECK(errorOf(dir.write("raw-uv.gltf", bad.json(members + R"("meshes":[{"primitives":[)" +
+                                                    primitive(0, -1, 1, -1, 0) + tail))) ==
+          dir.file("raw-uv.gltf") +
+              ": meshes[0].primitives[0].TEXCOORD_0: accessors[1]: integer texture coordinates must be normalized");
+    CHECK(errorOf(dir.write("stride.gltf", bad.json(R"("meshes":[{"primitives":[)" + primitive(2, -1, -1, -1, -1) + tail))) ==
+          dir.file("stride.gltf") + ": meshes[0].primitives[0].POSITION: accessors[2]: bufferViews[1]: byteStride 8 "
+                                    "must be from the element's size (12) to 252");
+}
+
 TEST_CASE("glTF: a .glb with its image in a buffer view is the Scene of the .gltf with a .bin and a data: URI") {
     test::ScratchDir dir;
     const std::string png = texturePng();
     // The quad's seven accessors take buffer views 0 to 6; the image goes in the next.
     QuadScene fromGlb = quadScene(R"({"bufferView":7,"mimeType":"image/png"})");
-    CHECK(fromGlb.b.bytesView(png) == 7);
+    CHECK(fromGlb.b.view(png) == 7);
     const QuadScene fromGltf = quadScene(R"({"uri":"data:image/png;base64,)" + base64(png) + "\"}");
     std::vector<std::string> warnings;
     const Scene glb = loadScene(dir.write("quad.glb", fromGlb.b.glb(fromGlb.members)), warnings);
