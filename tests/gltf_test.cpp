@@ -418,6 +418,38 @@ TEST_CASE("glTF: interleaved attributes (byteStride), normalized unsigned short 
                                     "must be from the element's size (12) to 252");
 }
 
+TEST_CASE("glTF: KHR_lights_punctual point, spot and directional lights at their nodes") {
+    test::ScratchDir dir;
+    GltfBuilder b;
+    const int p = b.floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3", 3);
+    const std::string s = std::to_string(std::sqrt(0.5));
+    const std::string members =
+        R"("extensionsUsed":["KHR_lights_punctual"],"extensions":{"KHR_lights_punctual":{"lights":[)"
+        R"({"type":"point","color":[1,0.5,0.25],"intensity":8},{"type":"directional","intensity":2},)"
+        R"({"type":"spot","intensity":3,"spot":{"outerConeAngle":0.5}}]}},)"
+        R"("meshes":[{"primitives":[)" + primitive(p, -1, -1, -1, -1) +
+        R"(]}],"nodes":[{"mesh":0,"children":[1,2,3]},)"
+        R"({"translation":[1,2,3],"extensions":{"KHR_lights_punctual":{"light":0}}},)"
+        R"({"rotation":[)" + s + ",0,0," + s + R"(],"extensions":{"KHR_lights_punctual":{"light":1}}},)"
+        R"({"translation":[0,4,0],"extensions":{"KHR_lights_punctual":{"light":2}}}],"scenes":[{"nodes":[0]}])";
+    std::vector<std::string> warnings;
+    const Scene scene = loadScene(dir.write("lights.gltf", b.json(members)), warnings);
+    REQUIRE(scene.pointLights.size() == 2);
+    REQUIRE(scene.directionalLights.size() == 1);
+    CHECK(scene.pointLights[0].position == Vec3(1, 2, 3));
+    CHECK(scene.pointLights[0].intensity == Spectrum(8, 4, 2));
+    CHECK(scene.pointLights[1].position == Vec3(0, 4, 0));
+    CHECK(scene.pointLights[1].intensity == Spectrum(3));
+    // -z turned 90 degrees about +x: +y.
+    checkNear(scene.directionalLights[0].direction, Vec3(0, 1, 0));
+    CHECK(scene.directionalLights[0].irradiance == Spectrum(2));
+    CHECK(hasWarning(warnings, "spot lights are read as point lights"));
+    CHECK(errorOf(dir.write("no-light.gltf", b.json(R"("meshes":[{"primitives":[)" + primitive(p, -1, -1, -1, -1) +
+                                                    R"(]}],"nodes":[{"mesh":0,"extensions":{"KHR_lights_punctual":)"
+                                                    R"({"light":0}}}],"scenes":[{"nodes":[0]}])"))) ==
+          dir.file("no-light.gltf") + ": nodes[0]: KHR_lights_punctual light 0 out of range (the file has 0)");
+}
+
 TEST_CASE("glTF: a .glb with its image in a buffer view is the Scene of the .gltf with a .bin and a data: URI") {
     test::ScratchDir dir;
     const std::string png = texturePng();

@@ -15,6 +15,7 @@
 #include "scene/gltf_material.h"
 #include "scene/image_bytes.h"
 #include "scene/input_error.h"
+#include "scene/tokens.h"
 
 namespace rt {
 
@@ -54,16 +55,15 @@ tinygltf::Model parse(const std::string& path, std::vector<std::string>& warning
 }
 
 // Extensions this loader reads, or warns about where they are used.
-const std::set<std::string> kKnownExtensions = {"KHR_materials_emissive_strength", "KHR_texture_transform"};
+const std::set<std::string> kKnownExtensions = {"KHR_materials_emissive_strength", "KHR_texture_transform",
+                                                "KHR_lights_punctual"};
 
 void checkExtensions(const tinygltf::Model& model, const std::string& path, std::vector<std::string>& warnings) {
     for (const std::string& e : model.extensionsRequired)
         if (e != "KHR_materials_emissive_strength")
             throw InputError(path, 0, "requires extension " + e + ", which is not supported");
     for (const std::string& e : model.extensionsUsed) {
-        if (e == "KHR_lights_punctual")
-            warnings.push_back(path + ": KHR_lights_punctual lights are not supported yet; ignored");
-        else if (!kKnownExtensions.count(e))
+        if (!kKnownExtensions.count(e))
             warnings.push_back(path + ": extension " + e + " is not supported; ignored");
     }
     if (!model.skins.empty()) warnings.push_back(path + ": skins are not supported; meshes are in their bind pose");
@@ -138,6 +138,8 @@ public:
             const glm::dmat4 world = p.parent * localTransform(node, where);
             if (node.mesh >= 0) mesh(node.mesh, world, where);
             if (node.camera >= 0) camera(node.camera, world, where);
+            const auto light = node.extensions.find("KHR_lights_punctual");
+            if (light != node.extensions.end()) punctualLight(light->second, world, where);
             for (auto it = node.children.rbegin(); it != node.children.rend(); ++it) stack.push_back({*it, world});
         }
     }
@@ -288,6 +290,45 @@ private:
         cam.vfovDegrees = float(p.yfov * 180.0 / double(kPi));
         if (p.aspectRatio > 0.0) cam.width = std::max(1, int(std::lround(double(cam.height) * p.aspectRatio)));
         camera_ = cam;
+    }
+
+    // KHR_lights_punctual: a point light at the node's origin of intensity color x intensity
+    // (candela: W/sr-like), or a directional one down the node's -z of irradiance color x
+    // intensity (lux: W/m^2-like); a spot light is read as a point light.
+    void punctualLight(const tinygltf::Value& ext, const glm::dmat4& world, const std::string& nodeWhere) {
+        const int index = ext.Has("light") && ext.Get("light").IsInt() ? ext.Get("light").GetNumberAsInt() : -1;
+        if (index < 0 || size_t(index) >= model_.lights.size())
+            throw InputError(nodeWhere + ": KHR_lights_punctual light " + std::to_string(index) +
+                             " out of range (the file has " + std::to_string(model_.lights.size()) + ")");
+        const tinygltf::Light& l = model_.lights[size_t(index)];
+        const std::string where = "KHR_lights_punctual.lights[" + std::to_string(index) + "]";
+        const std::vector<double> colour = l.color.empty() ? std::vector<double>(3, 1.0) : l.color;
+        if (colour.size() != 3 || !(colour[0] >= 0.0 && colour[1] >= 0.0 && colour[2] >= 0.0 && colour[0] <= 1.0 &&
+                                    colour[1] <= 1.0 && colour[2] <= 1.0))
+            throw InputError(where + ": color must be 3 numbers in [0, 1]");
+        if (!(l.intensity >= 0.0 && l.intensity <= 3.0e38))
+            throw InputError(where + ": intensity must be a finite number >= 0");
+        if (l.range > 0.0) warnOnce("light ranges are not supported; lights fall off with the inverse square only");
+        const Spectrum power = float(l.intensity) * Spectrum(float(colour[0]), float(colour[1]), float(colour[2]));
+        if (isBlack(power)) return;
+        const glm::mat4 m(world);
+        if (l.type == "directional") {
+            DirectionalLight d;
+            d.direction = glm::mat3(m) * Vec3(0.0f, 0.0f, -1.0f);
+            const float length = glm::length(d.direction);
+            if (!(length > 0.0f) || !std::isfinite(length)) throw InputError(nodeWhere + ": the light's transform is singular");
+            d.direction /= length;
+            d.irradiance = power;
+            scene_.directionalLights.push_back(d);
+            return;
+        }
+        if (l.type == "spot") warnOnce("spot lights are read as point lights (their cone is not supported)");
+        else if (l.type != "point") throw InputError(where + ": type " + inQuotes(l.type) + " is not point, spot or directional");
+        PointLight p;
+        p.position = Vec3(m * glm::vec4(0.0f, 0.0f, 0.0f, 1.0f));
+        if (!isFinite(p.position)) throw InputError(nodeWhere + ": the light's position is not finite");
+        p.intensity = power;
+        scene_.pointLights.push_back(p);
     }
 
     const tinygltf::Model& model_;

@@ -20,6 +20,8 @@ bool isGltfPath(const std::string& path);
 // nodes' matrix or TRS transforms and then options.transform (normals by the inverse
 // transpose; a mirroring transform has its winding flipped back, so front faces stay
 // front). options.material replaces the file's materials (which are then not read).
+// KHR_lights_punctual lights become point lights (spot lights too, with a warning) and
+// directional lights, of color x intensity.
 // Returns the camera of the first node with a perspective camera, in depth-first node
 // order: eye at the node's origin, looking down its -z with its +y up, yfov as
 // vfovDegrees and aspectRatio as width / height (height kept); znear and zfar ignored.
@@ -27,7 +29,7 @@ bool isGltfPath(const std::string& path);
 // files (tinygltf's first error line), missing buffers, bad accessors, indices or
 // transforms, a node hierarchy that is not a forest, extensions it requires that are
 // not supported, and files without triangles. Warnings: everything read partly or
-// ignored (KHR_lights_punctual lights, orthographic cameras, skins, morph targets and
+// ignored (spot cones, light ranges, orthographic cameras, skins, morph targets and
 // animations among them).
 std::optional<Camera> loadGltf(const std::string& path, Scene& scene, std::vector<std::string>& warnings,
                                const ObjOptions& options = {});
