@@ -8,7 +8,6 @@
 #include <string>
 #include <vector>
 
-#include "check_near.h"
 #include "image_encode.h"
 #include "render_harness.h"
 #include "scene/input_error.h"
@@ -17,7 +16,6 @@
 #include "scratch_dir.h"
 
 using namespace rt;
-using test::checkNear;
 
 namespace {
 
@@ -188,6 +186,12 @@ bool hasWarning(const std::vector<std::string>& warnings, const std::string& par
     for (const std::string& w : warnings)
         if (w.find(part) != std::string::npos) return true;
     return false;
+}
+
+void checkNear(const Vec3& got, const Vec3& expected) {
+    INFO("got (" << got.x << ", " << got.y << ", " << got.z << "), expected (" << expected.x << ", " << expected.y
+                 << ", " << expected.z << ")");
+    CHECK(glm::length(got - expected) < 1e-5f);
 }
 
 std::string errorOf(const std::string& path) {

@@ -9,8 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "check_near.h"
-#include "image_encode.h"
 #include "image_ztest.h"
 #include "integrator/kernel.h"
 #include "render_harness.h"
@@ -23,12 +21,31 @@
 #include "scene/texture_shading.h"
 #include "scratch_dir.h"
 
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#define STB_IMAGE_WRITE_STATIC
+#include "platform/third_party.h"
+RT_THIRD_PARTY_BEGIN
+#include <stb/stb_image_write.h>
+RT_THIRD_PARTY_END
+
 using namespace rt;
-using test::appendBytes;
-using test::checkNear;
-using test::encode;
 
 namespace {
+
+void appendBytes(void* context, void* data, int size) {
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data), size_t(size));
+}
+
+// An 8-bit image of `channels` bytes per texel, row 0 the top, in the format of `ext`.
+std::string encode(const std::string& ext, int w, int h, int channels, const std::vector<unsigned char>& bytes) {
+    std::string out;
+    if (ext == "png") stbi_write_png_to_func(appendBytes, &out, w, h, channels, bytes.data(), w * channels);
+    if (ext == "bmp") stbi_write_bmp_to_func(appendBytes, &out, w, h, channels, bytes.data());
+    if (ext == "tga") stbi_write_tga_to_func(appendBytes, &out, w, h, channels, bytes.data());
+    if (ext == "jpg") stbi_write_jpg_to_func(appendBytes, &out, w, h, channels, bytes.data(), 100);
+    REQUIRE(!out.empty());
+    return out;
+}
 
 // A checkerboard of n x n texels in cells of `cell` texels, grey: 255 where the cell's
 // column + row is odd, row 0 the top.
@@ -37,6 +54,18 @@ std::vector<unsigned char> checker(int n, int cell = 1) {
     for (int y = 0; y < n; ++y)
         for (int x = 0; x < n; ++x) t[size_t(y) * n + x] = (x / cell + y / cell) % 2 ? 255 : 0;
     return t;
+}
+
+void checkNear(const Spectrum& a, const Spectrum& b, float tolerance = 1e-5f) {
+    CAPTURE(a.x);
+    CAPTURE(a.y);
+    CAPTURE(a.z);
+    CAPTURE(b.x);
+    CAPTURE(b.y);
+    CAPTURE(b.z);
+    CHECK(std::fabs(a.x - b.x) <= tolerance);
+    CHECK(std::fabs(a.y - b.y) <= tolerance);
+    CHECK(std::fabs(a.z - b.z) <= tolerance);
 }
 
 std::string loadError(const std::string& path, TextureUse use = TextureUse::Colour) {
