@@ -67,7 +67,7 @@ const char* usageText() {
            "       render merge FILE.film... -o OUT...\n"
            "       render --bench [--bench-scale F] [--threads N] [--results DIR] [--baseline OLD.json]\n"
            "\n"
-           "  SCENE            a .scene file, an .obj file, or a built-in name (default: cornell)\n"
+           "  SCENE            a .scene, .obj, .gltf or .glb file, or a built-in name (default: cornell)\n"
            "  -o FILE          output; repeatable; .png (sRGB 8-bit), .ppm (P6), .pfm (linear\n"
            "                   float), .film (exact fixed-point film, for --resume and merge);\n"
            "                   default out/<scene>.png\n"
