@@ -101,9 +101,10 @@ ElementView viewOf(const tinygltf::Model& model, int index, const std::string& w
     if (v.byteStride != 0 && (v.byteStride < elementSize || v.byteStride > 252))
         throw InputError(where + ": " + viewWhere + ": byteStride " + std::to_string(v.byteStride) +
                          " must be from the element's size (" + std::to_string(elementSize) + ") to 252");
-    // count <= byteLength keeps the product below within 64 bits.
+    // In 64 bits even where size_t has 32 (armhf): count <= byteLength keeps the product
+    // below 252 x 2^32.
     if (a.byteOffset > v.byteLength || a.count > v.byteLength ||
-        (a.count > 0 && a.byteOffset + e.stride * (a.count - 1) + elementSize > v.byteLength))
+        (a.count > 0 && uint64_t(a.byteOffset) + uint64_t(e.stride) * (a.count - 1) + elementSize > v.byteLength))
         throw InputError(where + ": " + std::to_string(a.count) + " elements from byteOffset " +
                          std::to_string(a.byteOffset) + " run past the end of " + viewWhere + " (" +
                          std::to_string(v.byteLength) + " bytes)");
