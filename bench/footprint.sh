@@ -19,7 +19,7 @@ render() {
         { echo "footprint: render $*: $(cat "$work/stderr")" >&2; exit 1; }
 }
 # member KEY: an integer member of that --stats JSON (the memory figures are unique keys).
-member() { sed -n "s/.*\"$1\": \([0-9][0-9]*\).*/\1/p" "$work/stats.json" | head -1; }
+member() { sed -n "s/.*\"$1\": \([0-9][0-9]*\)[,}].*/\1/p" "$work/stats.json" | head -1; }
 grouped() { echo "$1" | sed ':a;s/\B[0-9]\{3\}\>/,&/;ta'; }
 mib() { awk -v b="$1" 'BEGIN { printf "%.1f MiB", b / 1048576 }'; }
 per() { awk -v b="$1" -v n="$2" 'BEGIN { printf "%.1f", b / n }'; }
