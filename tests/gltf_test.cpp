@@ -121,7 +121,7 @@ std::string primitive(int position, int normal, int uv, int indices, int materia
     return out + "}";
 }
 
-// The quad of the OBJ/MTL comparison: a textured, cut-out metallic-roughness surface
+// The quad of the OBJ/MTL comparison: a textured, cut-out, normal-mapped metallic-roughness surface
 // facing -z and an emitter beside it facing -x, as glTF accessors.
 struct QuadScene {
     GltfBuilder b;
@@ -130,7 +130,8 @@ struct QuadScene {
 
 constexpr const char* kQuadMaterials =
     R"("materials":[{"name":"surface","pbrMetallicRoughness":{"baseColorFactor":[0.8,0.6,0.4,1],)"
-    R"("baseColorTexture":{"index":0},"metallicFactor":0.25,"roughnessFactor":0.5},"alphaMode":"MASK"},)"
+    R"("baseColorTexture":{"index":0},"metallicFactor":0.25,"roughnessFactor":0.5},"alphaMode":"MASK",)"
+    R"("normalTexture":{"index":0}},)"
     R"({"name":"lamp","pbrMetallicRoughness":{"baseColorFactor":[0,0,0,1],"metallicFactor":0,"roughnessFactor":1},)"
     R"("emissiveFactor":[1,0.5,0.25],"extensions":{"KHR_materials_emissive_strength":{"emissiveStrength":4}}}],)"
     R"("extensionsUsed":["KHR_materials_emissive_strength"],)";
@@ -161,7 +162,7 @@ constexpr const char* kQuadObj =
     "usemtl surface\nf 1/1/1 2/2/2 3/3/3\nf 1/1/1 3/3/3 4/4/4\n"
     "usemtl lamp\nf 5//5 6//6 7//7\nf 5//5 7//7 8//8\n";
 constexpr const char* kQuadMtl =
-    "newmtl surface\nKd 0.8 0.6 0.4\nPm 0.25\nPr 0.5\nmap_Kd tex.png\nmap_d tex.png\n"
+    "newmtl surface\nKd 0.8 0.6 0.4\nPm 0.25\nPr 0.5\nmap_Kd tex.png\nmap_d tex.png\nnorm tex.png\n"
     "newmtl lamp\nKd 0 0 0\nPm 0\nPr 1\nKe 4 2 1\n";
 
 // A 2 x 2 RGBA texture with one transparent texel.
@@ -221,7 +222,7 @@ TEST_CASE("glTF: a textured, cut-out quad and an emitter are the Scene and image
     REQUIRE(g.materials.size() == 2);
     CHECK(g.positions == o.positions);
     CHECK(g.uvs == o.uvs);
-    CHECK(g.textures.size() == 2);  // the image as colour and as alpha, as the OBJ's
+    CHECK(g.textures.size() == 3);  // the image as colour, alpha and normals, as the OBJ's
     for (size_t t = 0; t < 4; ++t) {
         CAPTURE(t);
         CHECK(g.triangles[t].v == o.triangles[t].v);
@@ -236,6 +237,7 @@ TEST_CASE("glTF: a textured, cut-out quad and an emitter are the Scene and image
     CHECK(surface.roughness == 0.5f);
     CHECK(surface.textures.kd.present());
     CHECK(surface.textures.alpha.present());
+    CHECK(surface.textures.normal.present());
     CHECK(g.materials[1].ke == Spectrum(4.0f, 2.0f, 1.0f));
     CHECK_FALSE(g.materials[1].twoSidedEmission);
     CHECK(fingerprintOf(g) == fingerprintOf(o));
@@ -312,7 +314,7 @@ TEST_CASE("glTF: the camera of a node is the .scene camera of the same eye, targ
     const Scene inst = loadScene(dir.write("inst.scene", "instance cam.gltf\n"), warnings);
     REQUIRE(inst.prototypes.size() == 1);
     CHECK(inst.prototypes[0]->triangles.size() == 4);
-    CHECK(inst.textures.size() == 2);
+    CHECK(inst.textures.size() == 3);
 }
 
 TEST_CASE("glTF: material factors, the default material, emissive strength, textures and alpha modes") {
@@ -326,7 +328,8 @@ TEST_CASE("glTF: material factors, the default material, emissive strength, text
     const std::string members =
         R"("materials":[)"
         R"({"pbrMetallicRoughness":{"baseColorFactor":[0.1,0.2,0.3,1],"metallicFactor":0.3,"roughnessFactor":0.7,)"
-        R"("metallicRoughnessTexture":{"index":0}},"normalTexture":{"index":0},"occlusionTexture":{"index":0}},)"
+        R"("metallicRoughnessTexture":{"index":0}},"normalTexture":{"index":0,"scale":0.5},)"
+        R"("occlusionTexture":{"index":0}},)"
         R"({"emissiveFactor":[0.5,1,0.25],"doubleSided":true,"emissiveTexture":{"index":0},)"
         R"("extensions":{"KHR_materials_emissive_strength":{"emissiveStrength":10}}},)"
         R"({"pbrMetallicRoughness":{"baseColorTexture":{"index":0}},"alphaMode":"MASK","alphaCutoff":0.3},)"
@@ -347,7 +350,13 @@ TEST_CASE("glTF: material factors, the default material, emissive strength, text
     CHECK(factors.kd == Spectrum(0.1f, 0.2f, 0.3f));
     CHECK(factors.metallic == 0.3f);
     CHECK(factors.roughness == 0.7f);
-    CHECK_FALSE(factors.textures.any());
+    // Its normal map, read as data (the test image's texel (1, 0): 40 200 90, not sRGB).
+    CHECK(!factors.textures.kd.present());
+    CHECK(!factors.textures.alpha.present());
+    REQUIRE(factors.textures.normal.present());
+    const Texture& normals = s.textures[factors.textures.normal.texture];
+    CHECK(normals.use() == TextureUse::Normal);
+    CHECK(normals.texel(0, 1, 0).y == 200.0f * (1.0f / 255.0f));
     const Material& lamp = materialOf(2);
     CHECK(lamp.ke == Spectrum(5.0f, 10.0f, 2.5f));
     CHECK(lamp.twoSidedEmission);
@@ -366,7 +375,7 @@ TEST_CASE("glTF: material factors, the default material, emissive strength, text
     // The uvs of (0, 0), (1, 0), (0, 1) with v turned up.
     CHECK(s.uvs[s.uvIndices(3)[1]] == Vec2(1.0f, 1.0f));
     CHECK(s.uvs[s.uvIndices(3)[2]] == Vec2(0.0f, 0.0f));
-    for (const char* w : {"metallicRoughnessTexture is not supported yet", "normalTexture is not supported",
+    for (const char* w : {"metallicRoughnessTexture is not supported yet", "a normalTexture scale other than 1 is not supported",
                           "occlusionTexture is not supported", "alphaCutoff 0.3 is not supported",
                           "alphaMode BLEND is not supported", "constant alpha below 0.5 are all cut out"})
         CHECK_MESSAGE(hasWarning(warnings, w), w);
@@ -466,7 +475,7 @@ TEST_CASE("glTF: a .glb with its image in a buffer view is the Scene of the .glt
     dir.write("quad.bin", fromGltf.b.bin());
     const Scene gltf = loadScene(dir.write("quad.gltf", fromGltf.b.json(fromGltf.members, "quad.bin")), warnings);
     CHECK(warnings.empty());
-    REQUIRE(glb.textures.size() == 2);
+    REQUIRE(glb.textures.size() == 3);
     CHECK(glb.textures[0].texel(0, 1, 0) == gltf.textures[0].texel(0, 1, 0));
     CHECK(fingerprintOf(glb) == fingerprintOf(gltf));
     CHECK(glb.positions == gltf.positions);

@@ -76,7 +76,6 @@ GltfMaterial GltfMaterials::make(int material) {
     if (m.emits()) m.textures.ke = texture(g.emissiveTexture, TextureUse::Colour, where + ".emissiveTexture");
     if (pbr.metallicRoughnessTexture.index >= 0)
         warnOnce("metallicRoughnessTexture is not supported yet; metallicFactor and roughnessFactor are used");
-    if (g.normalTexture.index >= 0) warnOnce("normalTexture is not supported; ignored");
     if (g.occlusionTexture.index >= 0) warnOnce("occlusionTexture is not supported; ignored");
 
     GltfMaterial out;
@@ -96,6 +95,17 @@ GltfMaterial GltfMaterials::make(int material) {
         } else {
             out.hidden = base[3] < kAlphaCutoff;
         }
+    }
+    if (g.normalTexture.index >= 0) {
+        // Tangent space, +Y green as MTL's norm (scene/texture_shading.h): glTF's v, turned
+        // to the renderer's upward v, keeps green pointing up the image. Loaded after the
+        // alpha map, in the OBJ loader's order, so the same files make the same Scene.
+        tinygltf::TextureInfo normal;
+        normal.index = g.normalTexture.index;
+        normal.texCoord = g.normalTexture.texCoord;
+        normal.extensions = g.normalTexture.extensions;
+        m.textures.normal = texture(normal, TextureUse::Normal, where + ".normalTexture");
+        if (g.normalTexture.scale != 1.0) warnOnce("a normalTexture scale other than 1 is not supported; 1 is used");
     }
     out.textured = m.textures.any();
     out.index = scene_.addMaterial(m);
