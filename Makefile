@@ -53,10 +53,13 @@ ifneq ($(SANITIZE),)
   CXXFLAGS += -fsanitize=$(SANITIZE) -fno-omit-frame-pointer -fno-sanitize-recover=all
   LDFLAGS += -fsanitize=$(SANITIZE)
 endif
-# stb_image hands memcpy a null buffer with a length of 0 (a PNG whose IDAT chunk is
-# empty): harmless, and stb's to fix. That one check is off for its object (make fuzz).
+# UBSan findings in stb's code, harmless and stb's to fix, each check off for that object
+# only: stb_image hands memcpy a null buffer of length 0 (a PNG whose IDAT chunk is empty;
+# found by make fuzz), and stb_image_write's JPEG encoder, which only the tests use, shifts
+# negative values left.
 ifneq ($(findstring undefined,$(SANITIZE)),)
 $(BUILD)/obj/src/scene/stb_image.o: CXXFLAGS += -fno-sanitize=nonnull-attribute
+$(BUILD)/obj/tests/image_encode.o: CXXFLAGS += -fno-sanitize=shift
 endif
 
 SIMD_FLAGS_auto := -march=native
