@@ -148,6 +148,10 @@ TEST_CASE("texture files: damaged, truncated and huge ones are errors, never cra
     CHECK(loadError(hdrAsPng) == hdrAsPng + ": a Radiance HDR image under another extension (name it .hdr)");
     // An empty IDAT chunk ahead of the data is legal and decodes as without it (stb hands
     // memcpy a null buffer there; make fuzz found it under UBSan: Makefile, stb_image.o).
+    // A chunk whose length runs past the end (stb would first grow its buffer to it).
+    std::string longChunk = png;
+    longChunk.replace(png.find("IDAT") - 4, 4, std::string("\x3f\xff\xff\xf0", 4));
+    CHECK(loadError(dir.write("long-chunk.png", longChunk)).find("runs past the end of the file") != std::string::npos);
     std::string emptyIdat = png;
     emptyIdat.insert(png.find("IDAT") - 4, std::string("\0\0\0\0IDAT\x35\xaf\x06\x1e", 12));
     CHECK(loadTexture(dir.write("empty-idat.png", emptyIdat), TextureUse::Data).texel(0, 3, 3).x ==
