@@ -144,8 +144,7 @@ uint32_t GltfMaterials::image(int index, TextureUse use, const std::string& wher
     const bool external = !img.uri.empty();
     const std::string name =
         external ? (std::filesystem::path(path_).parent_path() / img.uri).string() : path_ + "#" + where;
-    for (size_t i = 0; i < scene_.textures.size(); ++i)
-        if (scene_.textures[i].path() == name && scene_.textures[i].use() == use) return uint32_t(i);
+    if (const uint32_t known = scene_.findTexture(name, use); known != kNoTexture) return known;
     try {
         if (external) {
             scene_.textures.push_back(loadTexture(name, use));

@@ -28,8 +28,7 @@ std::string where(const TextureStatement& s) { return s.mtlPath + ":" + std::to_
 
 // The index of the texture of file `path` read for `use`, loading it the first time.
 uint32_t textureIndex(const std::string& path, TextureUse use, const TextureStatement& s, Scene& scene) {
-    for (size_t i = 0; i < scene.textures.size(); ++i)
-        if (scene.textures[i].path() == path && scene.textures[i].use() == use) return uint32_t(i);
+    if (const uint32_t known = scene.findTexture(path, use); known != kNoTexture) return known;
     try {
         scene.textures.push_back(loadTexture(path, use));
     } catch (const InputError& e) {

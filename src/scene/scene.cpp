@@ -74,6 +74,12 @@ void Scene::indexNormalsByVertex() {
     normalsByVertex = true;
 }
 
+uint32_t Scene::findTexture(const std::string& path, TextureUse use) const {
+    for (size_t i = 0; i < textures.size(); ++i)
+        if (textures[i].path() == path && textures[i].use() == use) return uint32_t(i);
+    return kNoTexture;
+}
+
 void Scene::indexUvsByVertex() {
     if (triangleUvs.empty()) return;
     std::vector<uint32_t> uvOf(positions.size(), kNoUv);

@@ -140,6 +140,8 @@ struct Scene {
     bool addTriangle(const Triangle& tri, const NormalIndices& normalIndices = kFlatNormals,
                      const UvIndices& uvIndices = kNoUvs);
     uint32_t addMaterial(const Material& m);
+    // The texture of file `path` read for `use`, or kNoTexture: one image per file and use.
+    uint32_t findTexture(const std::string& path, TextureUse use) const;
 
     const NormalIndices& normalIndices(size_t triangle) const {
         if (normalsByVertex)

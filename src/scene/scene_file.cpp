@@ -1,6 +1,5 @@
 #include "scene/scene_file.h"
 
-#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -336,11 +335,12 @@ private:
         // stay with the mesh.
         std::vector<uint32_t> textureIndex;
         for (Texture& t : mesh.textures) {
-            const auto same = std::find_if(scene_.textures.begin(), scene_.textures.end(), [&](const Texture& u) {
-                return u.path() == t.path() && u.use() == t.use();
-            });
-            textureIndex.push_back(uint32_t(same - scene_.textures.begin()));
-            if (same == scene_.textures.end()) scene_.textures.push_back(std::move(t));
+            uint32_t index = scene_.findTexture(t.path(), t.use());
+            if (index == kNoTexture) {
+                index = uint32_t(scene_.textures.size());
+                scene_.textures.push_back(std::move(t));
+            }
+            textureIndex.push_back(index);
         }
         mesh.textures.clear();
         for (Material& m : mesh.materials)
