@@ -357,17 +357,19 @@ $(BUILD)/bench/%: bench/%.cpp $(BUILD)/librender.a $(FLAGS_STAMP)
 
 # --- fuzzing: libFuzzer targets of the loaders (tests/fuzz/), built by clang with ASan
 # and UBSan in a build of their own, then run FUZZ_SECONDS each; make test runs them
-# briefly where clang has libFuzzer. ------------------------------------------------
+# briefly (FUZZ_SMOKE_RUNS inputs each, reproducibly) where clang has libFuzzer.
 FUZZ_CXX ?= clang++
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
+# make test's smoke run: this many inputs a target, from the seeds, with a fixed random seed.
+FUZZ_SMOKE_RUNS ?= 5000
 FUZZ_PROBE = printf 'extern "C" int LLVMFuzzerTestOneInput(const char*, unsigned long) { return 0; }' | \
              $(FUZZ_CXX) -fsanitize=fuzzer -x c++ - -o /dev/null 2>/dev/null
 
 fuzz:
 	$(MAKE) --no-print-directory CXX=$(FUZZ_CXX) OPENMP=0 SANITIZE=fuzzer-no-link,address,undefined \
 	    BUILD=$(FUZZ_BUILD) fuzz-targets
-	bash tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+	bash tests/fuzz/run.sh $(FUZZ_BUILD) $(FUZZ_SECONDS) $(FUZZ_RUNS)
 
 fuzz-targets: $(FUZZ_BIN)
 
@@ -379,7 +381,7 @@ $(FUZZ_BIN): $(BUILD)/fuzz_%: $(BUILD)/obj/tests/fuzz/fuzz_%.o $(BUILD)/librende
 fuzz fuzz-smoke: | deps
 
 fuzz-smoke:
-	@if $(FUZZ_PROBE); then $(MAKE) --no-print-directory fuzz FUZZ_SECONDS=3; \
+	@if $(FUZZ_PROBE); then $(MAKE) --no-print-directory fuzz FUZZ_SECONDS=60 FUZZ_RUNS=$(FUZZ_SMOKE_RUNS); \
 	else echo "fuzz-smoke: skipped: no $(FUZZ_CXX) with libFuzzer (apt-get install clang libclang-rt-dev)"; fi
 
 clean:

@@ -152,6 +152,20 @@ TEST_CASE("texture files: damaged, truncated and huge ones are errors, never cra
     std::string longChunk = png;
     longChunk.replace(png.find("IDAT") - 4, 4, std::string("\x3f\xff\xff\xf0", 4));
     CHECK(loadError(dir.write("long-chunk.png", longChunk)).find("runs past the end of the file") != std::string::npos);
+    // A JPEG Huffman table of more than 256 symbols (stb would write past its table; make
+    // fuzz found it under UBSan), ahead of a valid image's own tables and after its scan.
+    const std::string jpg = encode("jpg", 4, 4, 3, std::vector<unsigned char>(48, 99));
+    std::string wideTable("\xff\xc4\x00\x13\x00", 5);
+    wideTable.append(16, '\x11');
+    for (const size_t at : {size_t(2), jpg.size() - 2}) {
+        std::string bad = jpg;
+        bad.insert(at, wideTable);
+        CHECK(loadError(dir.write("wide-table.jpg", bad)) ==
+              dir.file("wide-table.jpg") + ": a JPEG Huffman table codes 272 symbols (at most 256): damaged file");
+    }
+    CHECK(loadError(dir.write("fuzz.jpg", std::string("\xff\xff\xd8\xff\xc4\xff", 6) + std::string(13, '\0') +
+                                              "\xfe\xff\xfd"))
+              .find("a JPEG Huffman table codes") != std::string::npos);
     std::string emptyIdat = png;
     emptyIdat.insert(png.find("IDAT") - 4, std::string("\0\0\0\0IDAT\x35\xaf\x06\x1e", 12));
     CHECK(loadTexture(dir.write("empty-idat.png", emptyIdat), TextureUse::Data).texel(0, 3, 3).x ==

@@ -1,13 +1,13 @@
 #include "scene/texture_file.h"
 
 #include <array>
-#include <cstdint>
 #include <cmath>
 #include <memory>
 #include <utility>
 
 #include "scene/hdr_image.h"
 #include "scene/image_bytes.h"
+#include "scene/image_structure.h"
 #include "scene/input_error.h"
 
 #define STBI_NO_STDIO
@@ -35,23 +35,9 @@ struct Decoded {
     std::vector<unsigned char> bytes;
 };
 
-// stb grows its buffer to a PNG chunk's declared length before it reads the chunk, so a
-// few damaged bytes could make it ask for gigabytes: every chunk must fit in the file.
-void checkPngChunks(const std::string& path, const std::string& data) {
-    static const char kSignature[] = "\x89PNG\r\n\x1a\n";
-    if (data.compare(0, 8, kSignature, 8) != 0) return;
-    for (size_t at = 8; at + 8 <= data.size();) {
-        const auto byte = [&](size_t i) { return uint32_t(uint8_t(data[at + i])); };
-        const uint32_t length = byte(0) << 24 | byte(1) << 16 | byte(2) << 8 | byte(3);
-        if (length > data.size() - at - 8)
-            throw InputError(path, 0, "a PNG chunk of " + std::to_string(length) + " bytes runs past the end of the file (" +
-                                          std::to_string(data.size() - at - 8) + " left): damaged or truncated");
-        at += 12 + size_t(length);  // length, type, data, CRC
-    }
-}
-
 Decoded decode8Bit(const std::string& path, const std::string& data) {
     checkPngChunks(path, data);
+    checkJpegHuffmanTables(path, data);
     const stbi_io_callbacks io{&ByteSource::read, &ByteSource::skip, &ByteSource::eof};
     Decoded d;
     ByteSource probe{data}, info{data};

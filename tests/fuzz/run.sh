@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Runs every fuzz target (FUZZ_BUILD/fuzz_*, built by `make fuzz`) for SECONDS each.
-#   usage: tests/fuzz/run.sh FUZZ_BUILD SECONDS
+#   usage: tests/fuzz/run.sh FUZZ_BUILD SECONDS [RUNS]
+# With RUNS (make test's smoke run), each target tries RUNS inputs from the seeds alone with
+# a fixed random seed, so a given build finds the same things on every machine: a finding
+# in CI is a finding here.
 # Seeds: tests/bad/ and scenes/ (glTF files among them), a scene's mesh and a mesh's material library
 # appended as in fuzz_input.h, two small films, a render --bench result and the images
 # of scenes/textures/. What a run finds new is kept in
@@ -10,6 +13,7 @@
 set -euo pipefail
 build=$1
 seconds=$2
+runs=${3:-}
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 seeds=$build/seeds
@@ -66,13 +70,19 @@ for source in "$here"/fuzz_*.cpp; do
     target=$(basename "$source" .cpp)
     target=${target#fuzz_}
     corpus=$build/corpus/$target
+    limits=(-max_total_time="$seconds")
+    if [ -n "$runs" ]; then
+        corpus=$build/smoke-corpus/$target
+        rm -rf "$corpus"
+        limits+=(-runs="$runs" -seed=1)
+    fi
     log=$build/findings/$target.log
     mkdir -p "$corpus"
-    if "$build/fuzz_$target" "$corpus" "$seeds/$target" -dict="$here/$target.dict" -max_total_time="$seconds" \
+    if "$build/fuzz_$target" "$corpus" "$seeds/$target" -dict="$here/$target.dict" "${limits[@]}" \
         -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="$build/findings/$target-" \
         >"$log" 2>&1; then
-        runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
-        echo "fuzz $target: $runs inputs in $seconds s, no findings (corpus $(ls "$corpus" | wc -l) files)"
+        tried=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
+        echo "fuzz $target: $tried inputs, no findings (corpus $(ls "$corpus" | wc -l) files)"
     else
         tail -n 40 "$log"
         echo "fuzz $target: FINDING: input in $build/findings/, log $log"
