@@ -182,6 +182,13 @@ TEST_CASE("texture files: damaged, truncated and huge ones are errors, never cra
     std::memcpy(&huge[20], w100000, 4);
     CHECK(loadError(dir.write("wide.png", wide)).find("wide.png: image size 70000x4 is not") != std::string::npos);
     CHECK(loadError(dir.write("huge.png", huge)).find("huge.png: ") != std::string::npos);
+    // An RLE TGA header claiming 3855 x 55807 pixels in a 91-byte file (stb would decode
+    // 645 MB of zeros past the end; make fuzz found it as a timeout).
+    std::string tga("\x00\x00\x0a\x00\x00\x00\x00\x00\x00\x00\x00\x00\x0f\x0f\xff\xd9\x18\x00", 18);
+    tga.resize(91, '\x0f');
+    CHECK(loadError(dir.write("tall.tga", tga)) ==
+          dir.file("tall.tga") + ": the header claims 3855x55807 pixels, more than a file of 91 bytes can hold: "
+                                 "damaged or truncated");
     // Every byte of a valid file cut off in turn: errors or images, no crash (sanitizers watch).
     for (size_t n = 0; n < png.size(); n += 7) loadError(dir.write("cut.png", png.substr(0, n)));
 }

@@ -23,7 +23,10 @@ HdrImage readRadiance(const std::string& path, const std::string& data) {
     if (!stbi_is_hdr_from_callbacks(&io, &probe))
         throw InputError(path, 0, "not a Radiance .hdr file (no '#?RADIANCE' or '#?RGBE' line)");
     ByteSource info{data};
-    if (stbi_info_from_callbacks(&io, &info, &w, &h, &channels)) checkImageSize(path, w, h);
+    if (stbi_info_from_callbacks(&io, &info, &w, &h, &channels)) {
+        checkImageSize(path, w, h);
+        checkImageFitsFile(path, w, h, data.size());
+    }
     ByteSource source{data};
     const std::unique_ptr<float, void (*)(void*)> rgb(stbi_loadf_from_callbacks(&io, &source, &w, &h, &channels, 3),
                                                       stbi_image_free);

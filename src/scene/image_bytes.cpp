@@ -27,6 +27,15 @@ void checkImageSize(const std::string& path, long long width, long long height) 
                              std::to_string(kMaxHdrImagePixels) + " pixels");
 }
 
+void checkImageFitsFile(const std::string& path, long long width, long long height, size_t fileBytes) {
+    constexpr long long kMaxPixelsPerByte = 16384;
+    if (width * height / kMaxPixelsPerByte > (long long)(fileBytes))
+        throw InputError(path, 0,
+                         "the header claims " + std::to_string(width) + "x" + std::to_string(height) +
+                             " pixels, more than a file of " + std::to_string(fileBytes) +
+                             " bytes can hold: damaged or truncated");
+}
+
 std::string lowerExtension(const std::string& path) {
     const size_t dot = path.find_last_of('.');
     if (dot == std::string::npos || path.find('/', dot) != std::string::npos) return "";

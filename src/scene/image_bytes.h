@@ -14,6 +14,13 @@ std::string readImageBytes(const std::string& path);
 // (scene/hdr_image.h).
 void checkImageSize(const std::string& path, long long width, long long height);
 
+// Throws InputError when a compressed image's header claims more pixels than its file
+// could encode: stb decodes the bytes missing past the end as zeros, so a damaged 100-byte
+// header could otherwise cost seconds and gigabytes before the truncation shows. No format
+// stb reads packs more than 8256 pixels a byte (deflate's 1032:1 of a 1-bit PNG); the limit
+// is twice that.
+void checkImageFitsFile(const std::string& path, long long width, long long height, size_t fileBytes);
+
 // ".png", ".hdr", ...: the extension in lower case, empty if none.
 std::string lowerExtension(const std::string& path);
 

@@ -48,6 +48,7 @@ Decoded decode8Bit(const std::string& path, const std::string& data) {
         throw InputError(path, 0, std::string("not a PNG, JPEG, TGA or BMP image, or a damaged one (") +
                                       stbi_failure_reason() + ")");
     checkImageSize(path, d.width, d.height);
+    checkImageFitsFile(path, d.width, d.height, data.size());
     ByteSource source{data};
     int w = 0, h = 0;
     const std::unique_ptr<unsigned char, void (*)(void*)> pixels(
