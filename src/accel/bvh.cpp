@@ -66,14 +66,12 @@ private:
 BvhAccel::BvhAccel(const Scene& scene) {
     const platform::Timer timer;
     const size_t triangleCount = scene.triangles.size();
-    const AccelPrimitives prims = collectPrimitives(scene);
-    Bvh bvh = buildBvh(prims.bounds, prims.centroids);
+    Bvh bvh = buildBvh(collectPrimitives(scene));
     assert(bvh.depth <= kBvhMaxDepth);  // the traversal stack's size
     nodes_ = std::move(bvh.nodes);
 
-    trianglesBefore_.reserve(prims.size() + 1);
-    for (uint32_t index : bvh.primOrder) {
-        const uint32_t id = prims.ids[index];
+    trianglesBefore_.reserve(bvh.primOrder.size() + 1);
+    for (const uint32_t id : bvh.primOrder) {
         trianglesBefore_.push_back(static_cast<uint32_t>(triangles_.size()));
         if (id < triangleCount) {
             const Triangle& tri = scene.triangles[id];

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cassert>
+#include <utility>
 
-#include "platform/float4.h"
 #include "platform/simd.h"
 #include "platform/threads.h"
 
@@ -52,60 +52,14 @@ struct SahSplit {
     bool valid() const { return axis >= 0; }
 };
 
-// A box in four lanes (the fourth unused, 0): extending it is one vector min and max.
-// Trivial to construct, so the per-node bin arrays cost nothing until they are filled.
-struct Box4 {
-    platform::float4 lo, hi;
-
-    static Box4 of(const Vec3& lo, const Vec3& hi) {
-        Box4 box;
-        box.lo = platform::float4{lo.x, lo.y, lo.z, 0.0f};
-        box.hi = platform::float4{hi.x, hi.y, hi.z, 0.0f};
-        return box;
-    }
-    static Box4 of(const Aabb& box) { return of(box.lo, box.hi); }
-    static Box4 empty() { return of(Vec3(kInfinity), Vec3(-kInfinity)); }
-    void extend(const Box4& box) {
-        lo = platform::min4(lo, box.lo);
-        hi = platform::max4(hi, box.hi);
-    }
-    void extend(const Vec3& p) {
-        const platform::float4 v{p.x, p.y, p.z, 0.0f};
-        lo = platform::min4(lo, v);
-        hi = platform::max4(hi, v);
-    }
-    Aabb aabb() const { return Aabb{Vec3(lo[0], lo[1], lo[2]), Vec3(hi[0], hi[1], hi[2])}; }
-    // Aabb::halfArea of a box that is not empty.
-    double halfArea() const {
-        const double dx = double(hi[0]) - double(lo[0]), dy = double(hi[1]) - double(lo[1]),
-                     dz = double(hi[2]) - double(lo[2]);
-        return dx * dy + dy * dz + dz * dx;
-    }
-};
-
 struct Bin {
     Box4 bounds;
     uint32_t count;
 };
 
-// A primitive as the builder moves it: box, centroid and input index together, so
-// the passes over a node read one contiguous run of the array (partitioned in place)
-// rather than gathering through a permutation from all over the inputs.
-struct PrimRef {
-    Box4 box;
-    Vec3 centroid;
-    uint32_t id;
-};
-
 class Builder {
 public:
-    Builder(const std::vector<Aabb>& primBounds, const std::vector<Vec3>& centroids,
-            const BvhBuildConfig& config)
-        : config_(config) {
-        refs_.reserve(primBounds.size());
-        for (size_t i = 0; i < primBounds.size(); ++i)
-            refs_.push_back({Box4::of(primBounds[i]), centroids[i], uint32_t(i)});
-    }
+    Builder(std::vector<PrimRef> refs, const BvhBuildConfig& config) : refs_(std::move(refs)), config_(config) {}
 
     Bvh build();
 
@@ -248,7 +202,7 @@ SahSplit Builder::findSahSplit(const PrimRef* prims, uint32_t count, const std::
 
 // Object median along the widest centroid axis: the fallback when binning finds
 // no plane (all centroids equal) or the depth budget is nearly spent. The left
-// side gets ceil(n / 2), as medianSplitLevels assumes. Ties are broken by index so
+// side gets ceil(n / 2), as medianSplitLevels assumes. Ties are broken by id so
 // the result depends only on the set of primitives, not their incoming order.
 PrimRef* Builder::medianSplit(PrimRef* begin, PrimRef* end, const Aabb& centroidBounds) {
     const Vec3 extent = centroidBounds.hi - centroidBounds.lo;
@@ -304,6 +258,11 @@ Bvh Builder::build() {
         built[i].nodes.emplace_back();
         buildSubtree(local, built[i].nodes, built[i].totals, 0, nullptr);
     });
+    // The refs are done with: their ids in slot order are the primOrder. Freed before
+    // the splice, which then holds the nodes twice at most one subtree's worth.
+    bvh.primOrder.reserve(primCount);
+    for (const PrimRef& ref : refs_) bvh.primOrder.push_back(ref.id);
+    std::vector<PrimRef>().swap(refs_);
     for (size_t i = 0; i < subtrees.size(); ++i) {
         // Local node j > 0 goes to offset + j; leaves keep their primOrder slots.
         const uint32_t offset = static_cast<uint32_t>(bvh.nodes.size()) - 1;
@@ -322,9 +281,8 @@ Bvh Builder::build() {
         totals.depth = std::max(totals.depth, t.depth);
         totals.areaWeightedCost += t.areaWeightedCost;
         totals.unweightedCost += t.unweightedCost;
+        std::vector<BvhNode>().swap(built[i].nodes);
     }
-    bvh.primOrder.reserve(primCount);
-    for (const PrimRef& ref : refs_) bvh.primOrder.push_back(ref.id);
     bvh.leafCount = totals.leafCount;
     bvh.depth = totals.depth;
     const double rootArea = bvh.nodes[0].bounds.halfArea();
@@ -409,12 +367,19 @@ void Builder::buildSubtree(const Task& root, std::vector<BvhNode>& nodes, Totals
 
 }  // namespace
 
+Bvh buildBvh(std::vector<PrimRef> refs, const BvhBuildConfig& config) {
+    assert(config.binCount >= 2 && config.binCount <= kMaxBins);
+    assert(config.maxLeafSize >= 1);
+    return Builder(std::move(refs), config).build();
+}
+
 Bvh buildBvh(const std::vector<Aabb>& primBounds, const std::vector<Vec3>& centroids,
              const BvhBuildConfig& config) {
     assert(primBounds.size() == centroids.size());
-    assert(config.binCount >= 2 && config.binCount <= kMaxBins);
-    assert(config.maxLeafSize >= 1);
-    return Builder(primBounds, centroids, config).build();
+    std::vector<PrimRef> refs;
+    refs.reserve(primBounds.size());
+    for (size_t i = 0; i < primBounds.size(); ++i) refs.push_back(PrimRef::of(primBounds[i], centroids[i], uint32_t(i)));
+    return buildBvh(std::move(refs), config);
 }
 
 }  // namespace rt

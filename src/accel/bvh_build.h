@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "accel/aabb.h"
+#include "accel/prim_ref.h"
 
 namespace rt {
 
@@ -42,7 +43,7 @@ struct BvhNode {
 
 struct Bvh {
     std::vector<BvhNode> nodes;      // nodes[0] is the root; empty when there are no primitives
-    std::vector<uint32_t> primOrder; // slot -> index of the input primitive stored there
+    std::vector<uint32_t> primOrder; // slot -> id of the primitive stored there
     size_t leafCount = 0;
     int depth = 0;                   // levels on the longest root-to-leaf path (root alone: 1)
     // Expected cost of a ray that hits the root box: sum over nodes of
@@ -51,11 +52,16 @@ struct Bvh {
     double sahCost = 0.0;
 };
 
-// primBounds[i] and centroids[i] describe primitive i; every centroid lies in its
-// box. The inputs must be finite. The same inputs always give the same tree, whatever
-// the thread count (platform::threadCount()).
+// The tree over refs (consumed: freed before the nodes are finished), primOrder
+// holding their ids. The boxes and centroids must be finite. The same refs in the
+// same order always give the same tree, whatever the thread count
+// (platform::threadCount()); ids only break ties, so ids that rise with the refs'
+// order give the tree of ids 0, 1, 2, ... with each id mapped.
 // Leaves hold at most config.maxLeafSize primitives and the depth never exceeds
 // config.maxDepth (asserted to be reachable: about log2(n / maxLeafSize) + 1).
+Bvh buildBvh(std::vector<PrimRef> refs, const BvhBuildConfig& config = {});
+
+// The same with primitive i described by primBounds[i] and centroids[i], and id i.
 Bvh buildBvh(const std::vector<Aabb>& primBounds, const std::vector<Vec3>& centroids,
              const BvhBuildConfig& config = {});
 
