@@ -19,7 +19,7 @@ std::vector<PrimRef> collectPrimitives(const Scene& scene);
 
 // The box collectPrimitives gives scene primitive `id`: a triangle's corners', a
 // sphere's rounded outward. The collapse to wide nodes asks again rather than keep
-// a box a primitive alive through the build.
+// a box per primitive alive through the build.
 Aabb primitiveBounds(const Scene& scene, uint32_t id);
 
 }  // namespace rt

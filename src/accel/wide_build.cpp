@@ -10,7 +10,7 @@ namespace rt {
 namespace {
 
 // A binary node the collapse reads: an inner node outside every leaf subtree, or the
-// root of a leaf subtree. The nodes inside leaf subtrees are not kept (about 85% of
+// root of a leaf subtree. The nodes inside leaf subtrees are not kept (over 80% of
 // them on a mesh), so the binary tree is freed before the wide tree's blocks exist.
 struct PlanNode {
     Aabb bounds;
