@@ -764,6 +764,17 @@ TEST_CASE("BVH build: SAH splits, bin counts, determinism") {
         const std::vector<Aabb> boxes = randomBoxes(6, 5000);
         checkSameTree(buildFromBoxes(boxes), buildFromBoxes(boxes));
     }
+    SUBCASE("refs with rising ids: the tree of ids 0, 1, 2, ..., each id mapped") {
+        // A cluster of identical boxes too: its median splits break ties by id.
+        std::vector<Aabb> boxes = randomBoxes(9, 3000);
+        boxes.insert(boxes.end(), 1000, boxAround(Vec3(0.3f), 0.1f));
+        std::vector<PrimRef> refs;
+        for (size_t i = 0; i < boxes.size(); ++i)
+            refs.push_back(PrimRef::of(boxes[i], boxes[i].center(), uint32_t(3 * i + 7)));
+        Bvh byRefs = buildBvh(std::move(refs));
+        for (uint32_t& id : byRefs.primOrder) id = (id - 7) / 3;
+        checkSameTree(buildFromBoxes(boxes), byRefs);
+    }
     SUBCASE("the parallel build: the same tree on any thread count, the serial build's splits") {
         const std::vector<Aabb> boxes = randomBoxes(7, 20000);
         BvhBuildConfig parallel;
