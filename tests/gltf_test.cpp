@@ -9,10 +9,12 @@
 #include <vector>
 
 #include "image_encode.h"
+#include "image_ztest.h"
 #include "render_harness.h"
 #include "scene/input_error.h"
 #include "scene/load.h"
 #include "scene/scene_fingerprint.h"
+#include "scene/texture_shading.h"
 #include "scratch_dir.h"
 
 using namespace rt;
@@ -357,6 +359,14 @@ TEST_CASE("glTF: material factors, the default material, emissive strength, text
     const Texture& normals = s.textures[factors.textures.normal.texture];
     CHECK(normals.use() == TextureUse::Normal);
     CHECK(normals.texel(0, 1, 0).y == 200.0f * (1.0f / 255.0f));
+    // Its metallicRoughnessTexture: one linear RGB image, roughness from G, metalness from B.
+    const MaterialTextures& mr = factors.textures;
+    REQUIRE((mr.roughness.present() && mr.metallic.present()));
+    CHECK(mr.roughness.texture == mr.metallic.texture);
+    CHECK(mr.roughness.channel == 1);
+    CHECK(mr.metallic.channel == 2);
+    CHECK(s.textures[mr.roughness.texture].use() == TextureUse::DataRgb);
+    CHECK(s.textures[mr.roughness.texture].texel(0, 1, 0) == Spectrum(40.0f, 200.0f, 90.0f) * (1.0f / 255.0f));
     const Material& lamp = materialOf(2);
     CHECK(lamp.ke == Spectrum(5.0f, 10.0f, 2.5f));
     CHECK(lamp.twoSidedEmission);
@@ -375,10 +385,114 @@ TEST_CASE("glTF: material factors, the default material, emissive strength, text
     // The uvs of (0, 0), (1, 0), (0, 1) with v turned up.
     CHECK(s.uvs[s.uvIndices(3)[1]] == Vec2(1.0f, 1.0f));
     CHECK(s.uvs[s.uvIndices(3)[2]] == Vec2(0.0f, 0.0f));
-    for (const char* w : {"metallicRoughnessTexture is not supported yet", "a normalTexture scale other than 1 is not supported",
+    CHECK(!hasWarning(warnings, "metallicRoughnessTexture"));
+    for (const char* w : {"a normalTexture scale other than 1 is not supported",
                           "occlusionTexture is not supported", "alphaCutoff 0.3 is not supported",
                           "alphaMode BLEND is not supported", "constant alpha below 0.5 are all cut out"})
         CHECK_MESSAGE(hasWarning(warnings, w), w);
+}
+
+namespace {
+
+// A quad facing -z (uvs as given, glTF's), of one material (`material`: its JSON, with
+// textures 0 (a white pixel), 1 (the image `image`) and 2 (`pattern.png`)), lit by the quad
+// scene's lamp.
+std::string litQuad(const test::ScratchDir& dir, const std::string& name, const std::vector<float>& uvs,
+                    const std::string& material) {
+    GltfBuilder b;
+    const int sp = b.floats({-1, -1, 0, -1, 1, 0, 1, 1, 0, 1, -1, 0}, "VEC3", 3);
+    const int suv = b.floats(uvs, "VEC2", 2);
+    const int si = b.indices({0, 1, 2, 0, 2, 3});
+    const int lp = b.floats({1.5f, -0.5f, -1, 1.5f, -0.5f, -0.2f, 1.5f, 0.5f, -0.2f, 1.5f, 0.5f, -1}, "VEC3", 3);
+    const int li = b.indices({0, 1, 2, 0, 2, 3});
+    dir.write("white.png", test::encode("png", 1, 1, 3, {255, 255, 255}));
+    // 4 x 4 texels, each of its own colour.
+    std::vector<unsigned char> texels;
+    for (int i = 0; i < 16; ++i) texels.insert(texels.end(), {uint8_t(16 * i), uint8_t(255 - 12 * i), uint8_t(40 + 9 * i)});
+    dir.write("pattern.png", test::encode("png", 4, 4, 3, texels));
+    const std::string members =
+        R"("materials":[)" + material +
+        R"(,{"pbrMetallicRoughness":{"baseColorFactor":[0,0,0,1]},"emissiveFactor":[1,1,1],)"
+        R"("extensions":{"KHR_materials_emissive_strength":{"emissiveStrength":4}}}],)"
+        R"("textures":[{"source":0},{"source":1},{"source":2}],)"
+        R"("images":[{"uri":"white.png"},{"uri":"mr.png"},{"uri":"pattern.png"}],)"
+        R"("meshes":[{"primitives":[)" + primitive(sp, -1, suv, si, 0) + "," + primitive(lp, -1, -1, li, 1) +
+        R"(]}],"nodes":[{"mesh":0}],"scenes":[{"nodes":[0]}])";
+    return dir.write(name, b.json(members));
+}
+
+const std::vector<float> kQuadUvs{0, 1, 0, 0, 1, 0, 1, 1};
+
+}  // namespace
+
+TEST_CASE("glTF: a constant metallicRoughnessTexture renders bit for bit as the factors it multiplies") {
+    test::ScratchDir dir;
+    // G 128 (roughness), B 64 (metalness), R unused.
+    dir.write("mr.png", test::encode("png", 1, 1, 3, {250, 128, 64}));
+    std::vector<std::string> warnings;
+    const Scene mapped = loadScene(
+        litQuad(dir, "mr.gltf", kQuadUvs,
+                R"({"pbrMetallicRoughness":{"baseColorFactor":[0.8,0.6,0.4,1],"baseColorTexture":{"index":0},)"
+                R"("metallicRoughnessTexture":{"index":1}},"occlusionTexture":{"index":1}})"),
+        warnings);
+    CHECK(hasWarning(warnings, "mr.gltf: occlusionTexture is not supported (the path tracer finds occlusion itself)"));
+    Scene factors = mapped;
+    Material& m = factors.materials[factors.triangles[0].material];
+    CHECK(m.metallic == 1.0f);  // glTF's default factors
+    CHECK(m.roughness == 1.0f);
+    m.textures.roughness = m.textures.metallic = TextureRef{};
+    m.roughness = 128.0f / 255.0f;
+    m.metallic = 64.0f / 255.0f;
+    CHECK(image(mapped) == image(factors));
+    m.roughness = 64.0f / 255.0f;  // G and B the other way round
+    m.metallic = 128.0f / 255.0f;
+    CHECK(image(mapped) != image(factors));
+}
+
+TEST_CASE("glTF: KHR_texture_transform's offset and scale are the uvs with them baked in") {
+    test::ScratchDir dir;
+    const std::string material = R"({"pbrMetallicRoughness":{"baseColorTexture":{"index":2)";
+    const std::string transform =
+        R"(,"extensions":{"KHR_texture_transform":{"offset":[0.25,-0.375],"scale":[2,0.75]}})";
+    std::vector<std::string> warnings;
+    const Scene moved = loadScene(litQuad(dir, "moved.gltf", kQuadUvs, material + transform + "}}}"), warnings);
+    CHECK(warnings.empty());
+    std::vector<float> baked = kQuadUvs;
+    for (size_t i = 0; i < baked.size(); i += 2) {
+        baked[i] = baked[i] * 2.0f + 0.25f;
+        baked[i + 1] = baked[i + 1] * 0.75f - 0.375f;
+    }
+    const Scene reference = loadScene(litQuad(dir, "baked.gltf", baked, material + "}}}"), warnings);
+    // Where the map is read, hit by hit: the transformed uv is the baked one.
+    const TextureRef& ref = moved.materials[moved.triangles[0].material].textures.kd;
+    for (uint32_t t = 0; t < 2; ++t)
+        for (const Vec2 b : {Vec2(0.2f, 0.3f), Vec2(0.6f, 0.1f), Vec2(0.05f, 0.9f)}) {
+            const Vec2 got = ref.apply(uvAt(moved, t, b.x, b.y)), expected = uvAt(reference, t, b.x, b.y);
+            INFO("triangle " << t << ": got (" << got.x << ", " << got.y << "), expected (" << expected.x << ", "
+                             << expected.y << ")");
+            CHECK(glm::length(got - expected) < 1e-6f);
+        }
+    Scene small = moved, smallReference = reference;
+    small.camera.width = small.camera.height = smallReference.camera.width = smallReference.camera.height = 16;
+    test::RenderJob job;
+    job.spp = 8;
+    test::checkScenesAgree(small, smallReference, job, 11, "KHR_texture_transform against baked uvs");
+
+    // What is not supported is a warning; what is not a number, an error naming the element.
+    loadScene(litQuad(dir, "rotated.gltf", kQuadUvs,
+                      material + R"(,"extensions":{"KHR_texture_transform":{"rotation":0.5,"texCoord":1}}}}})"),
+              warnings);
+    CHECK(hasWarning(warnings, "rotated.gltf: KHR_texture_transform rotation is not supported; ignored"));
+    CHECK(hasWarning(warnings, "rotated.gltf: KHR_texture_transform texCoord is not supported"));
+    const std::string bad = errorOf(
+        litQuad(dir, "bad.gltf", kQuadUvs, material + R"(,"extensions":{"KHR_texture_transform":{"offset":[1]}}}}})"));
+    CHECK(bad.find("bad.gltf: materials[0].pbrMetallicRoughness.baseColorTexture.extensions.KHR_texture_transform: "
+                   "offset must be 2 finite numbers") != std::string::npos);
+    const std::string range = errorOf(litQuad(
+        dir, "range.gltf", kQuadUvs,
+        R"({"pbrMetallicRoughness":{"metallicRoughnessTexture":{"index":7}}})"));
+    CHECK(range.find("range.gltf: materials[0].pbrMetallicRoughness.metallicRoughnessTexture: texture 7 out of range") !=
+          std::string::npos);
 }
 
 TEST_CASE("glTF: interleaved attributes (byteStride), normalized unsigned short uvs and byte indices read as floats") {

@@ -11,8 +11,9 @@ namespace rt {
 namespace {
 
 void addLobes(const Material& m, Features& f) {
-    // A metal's kd is its specular colour.
-    f.diffuse = f.diffuse || (!isBlack(m.kd) && !(m.metallicRoughness() && m.metallic >= 1.0f));
+    // A metal's kd is its specular colour (unless a map makes it less metallic somewhere).
+    const bool metal = m.metallicRoughness() && m.metallic >= 1.0f && !m.textures.metallic.present();
+    f.diffuse = f.diffuse || (!isBlack(m.kd) && !metal);
     f.glossy = f.glossy || !isBlack(m.ks);
     f.textures = f.textures || m.textures.any();
     f.cutouts = f.cutouts || m.textures.alpha.present();

@@ -27,6 +27,26 @@ std::vector<float> factor(const std::vector<double>& values, size_t n, double lo
     return out;
 }
 
+// Member `key` of an extension object: fallback.size() finite numbers (one: a number, more:
+// an array), or fallback where it is absent.
+std::vector<float> numbers(const tinygltf::Value& ext, const char* key, std::vector<float> fallback,
+                           const std::string& where) {
+    if (!ext.IsObject() || !ext.Has(key)) return fallback;
+    const tinygltf::Value& v = ext.Get(key);
+    const size_t n = fallback.size();
+    bool finite = n == 1 ? v.IsNumber() : v.IsArray() && v.ArrayLen() == n;
+    for (size_t i = 0; finite && i < n; ++i) {
+        const tinygltf::Value& x = n == 1 ? v : v.Get(int(i));
+        const double d = x.IsNumber() ? x.GetNumberAsDouble() : NAN;
+        finite = std::fabs(d) <= 3.0e38;
+        fallback[i] = float(d);
+    }
+    if (!finite)
+        throw InputError(where + ": " + key + " must be " +
+                         (n == 1 ? "a finite number" : std::to_string(n) + " finite numbers"));
+    return fallback;
+}
+
 float emissiveStrength(const tinygltf::Material& m, const std::string& where) {
     const auto it = m.extensions.find("KHR_materials_emissive_strength");
     if (it == m.extensions.end() || !it->second.Has("emissiveStrength")) return 1.0f;
@@ -74,9 +94,8 @@ GltfMaterial GltfMaterials::make(int material) {
     m.textures.kd = texture(pbr.baseColorTexture, TextureUse::Colour, where + ".pbrMetallicRoughness.baseColorTexture");
     // An emissive map multiplies emissiveFactor: with a black factor it adds nothing.
     if (m.emits()) m.textures.ke = texture(g.emissiveTexture, TextureUse::Colour, where + ".emissiveTexture");
-    if (pbr.metallicRoughnessTexture.index >= 0)
-        warnOnce("metallicRoughnessTexture is not supported yet; metallicFactor and roughnessFactor are used");
-    if (g.occlusionTexture.index >= 0) warnOnce("occlusionTexture is not supported; ignored");
+    // A path tracer finds the occlusion itself: a baked map would darken twice.
+    if (g.occlusionTexture.index >= 0) warnOnce("occlusionTexture is not supported (the path tracer finds occlusion itself); ignored");
 
     GltfMaterial out;
     const bool mask = g.alphaMode == "MASK" || g.alphaMode == "BLEND";
@@ -107,6 +126,16 @@ GltfMaterial GltfMaterials::make(int material) {
         m.textures.normal = texture(normal, TextureUse::Normal, where + ".normalTexture");
         if (g.normalTexture.scale != 1.0) warnOnce("a normalTexture scale other than 1 is not supported; 1 is used");
     }
+    if (pbr.metallicRoughnessTexture.index >= 0) {
+        // One linear image, roughness in its green channel and metalness in its blue, each
+        // multiplying its factor (spec 3.9.2).
+        TextureRef& r = m.textures.roughness;
+        r = texture(pbr.metallicRoughnessTexture, TextureUse::DataRgb,
+                    where + ".pbrMetallicRoughness.metallicRoughnessTexture");
+        m.textures.metallic = r;
+        r.channel = 1;
+        m.textures.metallic.channel = 2;
+    }
     out.textured = m.textures.any();
     out.index = scene_.addMaterial(m);
     return out;
@@ -119,7 +148,8 @@ TextureRef GltfMaterials::texture(const tinygltf::TextureInfo& info, TextureUse 
         throw InputError(where + ": texture " + std::to_string(info.index) + " out of range (the file has " +
                          std::to_string(model_.textures.size()) + ")");
     if (info.texCoord != 0) warnOnce("texCoord " + std::to_string(info.texCoord) + " is not supported; TEXCOORD_0 is used");
-    if (info.extensions.count("KHR_texture_transform")) warnOnce("KHR_texture_transform is not supported; ignored");
+    if (const auto it = info.extensions.find("KHR_texture_transform"); it != info.extensions.end())
+        transform(it->second, where + ".extensions.KHR_texture_transform", ref);
     const tinygltf::Texture& t = model_.textures[size_t(info.index)];
     const std::string textureWhere = element("textures", info.index);
     if (t.sampler >= int(model_.samplers.size()))
@@ -135,6 +165,19 @@ TextureRef GltfMaterials::texture(const tinygltf::TextureInfo& info, TextureUse 
                          std::to_string(model_.images.size()) + " images)");
     ref.texture = image(t.source, use, element("images", t.source));
     return ref;
+}
+
+void GltfMaterials::transform(const tinygltf::Value& ext, const std::string& where, TextureRef& ref) {
+    const std::vector<float> offset = numbers(ext, "offset", {0.0f, 0.0f}, where);
+    const std::vector<float> scale = numbers(ext, "scale", {1.0f, 1.0f}, where);
+    if (numbers(ext, "rotation", {0.0f}, where)[0] != 0.0f)
+        warnOnce("KHR_texture_transform rotation is not supported; ignored (its offset and scale are used)");
+    if (numbers(ext, "texCoord", {0.0f}, where)[0] != 0.0f)
+        warnOnce("KHR_texture_transform texCoord is not supported; TEXCOORD_0 is used");
+    // glTF's uv' = uv s + o has v downward; the renderer's v is 1 - glTF's (gltf_loader.cpp),
+    // so in its coordinates v' = v s_v + (1 - s_v - o_v).
+    ref.scale = Vec2(scale[0], scale[1]);
+    ref.offset = Vec2(offset[0], 1.0f - scale[1] - offset[1]);
 }
 
 uint32_t GltfMaterials::image(int index, TextureUse use, const std::string& where) {

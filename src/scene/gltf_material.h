@@ -12,6 +12,7 @@
 namespace tinygltf {
 class Model;
 struct TextureInfo;
+class Value;
 }
 
 namespace rt {
@@ -26,12 +27,15 @@ struct GltfMaterial {
 // Scene materials for a file's materials, each made on first use.
 //   baseColorFactor (linear) and baseColorTexture (sRGB)  -> kd and its map
 //   metallicFactor, roughnessFactor                       -> metallic, roughness
+//   metallicRoughnessTexture (linear; B metal, G rough)   -> their maps (one image, two channels)
 //   emissiveFactor x KHR_materials_emissive_strength, emissiveTexture -> ke and its map;
 //       doubleSided -> twoSidedEmission (a single-sided emitter emits from its front face)
 //   alphaMode MASK (BLEND read as MASK, with a warning): baseColorTexture's alpha is the cut-out
-// Warned once a file and ignored: metallicRoughnessTexture, normalTexture, occlusionTexture,
-// texCoord other than 0, KHR_texture_transform, other extensions, alphaCutoff other than
-// kAlphaCutoff. Images are read by scene/texture_file.h, from a file next to the glTF
+//   normalTexture                                         -> the normal map (scale 1)
+//   KHR_texture_transform offset and scale                -> each map's TextureRef scale, offset
+// Warned once a file and ignored: occlusionTexture (the path tracer finds occlusion),
+// texCoord other than 0, KHR_texture_transform's rotation and texCoord, other extensions,
+// alphaCutoff other than kAlphaCutoff. Images are read by scene/texture_file.h, from a file next to the glTF
 // file, a data: URI, or a buffer view; one Texture per image and use.
 // Throws InputError "element: problem" for indices out of range, factors outside their
 // ranges, and images that cannot be read.
@@ -46,6 +50,7 @@ public:
 private:
     GltfMaterial make(int material);
     TextureRef texture(const tinygltf::TextureInfo& info, TextureUse use, const std::string& where);
+    void transform(const tinygltf::Value& ext, const std::string& where, TextureRef& ref);
     uint32_t image(int index, TextureUse use, const std::string& where);
     void warnOnce(const std::string& what);
 

@@ -33,7 +33,8 @@ constexpr const char* kMetallicSeen = "rt-Pm-given";
 // The texture maps scene/mtl_textures.cpp reads (tinyobjloader's spelling).
 bool isReadTextureKey(std::string_view key) {
     return key == "map_Kd" || key == "map_Ks" || key == "map_Ns" || key == "map_Ke" || key == "map_d" ||
-           key == "norm" || key == "bump" || key == "map_bump" || key == "map_Bump";
+           key == "norm" || key == "bump" || key == "map_bump" || key == "map_Bump" || key == "map_Pr" ||
+           key == "map_Pm";
 }
 
 float singleNumber(WordCursor& in) {
@@ -99,6 +100,9 @@ public:
         } else if (isReadTextureKey(key)) {
             if (in.atEnd()) in.fail(std::string(key) + " needs a file name");
             textures_.push_back({material_, std::string(key), path_, in.line()});
+            // A roughness or metallic map chooses the PBR model as Pr or Pm does.
+            if (key == "map_Pr" || key == "map_Pm")
+                return std::string(line) + "\n" + (key == "map_Pr" ? kRoughnessSeen : kMetallicSeen) + " 1";
         } else if (isTextureKey(key) && unsupported_.insert(std::string(key)).second) {
             warnings_.push_back(path_ + ":" + std::to_string(in.line()) + ": " + std::string(key) +
                                 " is not supported; ignored");

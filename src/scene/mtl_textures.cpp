@@ -61,6 +61,13 @@ bool attach(const tinyobj::material_t& mtl, const std::vector<TextureStatement>&
     return true;
 }
 
+// A warning for map `key` of mtl (file `name`) where the material cannot use it (used false).
+void warnIgnored(const tinyobj::material_t& mtl, const std::vector<TextureStatement>& statements, const char* key,
+                 const std::string& name, bool used, const char* why, std::vector<std::string>& warnings) {
+    const TextureStatement* s = name.empty() || used ? nullptr : findStatement(statements, mtl.name, key);
+    if (s) warnings.push_back(where(*s) + key + " on material " + inQuotes(mtl.name) + " is ignored: " + why);
+}
+
 // Returns whether it raised c.
 bool oneIfBlack(Spectrum& c) {
     if (!isBlack(c)) return false;
@@ -105,6 +112,20 @@ void attachTextures(const tinyobj::material_t& mtl, const std::vector<TextureSta
         if (!std::isfinite(t.bumpMultiplier))
             throw InputError(where(*findStatement(statements, mtl.name, "bump")) + "-bm is not finite");
     }
+    // map_Pr scales the roughness of every lobe that has one (toMaterial: metallic-roughness,
+    // rough glass, a rough mirror), map_Pm the metalness; a constant of 0 is taken as 1.
+    const bool rough = m.metallicRoughness() || !isBlack(m.km);
+    if (rough && attach(mtl, statements, "map_Pr", mtl.roughness_texname, mtl.roughness_texopt, TextureUse::Data,
+                        scene, t.roughness, warnings) &&
+        m.roughness == 0.0f)
+        m.roughness = 1.0f;
+    if (m.metallicRoughness() && attach(mtl, statements, "map_Pm", mtl.metallic_texname, mtl.metallic_texopt,
+                                        TextureUse::Data, scene, t.metallic, warnings) &&
+        m.metallic == 0.0f)
+        m.metallic = 1.0f;
+    warnIgnored(mtl, statements, "map_Pr", mtl.roughness_texname, rough, "it has no rough lobe", warnings);
+    warnIgnored(mtl, statements, "map_Pm", mtl.metallic_texname, m.metallicRoughness(),
+                "it is not a metallic-roughness material", warnings);
     // A constant raised to 1 can break kd + ks + km <= 1: scaled as toMaterial scales.
     const float sum = maxComponent(m.kd + m.ks + m.km);
     if (raised && sum > 1.0f) {

@@ -62,6 +62,7 @@ void addToFingerprint(Fingerprint& fp, const Scene& s) {
                 fp.add(ref->offset.x);
                 fp.add(ref->offset.y);
                 fp.add(ref->clamp);
+                fp.add(ref->channel);
             }
         }
         for (const Vec2& uv : s.uvs) {

@@ -24,8 +24,9 @@ namespace rt {
 enum class TextureUse : uint8_t {
     Colour,  // RGB, sRGB-encoded in 8-bit files (map_Kd, map_Ks, map_Ke)
     Alpha,   // one channel: the alpha channel if the file has one, else its first (map_d)
-    Data,    // one channel, linear (map_Ns, a factor on Ns; bump, a height)
+    Data,    // one channel, linear (map_Ns, a factor on Ns; bump, a height; map_Pr, map_Pm)
     Normal,  // RGB, linear (norm: a tangent-space normal, 2c - 1)
+    DataRgb, // RGB, linear, each channel its own number (glTF's metallicRoughnessTexture)
 };
 
 class Texture {
@@ -72,26 +73,32 @@ struct TextureRef {
     Vec2 scale{1.0f, 1.0f};   // -s u v: uv is multiplied by this ...
     Vec2 offset{0.0f, 0.0f};  // -o u v: ... and then moved by this
     bool clamp = false;       // -clamp on
+    uint8_t channel = 0;      // the component a one-number map reads (0 of a one-channel image)
 
     bool present() const { return texture != kNoTexture; }
     Vec2 apply(Vec2 uv) const { return uv * scale + offset; }
 };
 
-// The textures of one material: each map multiplies its constant (Kd, Ks, Ns, Ke; the
-// loader takes a constant that is not given as 1); -s/-o change where a map is read, not
-// its values. map_d cuts the surface out where its value is below kAlphaCutoff. normal
-// (norm) and bump (bump, map_bump, a height times bumpMultiplier, -bm) perturb the
+// The textures of one material: each map multiplies its constant (Kd, Ks, Ns, Ke, and
+// roughness and metallic: MTL's map_Pr and map_Pm, glTF's metallicRoughnessTexture; the
+// MTL loader takes a constant that is not given as 1); -s/-o change where a map is read,
+// not its values. map_d cuts the surface out where its value is below kAlphaCutoff.
+// normal (norm) and bump (bump, map_bump, a height times bumpMultiplier, -bm) perturb the
 // shading normal (scene/texture_shading.h, perturbedNormal).
 struct MaterialTextures {
-    TextureRef kd, ks, ns, ke, alpha, normal, bump;
+    TextureRef kd, ks, ns, ke, alpha, normal, bump, roughness, metallic;
     float bumpMultiplier = 1.0f;
 
     // Every reference, for the code that renumbers or hashes them all.
-    std::array<TextureRef*, 7> refs() { return {&kd, &ks, &ns, &ke, &alpha, &normal, &bump}; }
-    std::array<const TextureRef*, 7> refs() const { return {&kd, &ks, &ns, &ke, &alpha, &normal, &bump}; }
+    std::array<TextureRef*, 9> refs() { return {&kd, &ks, &ns, &ke, &alpha, &normal, &bump, &roughness, &metallic}; }
+    std::array<const TextureRef*, 9> refs() const {
+        return {&kd, &ks, &ns, &ke, &alpha, &normal, &bump, &roughness, &metallic};
+    }
     bool perturbsNormal() const { return normal.present() || bump.present(); }
     bool any() const {
-        return kd.present() || ks.present() || ns.present() || ke.present() || alpha.present() || perturbsNormal();
+        for (const TextureRef* ref : refs())
+            if (ref->present()) return true;
+        return false;
     }
 };
 

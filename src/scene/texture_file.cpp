@@ -62,8 +62,10 @@ Decoded decode8Bit(const std::string& path, const std::string& data) {
     return d;
 }
 
-// Colour and normal maps have three channels, the others one.
-int channelsOf(TextureUse use) { return use == TextureUse::Colour || use == TextureUse::Normal ? 3 : 1; }
+// Colour, normal and RGB data maps have three channels, the others one.
+int channelsOf(TextureUse use) {
+    return use == TextureUse::Colour || use == TextureUse::Normal || use == TextureUse::DataRgb ? 3 : 1;
+}
 
 Texture from8Bit(const std::string& path, TextureUse use, const Decoded& d) {
     const size_t count = size_t(d.width) * d.height;
@@ -76,7 +78,7 @@ Texture from8Bit(const std::string& path, TextureUse use, const Decoded& d) {
         const unsigned char* p = &d.bytes[i * d.channels];
         if (use == TextureUse::Colour) {
             for (int c = 0; c < 3; ++c) texels[i * 3 + c] = linear[p[d.channels >= 3 ? c : 0]];
-        } else if (use == TextureUse::Normal) {
+        } else if (use == TextureUse::Normal || use == TextureUse::DataRgb) {
             for (int c = 0; c < 3; ++c) texels[i * 3 + c] = float(p[d.channels >= 3 ? c : 0]) * (1.0f / 255.0f);
         } else {
             const int channel = use == TextureUse::Alpha && hasAlpha ? d.channels - 1 : 0;

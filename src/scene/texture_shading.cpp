@@ -12,6 +12,11 @@ Spectrum lookup(const Scene& scene, const TextureRef& ref, Vec2 uv, float width)
     return scene.textures[ref.texture].lookup(ref.apply(uv), width * scale, ref.clamp);
 }
 
+// A one-number map's value: its channel of the lookup.
+float scalarLookup(const Scene& scene, const TextureRef& ref, Vec2 uv, float width) {
+    return lookup(scene, ref, uv, width)[ref.channel];
+}
+
 // The prototype an instanced hit is on.
 const Scene& prototypeOf(const Scene& scene, const Hit& hit) {
     return *scene.prototypes[scene.instances[hit.instanceIndex()].prototype];
@@ -148,13 +153,16 @@ void applyTextures(const Scene& scene, const Material& base, Vec2 uv, float uvWi
     const MaterialTextures& t = base.textures;
     out.kd = t.kd.present() ? base.kd * lookup(scene, t.kd, uv, uvWidth) : base.kd;
     out.ks = t.ks.present() ? base.ks * lookup(scene, t.ks, uv, uvWidth) : base.ks;
-    out.ns = t.ns.present() ? base.ns * lookup(scene, t.ns, uv, uvWidth).x : base.ns;
+    out.ns = t.ns.present() ? base.ns * scalarLookup(scene, t.ns, uv, uvWidth) : base.ns;
     out.km = base.km;
     out.ior = base.ior;
     out.ke = t.ke.present() ? base.ke * lookup(scene, t.ke, uv, emissionWidth) : base.ke;
     out.twoSidedEmission = base.twoSidedEmission;
-    out.roughness = base.roughness;
-    out.metallic = base.metallic;
+    // Float images may exceed 1: roughness and metallic stay in [0, 1] as the loaders keep them.
+    out.roughness =
+        t.roughness.present() ? minOf(1.0f, base.roughness * scalarLookup(scene, t.roughness, uv, uvWidth)) : base.roughness;
+    out.metallic =
+        t.metallic.present() ? minOf(1.0f, base.metallic * scalarLookup(scene, t.metallic, uv, uvWidth)) : base.metallic;
     out.textures = base.textures;
 }
 

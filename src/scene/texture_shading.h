@@ -31,8 +31,9 @@ float uvFootprint(const Scene& scene, const Hit& hit, const Vec3& dir, float con
 // the finest level so that every ray (camera, path, shadow) sees the same holes.
 bool cutOutAt(const Scene& scene, const Material& m, Vec2 uv);
 
-// base with its maps read at uv over a footprint uvWidth (kd, ks) and emissionWidth (ke):
-// every field but the name copied into out, which the caller keeps to avoid allocation.
+// base with its maps read at uv over a footprint uvWidth (kd, ks, ns, roughness, metallic)
+// and emissionWidth (ke): every field but the name copied into out, which the caller keeps
+// to avoid allocation. The BSDF is then made from out as from a material without maps.
 void applyTextures(const Scene& scene, const Material& base, Vec2 uv, float uvWidth, float emissionWidth,
                    Material& out);
 
