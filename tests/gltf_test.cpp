@@ -408,7 +408,8 @@ std::string litQuad(const test::ScratchDir& dir, const std::string& name, const 
     dir.write("white.png", test::encode("png", 1, 1, 3, {255, 255, 255}));
     // 4 x 4 texels, each of its own colour.
     std::vector<unsigned char> texels;
-    for (int i = 0; i < 16; ++i) texels.insert(texels.end(), {uint8_t(16 * i), uint8_t(255 - 12 * i), uint8_t(40 + 9 * i)});
+    for (int i = 0; i < 16; ++i)
+        texels.insert(texels.end(), {uint8_t(16 * i), uint8_t(255 - 12 * i), uint8_t(40 + 9 * i)});
     dir.write("pattern.png", test::encode("png", 4, 4, 3, texels));
     const std::string members =
         R"("materials":[)" + material +
@@ -491,8 +492,8 @@ TEST_CASE("glTF: KHR_texture_transform's offset and scale are the uvs with them 
     const std::string range = errorOf(litQuad(
         dir, "range.gltf", kQuadUvs,
         R"({"pbrMetallicRoughness":{"metallicRoughnessTexture":{"index":7}}})"));
-    CHECK(range.find("range.gltf: materials[0].pbrMetallicRoughness.metallicRoughnessTexture: texture 7 out of range") !=
-          std::string::npos);
+    CHECK(range.find("range.gltf: materials[0].pbrMetallicRoughness.metallicRoughnessTexture: "
+                     "texture 7 out of range") != std::string::npos);
 }
 
 TEST_CASE("glTF: interleaved attributes (byteStride), normalized unsigned short uvs and byte indices read as floats") {

@@ -122,7 +122,8 @@ TEST_CASE("map_Pr, map_Pm: a map constant on each half renders bit for bit as tw
     std::fill(halves.begin() + 32, halves.end(), 64);
     dir.write("c.png", test::encode("png", 64, 1, 1, halves));
     const Scene grey = halvesScene(dir, "Pr 0.5\nPm 1\nmap_Pr -o 0.5 0 0 c.png\n");
-    const Scene constants = asConstants(grey, Vec2(0.5f * (64.0f / 255.0f), 1.0f), Vec2(0.5f * (128.0f / 255.0f), 1.0f));
+    const Scene constants =
+        asConstants(grey, Vec2(0.5f * (64.0f / 255.0f), 1.0f), Vec2(0.5f * (128.0f / 255.0f), 1.0f));
     CHECK(!grey.materials[grey.triangles[0].material].textures.metallic.present());
     CHECK(grey.materials[grey.triangles[0].material].textures.roughness.offset == Vec2(0.5f, 0.0f));
     // Bilinear weights of equal 8-bit texels may round the value by an ulp: within the noise.

@@ -95,7 +95,8 @@ GltfMaterial GltfMaterials::make(int material) {
     // An emissive map multiplies emissiveFactor: with a black factor it adds nothing.
     if (m.emits()) m.textures.ke = texture(g.emissiveTexture, TextureUse::Colour, where + ".emissiveTexture");
     // A path tracer finds the occlusion itself: a baked map would darken twice.
-    if (g.occlusionTexture.index >= 0) warnOnce("occlusionTexture is not supported (the path tracer finds occlusion itself); ignored");
+    if (g.occlusionTexture.index >= 0)
+        warnOnce("occlusionTexture is not supported (the path tracer finds occlusion itself); ignored");
 
     GltfMaterial out;
     const bool mask = g.alphaMode == "MASK" || g.alphaMode == "BLEND";

@@ -35,8 +35,8 @@ struct GltfMaterial {
 //   KHR_texture_transform offset and scale                -> each map's TextureRef scale, offset
 // Warned once a file and ignored: occlusionTexture (the path tracer finds occlusion),
 // texCoord other than 0, KHR_texture_transform's rotation and texCoord, other extensions,
-// alphaCutoff other than kAlphaCutoff. Images are read by scene/texture_file.h, from a file next to the glTF
-// file, a data: URI, or a buffer view; one Texture per image and use.
+// alphaCutoff other than kAlphaCutoff. Images are read by scene/texture_file.h, from a file
+// next to the glTF file, a data: URI, or a buffer view; one Texture per image and use.
 // Throws InputError "element: problem" for indices out of range, factors outside their
 // ranges, and images that cannot be read.
 class GltfMaterials {

@@ -12,7 +12,8 @@
 namespace rt {
 
 // Where an MTL file names a texture map that the renderer reads (map_Kd, map_Ks, map_Ns,
-// map_Ke, map_d, norm, bump, map_Pr, map_Pm), for the loader's messages and to find the file (relative to the MTL's folder).
+// map_Ke, map_d, norm, bump, map_Pr, map_Pm), for the loader's messages and to find the
+// file (relative to the MTL's folder).
 struct TextureStatement {
     std::string material;  // the newmtl it belongs to
     std::string key;       // "map_Kd", ...

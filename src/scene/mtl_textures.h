@@ -1,6 +1,7 @@
 // The texture maps of an MTL material (map_Kd, map_Ks, map_Ns, map_Ke, map_d, norm, bump or
-// map_bump with -bm, map_Pr, map_Pm; -s, -o and -clamp), loaded into the scene's texture list once per
-// file and use, and attached to the material made by toMaterial (scene/mtl_loader.h).
+// map_bump with -bm, map_Pr, map_Pm; -s, -o and -clamp), loaded into the scene's texture
+// list once per file and use, and attached to the material made by toMaterial
+// (scene/mtl_loader.h).
 #pragma once
 #include <string>
 #include <vector>

@@ -159,10 +159,11 @@ void applyTextures(const Scene& scene, const Material& base, Vec2 uv, float uvWi
     out.ke = t.ke.present() ? base.ke * lookup(scene, t.ke, uv, emissionWidth) : base.ke;
     out.twoSidedEmission = base.twoSidedEmission;
     // Float images may exceed 1: roughness and metallic stay in [0, 1] as the loaders keep them.
-    out.roughness =
-        t.roughness.present() ? minOf(1.0f, base.roughness * scalarLookup(scene, t.roughness, uv, uvWidth)) : base.roughness;
-    out.metallic =
-        t.metallic.present() ? minOf(1.0f, base.metallic * scalarLookup(scene, t.metallic, uv, uvWidth)) : base.metallic;
+    out.roughness = t.roughness.present()
+                        ? minOf(1.0f, base.roughness * scalarLookup(scene, t.roughness, uv, uvWidth))
+                        : base.roughness;
+    out.metallic = t.metallic.present() ? minOf(1.0f, base.metallic * scalarLookup(scene, t.metallic, uv, uvWidth))
+                                        : base.metallic;
     out.textures = base.textures;
 }
 
