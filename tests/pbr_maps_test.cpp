@@ -121,7 +121,7 @@ TEST_CASE("map_Pr, map_Pm: a map constant on each half renders bit for bit as tw
     std::vector<unsigned char> halves(64, 128);
     std::fill(halves.begin() + 32, halves.end(), 64);
     dir.write("c.png", test::encode("png", 64, 1, 1, halves));
-    const Scene grey = halvesScene(dir, "Pr 0.5\nPm 1\nmap_Pr -o 0.5 0 0 c.png\n");
+    const Scene grey = halvesScene(dir, "Pr 0.5\nPm 1\nmap_Pr -o 0.5 0 c.png\n");
     const Scene constants =
         asConstants(grey, Vec2(0.5f * (64.0f / 255.0f), 1.0f), Vec2(0.5f * (128.0f / 255.0f), 1.0f));
     CHECK(!grey.materials[grey.triangles[0].material].textures.metallic.present());
@@ -154,6 +154,15 @@ TEST_CASE("map_Pr, map_Pm: which materials read them, and the warnings and error
         CHECK(m.textures.roughness.present());
         CHECK(!m.textures.metallic.present());
         CHECK(hasWarning(warnings, "m.mtl:7: map_Pm on material 'surface' is ignored: it is not a metallic-roughness"));
+    }
+    {
+        // -s and -o with two numbers: tinyobjloader's third (w) is not the file name.
+        const Scene s = halvesScene(dir, "map_Pr -s 2 3 rough.pfm\nmap_Pm -clamp on -o 0.5 -0.25 rough.pfm\n");
+        const MaterialTextures& t = s.materials[s.triangles[0].material].textures;
+        REQUIRE((t.roughness.present() && t.metallic.present()));
+        CHECK(t.roughness.scale == Vec2(2.0f, 3.0f));
+        CHECK(t.metallic.offset == Vec2(0.5f, -0.25f));
+        CHECK(t.metallic.clamp);
     }
     {
         // A missing file: a warning naming the line, and the constant.

@@ -37,6 +37,26 @@ bool isReadTextureKey(std::string_view key) {
            key == "map_Pm";
 }
 
+// tinyobjloader reads three numbers after -o, -s and -t, taking the next word (the file
+// name) for one that is not written: the statement with the missing ones written out (their
+// defaults: 1 for -s, 0 for -o and -t), or an empty string where none is missing.
+std::string withThreeNumbers(const std::vector<std::string_view>& words) {
+    std::string out(words[0]);
+    bool padded = false;
+    const size_t fileName = words.size() - 1;
+    for (size_t i = 1; i < words.size(); ++i) {
+        out.append(" ").append(words[i]);
+        const std::string_view option = words[i];
+        if (option != "-o" && option != "-s" && option != "-t") continue;
+        int count = 0;
+        float x = 0.0f;
+        for (; count < 3 && i + 1 < fileName && parseFloat(words[i + 1], x) != NumberStatus::bad; ++count)
+            out.append(" ").append(words[++i]);
+        for (; count < 3; ++count, padded = true) out += option == "-s" ? " 1" : " 0";
+    }
+    return padded ? out : std::string();
+}
+
 float singleNumber(WordCursor& in) {
     const float x = in.number();
     in.expectEnd();
@@ -100,9 +120,12 @@ public:
         } else if (isReadTextureKey(key)) {
             if (in.atEnd()) in.fail(std::string(key) + " needs a file name");
             textures_.push_back({material_, std::string(key), path_, in.line()});
+            const std::string padded = withThreeNumbers(words);
             // A roughness or metallic map chooses the PBR model as Pr or Pm does.
             if (key == "map_Pr" || key == "map_Pm")
-                return std::string(line) + "\n" + (key == "map_Pr" ? kRoughnessSeen : kMetallicSeen) + " 1";
+                return (padded.empty() ? std::string(line) : padded) + "\n" +
+                       (key == "map_Pr" ? kRoughnessSeen : kMetallicSeen) + " 1";
+            return padded;
         } else if (isTextureKey(key) && unsupported_.insert(std::string(key)).second) {
             warnings_.push_back(path_ + ":" + std::to_string(in.line()) + ": " + std::string(key) +
                                 " is not supported; ignored");
