@@ -1,10 +1,11 @@
 # Plain GNU make. Targets: all (build/render), render, test, bench, bench-tools, bench-scaling, bench-embree, bench-smallvcm,
-# bench-cycles, bench-goal, report, stability, fuzz, footprint, test-cross, deps, deps-cross, clean.
+# bench-cycles, bench-cycles-agree, bench-goal, report, stability, fuzz, footprint, test-cross, deps, deps-cross, clean.
 # Options: OPENMP=0|1  SERIAL=1  SIMD=auto|scalar|sse4|avx2|avx512|neon  DEBUG=1
 #          SANITIZE=address,undefined  CXX=clang++  MPI=1 (also build/render-mpi)  FUZZ_SECONDS=60
 #          KERNEL_FEATURES=MASK (path-tracing kernels with only these features, src/integrator/kernel.h)
 #          CYCLES_SPP, CYCLES_THREADS, CYCLES_SIZE, CYCLES_SAMPLERS, CYCLES_REFERENCE_SPP,
-#          CYCLES_SAMPLE_OFFSET (make bench-cycles)
+#          CYCLES_SAMPLE_OFFSET (make bench-cycles); CYCLES_AGREE_SCENES, CYCLES_AGREE_SPP,
+#          CYCLES_AGREE_THREADS (make bench-cycles-agree)
 CXX ?= g++
 OPENMP ?= 1
 SERIAL ?= 0
@@ -221,6 +222,26 @@ bench-cycles: $(BUILD)/bench/converge
 	fi
 	bash bench/cycles/run.sh $(CYCLES_SCENE) $(CYCLES_SIZE) $(CYCLES_SPP) $(CYCLES_THREADS) $(CYCLES_OUT) $(CYCLES_SAMPLE_OFFSET)
 	$(CYCLES_CONVERGE) --out $(CYCLES_OUT)/report
+
+# Cycles agreement on textures, normal maps, alpha masks, glTF rough metals and an HDR
+# environment (bench/README.md, "Cycles side by side: textures and environment"): each of
+# CYCLES_AGREE_SCENES rendered twice by Cycles (with Blender's glTF importer, which needs
+# numpy) and twice by ours at CYCLES_AGREE_SPP, then image means and 16x16 blocks compared
+# with the noise of both (out/cycles-agree/NAME/agree.txt). Never a dependency of make test.
+CYCLES_AGREE_SCENES ?= scenes/cycles-textured.scene scenes/cycles-metal.scene
+CYCLES_AGREE_SPP ?= 256
+CYCLES_AGREE_THREADS ?= 2
+.PHONY: bench-cycles-agree
+bench-cycles-agree: $(BUILD)/render $(BUILD)/bench/smallvcm_compare
+	@if ! command -v blender > /dev/null 2>&1 || ! [ -d /usr/lib/python3/dist-packages/numpy ]; then \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq blender python3-numpy; \
+	  else echo "bench-cycles-agree: run: sudo apt-get install -y blender python3-numpy"; exit 1; fi; \
+	fi
+	for scene in $(CYCLES_AGREE_SCENES); do \
+	  RENDER=$(BUILD)/render COMPARE=$(BUILD)/bench/smallvcm_compare \
+	    bash bench/cycles/agree.sh $$scene $(CYCLES_AGREE_SPP) $(CYCLES_AGREE_THREADS) out/cycles-agree || exit 1; \
+	done
 
 # SmallVCM side by side (bench/README.md): its path tracer against ours on its Cornell
 # scenes, Mpaths/s and time to equal error. SmallVCM is not part of this repository: pass

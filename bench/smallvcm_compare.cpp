@@ -1,6 +1,7 @@
-// Image comparisons for bench/smallvcm.sh (ours side by side with SmallVCM's path tracer):
+// Image comparisons for bench/smallvcm.sh (ours side by side with SmallVCM's path tracer) and
+// bench/cycles/agree.sh (with Blender Cycles):
 //
-//   build/bench/smallvcm_compare agree OTHER OURS_A OURS_B [--block N] [--ratio R]
+//   build/bench/smallvcm_compare agree OTHER OURS_A OURS_B [--block N] [--ratio R | --other-b OTHER_B]
 //   build/bench/smallvcm_compare rmse IMAGE REF_A REF_B
 //
 // Images: PFM or flat Radiance .hdr (bench/image_read.h), all the same size.
@@ -10,7 +11,10 @@
 // (default 1). Per pixel and channel the variance of one of them is estimated as
 // v = (a - b)^2 / 2, and OTHER's is taken to be R v (an estimator with the same
 // sampling: `rmse` at equal samples checks it), so OTHER - (a + b) / 2 has variance
-// (R + 1/2) v. Prints the image
+// (R + 1/2) v. With --other-b (bench/cycles/agree.sh: Cycles, whose noise is not ours),
+// OTHER is the mean of two independent images of its own, OTHER and OTHER_B, whose
+// variance is estimated from their difference as ours is: (o - o_b)^2 / 4 + (a - b)^2 / 4.
+// Prints the image
 // mean of each channel with its z-score, and over the N x N blocks (default 16) the
 // z-scores of the block means: mean z^2 (1 when the images agree and the noise model
 // holds), the median |z| (0.674 expected; unlike mean z^2 it ignores a few fireflies of
@@ -44,10 +48,16 @@ struct Sums {
     double z() const { return variance > 0.0 ? difference / std::sqrt(variance) : 0.0; }
 };
 
-int agree(const std::string& otherPath, const std::string& aPath, const std::string& bPath, int block, double ratio) {
-    const FloatImage other = readFloatImage(otherPath), a = readFloatImage(aPath), b = readFloatImage(bPath);
+int agree(const std::string& otherPath, const std::string& otherBPath, const std::string& aPath,
+          const std::string& bPath, int block, double ratio) {
+    const FloatImage a = readFloatImage(aPath), b = readFloatImage(bPath);
+    FloatImage other = readFloatImage(otherPath), otherB;
     checkSameSize(other, a, aPath);
     checkSameSize(other, b, bPath);
+    if (!otherBPath.empty()) {
+        otherB = readFloatImage(otherBPath);
+        checkSameSize(other, otherB, otherBPath);
+    }
     const int w = other.width, h = other.height;
     const int bx = (w + block - 1) / block, by = (h + block - 1) / block;
     std::vector<Sums> blocks(size_t(bx) * by * 3);
@@ -58,14 +68,20 @@ int agree(const std::string& otherPath, const std::string& aPath, const std::str
             for (int c = 0; c < 3; ++c) {
                 const size_t i = (size_t(y) * w + x) * 3 + c;
                 const double ours = 0.5 * (double(a.rgb[i]) + b.rgb[i]);
-                const double d = other.rgb[i] - ours;
-                const double v = (ratio + 0.5) * 0.5 * (double(a.rgb[i]) - b.rgb[i]) * (double(a.rgb[i]) - b.rgb[i]);
+                const double oursSpread = double(a.rgb[i]) - b.rgb[i];
+                double theirs = other.rgb[i], v = (ratio + 0.5) * 0.5 * oursSpread * oursSpread;
+                if (!otherBPath.empty()) {
+                    const double theirSpread = double(other.rgb[i]) - otherB.rgb[i];
+                    theirs = 0.5 * (double(other.rgb[i]) + otherB.rgb[i]);
+                    v = 0.25 * (theirSpread * theirSpread + oursSpread * oursSpread);
+                }
+                const double d = theirs - ours;
                 Sums& s = blocks[(size_t(y / block) * bx + x / block) * 3 + c];
                 s.difference += d;
                 s.variance += v;
                 global[c].difference += d;
                 global[c].variance += v;
-                meanOther[c] += other.rgb[i];
+                meanOther[c] += theirs;
                 meanOurs[c] += ours;
             }
     const double pixels = double(w) * h;
@@ -106,7 +122,7 @@ int rmse(const std::string& imagePath, const std::string& aPath, const std::stri
 
 int usage() {
     std::fprintf(stderr,
-                 "usage: smallvcm_compare agree OTHER OURS_A OURS_B [--block N] [--ratio R]\n"
+                 "usage: smallvcm_compare agree OTHER OURS_A OURS_B [--block N] [--ratio R | --other-b OTHER_B]\n"
                  "       smallvcm_compare rmse IMAGE REF_A REF_B\n"
                  "(images: .pfm or flat Radiance .hdr of one size)\n");
     return 2;
@@ -118,6 +134,7 @@ int run(int argc, char** argv) {
     if (args.size() >= 4 && args[0] == "agree") {
         int block = 16;
         double ratio = 1.0;
+        std::string otherB;
         for (size_t i = 4; i < args.size(); i += 2) {
             if (i + 1 >= args.size()) return usage();
             if (args[i] == "--block") {
@@ -126,11 +143,13 @@ int run(int argc, char** argv) {
             } else if (args[i] == "--ratio") {
                 ratio = std::atof(args[i + 1].c_str());
                 if (!(ratio > 0.0)) throw std::runtime_error("--ratio " + args[i + 1] + ": want a positive number");
+            } else if (args[i] == "--other-b") {
+                otherB = args[i + 1];
             } else {
                 return usage();
             }
         }
-        return agree(args[1], args[2], args[3], block, ratio);
+        return agree(args[1], otherB, args[2], args[3], block, ratio);
     }
     return usage();
 }

@@ -49,10 +49,12 @@ def numbers(path, number, words, count):
     return values
 
 
-# Only what a camera-and-mesh scene uses: camera (eye, target or forward, up, fov),
-# film and mesh without transforms. Anything else is refused, never ignored.
+# Only what the side-by-side scenes use: camera (eye, target or forward, up, fov), film,
+# environment (scale, rotate), diffuse materials, quads, and OBJ or glTF meshes without
+# transforms. Anything else is refused, never ignored.
 def read_scene(path):
-    scene = {"up": [0.0, 1.0, 0.0], "fov": 45.0, "size": (512, 512), "mesh": None}
+    scene = {"up": [0.0, 1.0, 0.0], "fov": 45.0, "size": (512, 512), "meshes": [], "environment": None,
+             "materials": {}, "quads": []}
     for number, words in words_of(path):
         key, rest = words[0], words[1:]
         if key == "camera":
@@ -71,10 +73,23 @@ def read_scene(path):
             w, h = numbers(path, number, rest, 2)
             scene["size"] = (int(w), int(h))
         elif key == "mesh" and len(rest) == 1:
-            scene["mesh"] = os.path.join(os.path.dirname(path), rest[0])
+            scene["meshes"].append(os.path.join(os.path.dirname(path), rest[0]))
+        elif key == "environment" and len(rest) in (1, 3, 5):
+            options = dict(zip(rest[1::2], numbers(path, number, rest[2::2], len(rest) // 2)))
+            if set(options) - {"scale", "rotate"}:
+                fail("%s:%d: environment takes only scale and rotate here" % (path, number))
+            scene["environment"] = (os.path.join(os.path.dirname(path), rest[0]),
+                                    options.get("scale", 1.0), options.get("rotate", 0.0))
+        elif key == "material" and len(rest) in (3, 5) and rest[1] == "kd":
+            kd = numbers(path, number, rest[2:], 1)[0] if len(rest) == 3 else None
+            scene["materials"][rest[0]] = {"kd": (kd,) * 3 if kd is not None else tuple(numbers(path, number, rest[2:], 3))}
+        elif key == "quad" and len(rest) == 13 and rest[12] in scene["materials"]:
+            corners = numbers(path, number, rest, 12)
+            scene["quads"].append(([corners[3 * k:3 * k + 3] for k in range(4)], rest[12]))
         else:
-            fail("%s:%d: only camera, film and a plain mesh line are supported here" % (path, number))
-    if scene["mesh"] is None or "eye" not in scene:
+            fail("%s:%d: only camera, film, environment, 'material NAME kd C', quad and plain mesh lines "
+                 "are supported here" % (path, number))
+    if not scene["meshes"] or "eye" not in scene:
         fail("%s: needs a camera with eye and a mesh line" % path)
     if "forward" not in scene:
         if "target" not in scene:
@@ -83,6 +98,8 @@ def read_scene(path):
     return scene
 
 
+# Diffuse materials: Kd, Ke, and the maps map_Kd (sRGB colour), map_d (cut-out below 0.5)
+# and norm (tangent-space normal map), each a bare file name without options.
 def read_mtl(path):
     materials, current = {}, None
     for number, words in words_of(path):
@@ -92,6 +109,10 @@ def read_mtl(path):
         elif key in ("Kd", "Ke") and current is not None:
             values = numbers(path, number, words[1:], 3 if len(words) > 2 else 1)
             current[key.lower()] = tuple(values * 3 if len(values) == 1 else values)
+        elif key in ("map_Kd", "map_d", "norm") and current is not None:
+            if len(words) != 2:
+                fail("%s:%d: %s options are not supported here" % (path, number, key))
+            current[key] = os.path.join(os.path.dirname(path), words[1])
         elif key == "illum":
             if words[1] not in ("0", "1"):
                 fail("%s:%d: only diffuse materials (illum 0 or 1) are supported here" % (path, number))
@@ -100,35 +121,65 @@ def read_mtl(path):
     return materials
 
 
-# Vertices, and faces as (corner indices, material name). Faces are split as our
-# loaders split a quad (0 1 2, 0 2 3), so a slightly non-planar quad (the Cornell
-# box's red wall) gives the same two triangles in both renderers.
+# Vertices, uvs, and faces as (corner indices, uv indices or None, material name). Faces
+# are split as our loaders split a quad (0 1 2, 0 2 3), so a slightly non-planar quad
+# (the Cornell box's red wall) gives the same two triangles in both renderers.
 def read_obj(path):
-    vertices, triangles, material, library = [], [], None, None
+    vertices, uvs, triangles, material, library = [], [], [], None, None
+
+    def index(word, count):
+        i = int(word)
+        return i - 1 if i > 0 else count + i
+
     for number, words in words_of(path):
         key = words[0]
         if key == "v":
             vertices.append(numbers(path, number, words[1:], 3))
+        elif key == "vt":
+            uvs.append(numbers(path, number, words[1:], 2))
         elif key == "f":
-            corners = [int(w.split("/")[0]) for w in words[1:]]
-            corners = [c - 1 if c > 0 else len(vertices) + c for c in corners]
+            fields = [w.split("/") for w in words[1:]]
+            corners = [index(f[0], len(vertices)) for f in fields]
+            textured = all(len(f) > 1 and f[1] for f in fields)
+            corner_uvs = [index(f[1], len(uvs)) for f in fields] if textured else None
             if len(corners) > 4:
                 fail("%s:%d: faces of more than 4 corners are not supported here" % (path, number))
             for k in range(1, len(corners) - 1):
-                triangles.append(((corners[0], corners[k], corners[k + 1]), material))
+                triangles.append(((corners[0], corners[k], corners[k + 1]),
+                                  (corner_uvs[0], corner_uvs[k], corner_uvs[k + 1]) if textured else None,
+                                  material))
         elif key == "usemtl":
             material = words[1]
         elif key == "mtllib":
             library = os.path.join(os.path.dirname(path), words[1])
-        elif key not in ("o", "g", "s", "vn", "vt"):
+        elif key not in ("o", "g", "s", "vn"):
             fail("%s:%d: '%s' is not supported here" % (path, number, key))
-    return vertices, triangles, library
+    return vertices, uvs, triangles, library
+
+
+# An image of ours as an Image Texture node on the mesh's UV map, repeating. Data maps:
+# Non-Color, bilinear, as ours at the finest level (the scenes' maps are magnified).
+# Colour maps: sRGB, nearest texel. Cycles keeps an 8-bit sRGB image as bytes and decodes
+# after interpolating (NODE_IMAGE_COMPRESS_AS_SRGB in its svm_image.h), ours decodes each
+# texel and interpolates linear values; between two texels Cycles' bilinear is darker,
+# 2-5% along every checker edge here. Its nearest texel has the mean of our bilinear
+# over any texel boundary, so the block means agree (bench/README.md).
+def image_node(nodes, path, colour):
+    node = nodes.new("ShaderNodeTexImage")
+    node.image = bpy.data.images.load(os.path.abspath(path), check_existing=True)
+    node.image.colorspace_settings.name = "sRGB" if colour else "Non-Color"
+    node.interpolation, node.extension = "Closest" if colour else "Linear", "REPEAT"
+    return node
 
 
 # Diffuse BSDF plus, for an emitter, an Emission of strength 1 x colour (its radiance,
 # as our Ke) on the front side only (ours are one-sided; Cycles' are two-sided unless
-# masked by Backfacing).
-def make_material(name, kd, ke):
+# masked by Backfacing). Maps: map_Kd times Kd; norm through a tangent-space Normal Map
+# node (OpenGL +Y, as ours; Cycles' tangents are MikkTSpace's, which on the scenes' flat
+# quads are dp/du as ours); map_d as a Transparent BSDF where it is below 0.5 (ours cuts
+# out there).
+def make_material(name, kd, ke, maps=None):
+    maps = maps or {}
     m = bpy.data.materials.new(name)
     m.use_nodes = True
     nodes, links = m.node_tree.nodes, m.node_tree.links
@@ -137,7 +188,27 @@ def make_material(name, kd, ke):
     diffuse = nodes.new("ShaderNodeBsdfDiffuse")
     diffuse.inputs["Color"].default_value = (*kd, 1.0)
     diffuse.inputs["Roughness"].default_value = 0.0  # Lambert, not Oren-Nayar
+    if "map_Kd" in maps:
+        times = nodes.new("ShaderNodeMixRGB")
+        times.blend_type, times.inputs["Fac"].default_value = "MULTIPLY", 1.0
+        times.inputs["Color1"].default_value = (*kd, 1.0)
+        links.new(image_node(nodes, maps["map_Kd"], True).outputs["Color"], times.inputs["Color2"])
+        links.new(times.outputs["Color"], diffuse.inputs["Color"])
+    if "norm" in maps:
+        normal = nodes.new("ShaderNodeNormalMap")
+        normal.space, normal.uv_map = "TANGENT", "uv"
+        links.new(image_node(nodes, maps["norm"], False).outputs["Color"], normal.inputs["Color"])
+        links.new(normal.outputs["Normal"], diffuse.inputs["Normal"])
     shader = diffuse.outputs["BSDF"]
+    if "map_d" in maps:
+        solid = nodes.new("ShaderNodeMath")
+        solid.operation, solid.inputs[1].default_value = "GREATER_THAN", 0.5
+        links.new(image_node(nodes, maps["map_d"], False).outputs["Color"], solid.inputs[0])
+        cut = nodes.new("ShaderNodeMixShader")
+        links.new(solid.outputs["Value"], cut.inputs["Fac"])
+        links.new(nodes.new("ShaderNodeBsdfTransparent").outputs["BSDF"], cut.inputs[1])
+        links.new(shader, cut.inputs[2])
+        shader = cut.outputs["Shader"]
     if max(ke) > 0.0:
         peak = max(ke)
         emission = nodes.new("ShaderNodeEmission")
@@ -164,23 +235,107 @@ def make_material(name, kd, ke):
 # distance divided by twice the area, which is not scale invariant. The Cornell box in
 # millimetres gets solid-angle sampling everywhere and a 0.2% darker image; in metres
 # (0.001), area sampling as ours, and our image (bench/README.md, "Cycles side by side").
+def add_obj(scene, path, scale):
+    vertices, uvs, triangles, library = read_obj(path)
+    vertices = [[scale * c for c in v] for v in vertices]
+    library_materials = read_mtl(library) if library else {}
+    names = sorted({name for _, _, name in triangles}, key=lambda n: (n is None, n or ""))
+    mesh = bpy.data.meshes.new("mesh")
+    mesh.from_pydata(vertices, [], [corners for corners, _, _ in triangles])
+    for name in names:
+        values = library_materials.get(name, {"kd": (0.5, 0.5, 0.5), "ke": (0.0, 0.0, 0.0)})
+        mesh.materials.append(make_material(name or "default", values["kd"], values["ke"], values))
+    for polygon, (_, _, name) in zip(mesh.polygons, triangles):
+        polygon.material_index = names.index(name)
+        polygon.use_smooth = False
+    if any(corner_uvs for _, corner_uvs, _ in triangles):
+        layer = mesh.uv_layers.new(name="uv")
+        for polygon, (_, corner_uvs, _) in zip(mesh.polygons, triangles):
+            for loop, uv in zip(polygon.loop_indices, corner_uvs or (None,) * 3):
+                layer.data[loop].uv = uvs[uv] if uv is not None else (0.0, 0.0)
+    mesh.update()
+    scene.collection.objects.link(bpy.data.objects.new("mesh", mesh))
+
+
+# A glTF file through Blender's importer (io_scene_gltf2; needs numpy), which turns glTF's
+# +Y up into Blender's +Z up: turned back here, as the rest of the scene keeps our axes.
+# Its materials are Principled BSDFs; with metallic 1 that is a GGX lobe of colour
+# baseColor with a Fresnel rising to white at grazing, as glTF's (bench/README.md).
+def add_gltf(scene, path, scale):
+    try:
+        import numpy
+    except ImportError:
+        fail("%s: Blender's glTF importer needs numpy (apt-get install python3-numpy)" % path)
+    if "bool" not in vars(numpy):  # Blender 3.4's importer still says np.bool, gone in numpy 1.24
+        numpy.bool = bool
+    before = set(bpy.data.objects)
+    result = bpy.ops.import_scene.gltf(filepath=os.path.abspath(path))
+    if "FINISHED" not in result:
+        fail("%s: Blender's glTF importer failed" % path)
+    back = Matrix.Scale(scale, 4) @ Matrix.Rotation(-math.pi / 2, 4, "X")
+    for o in set(bpy.data.objects) - before:
+        if o.parent is None:
+            o.matrix_world = back @ o.matrix_world
+    for m in bpy.data.materials:
+        for node in (m.node_tree.nodes if m.node_tree else []):
+            if node.type == "BSDF_PRINCIPLED":
+                node.distribution = "GGX"  # single scattering, as ours
+
+
+def add_quads(scene, quads, materials, scale):
+    names = sorted(materials)
+    mesh = bpy.data.meshes.new("quads")
+    mesh.from_pydata([[scale * c for c in p] for corners, _ in quads for p in corners], [],
+                     [(4 * k, 4 * k + 1, 4 * k + 2, 4 * k + 3) for k in range(len(quads))])
+    for name in names:
+        mesh.materials.append(make_material(name, materials[name]["kd"], (0.0, 0.0, 0.0)))
+    for polygon, (_, name) in zip(mesh.polygons, quads):
+        polygon.material_index = names.index(name)
+    mesh.update()
+    scene.collection.objects.link(bpy.data.objects.new("quads", mesh))
+
+
+# Our environment on Blender's world: an Environment Texture (equirectangular, Linear
+# colour space, Closest: ours takes the nearest texel) times scale. Ours maps a direction
+# as Blender does after a Z-up to Y-up export (scenes/README.md, "environment"); the scene
+# here keeps our Y-up axes, so a Mapping node turns our direction into Blender's Z-up one,
+# (x, y, z) -> (x, -z, y), a quarter turn about X, after our `rotate` about +Y (which is
+# Blender's Z after that turn).
+def set_world(scene, environment):
+    world = bpy.data.worlds.new("world")
+    scene.world = world
+    if environment is None:  # rays that leave the scene see black, as ours (no background)
+        world.use_nodes = False
+        world.color = (0.0, 0.0, 0.0)
+        return
+    path, strength, rotate = environment
+    world.use_nodes = True
+    nodes, links = world.node_tree.nodes, world.node_tree.links
+    nodes.clear()
+    coordinates = nodes.new("ShaderNodeTexCoord")
+    mapping = nodes.new("ShaderNodeMapping")
+    mapping.vector_type = "VECTOR"
+    mapping.inputs["Rotation"].default_value = (math.pi / 2, 0.0, -math.radians(rotate))
+    texture = nodes.new("ShaderNodeTexEnvironment")
+    texture.image = bpy.data.images.load(os.path.abspath(path))
+    texture.image.colorspace_settings.name = "Linear"
+    texture.interpolation, texture.projection = "Closest", "EQUIRECTANGULAR"
+    background = nodes.new("ShaderNodeBackground")
+    background.inputs["Strength"].default_value = strength
+    out = nodes.new("ShaderNodeOutputWorld")
+    links.new(coordinates.outputs["Generated"], mapping.inputs["Vector"])
+    links.new(mapping.outputs["Vector"], texture.inputs["Vector"])
+    links.new(texture.outputs["Color"], background.inputs["Color"])
+    links.new(background.outputs["Background"], out.inputs["Surface"])
+
+
 def build_scene(description, scale):
     bpy.ops.wm.read_factory_settings(use_empty=True)
     scene = bpy.context.scene
-    vertices, triangles, library = read_obj(description["mesh"])
-    vertices = [[scale * c for c in v] for v in vertices]
-    library_materials = read_mtl(library) if library else {}
-    names = sorted({name for _, name in triangles}, key=lambda n: (n is None, n or ""))
-    mesh = bpy.data.meshes.new("mesh")
-    mesh.from_pydata(vertices, [], [corners for corners, _ in triangles])
-    for name in names:
-        values = library_materials.get(name, {"kd": (0.5, 0.5, 0.5), "ke": (0.0, 0.0, 0.0)})
-        mesh.materials.append(make_material(name or "default", values["kd"], values["ke"]))
-    for polygon, (_, name) in zip(mesh.polygons, triangles):
-        polygon.material_index = names.index(name)
-        polygon.use_smooth = False
-    mesh.update()
-    scene.collection.objects.link(bpy.data.objects.new("mesh", mesh))
+    for path in description["meshes"]:
+        (add_gltf if path.lower().endswith((".gltf", ".glb")) else add_obj)(scene, path, scale)
+    if description["quads"]:
+        add_quads(scene, description["quads"], description["materials"], scale)
 
     # Pinhole camera: Blender's looks along its local -z with +y up and +x right,
     # ours along forward with right = forward x up, the same right-handed frame.
@@ -202,11 +357,7 @@ def build_scene(description, scale):
     scene.collection.objects.link(camera_object)
     scene.camera = camera_object
 
-    # Rays that leave the box see black, as ours (no background).
-    world = bpy.data.worlds.new("world")
-    world.use_nodes = False
-    world.color = (0.0, 0.0, 0.0)
-    scene.world = world
+    set_world(scene, description["environment"])
     return scene
 
 
@@ -307,6 +458,8 @@ def main():
                         help="Blender units per scene unit (default: scene in mm, Blender in m)")
     parser.add_argument("--sample-offset", type=int, default=0,
                         help="samples to skip: 1 skips the first, which Cycles puts at every pixel's centre")
+    parser.add_argument("--seed", type=int, default=0, help="Cycles' seed (another one: an independent image)")
+    parser.add_argument("--last-only", action="store_true", help="render only the last checkpoint, SPP")
     a = parser.parse_args(argv)
     description = read_scene(a.scene)
     width, height = (a.size, a.size) if a.size > 0 else description["size"]
@@ -315,12 +468,13 @@ def main():
     scene = build_scene(description, a.scale)
     configure(scene, width, height, a.threads)
     scene.cycles.sample_offset = a.sample_offset
+    scene.cycles.seed = a.seed
     method = "cycles" if a.sample_offset == 0 else "cycles-offset%d" % a.sample_offset
 
     # A 1-sample warm-up render first (not recorded), so no checkpoint pays for
     # loading the kernels; then every checkpoint is a fresh render of that many samples.
     rows = ["scene,method,threads,spp,seconds,image"]
-    checkpoints = [1 << k for k in range(31) if (1 << k) <= a.spp]
+    checkpoints = [a.spp] if a.last_only else [1 << k for k in range(31) if (1 << k) <= a.spp]
     for index, spp in enumerate([1] + checkpoints):
         scene.cycles.samples = spp
         exr = os.path.join(a.out, "cycles-t%d-spp%d.exr" % (a.threads, spp))

@@ -6,12 +6,15 @@
 # Cycles' own render time from its log (--debug-cycles).
 #
 # SAMPLE_OFFSET (default 0) skips Cycles' first samples: 1 leaves out sample 0, which
-# Cycles puts at every pixel's centre (bench/README.md, "Cycles side by side").
+# Cycles puts at every pixel's centre (bench/README.md, "Cycles side by side"). Words
+# after it go to cycles_render.py as they are (bench/cycles/agree.sh: --seed, --scale,
+# --last-only).
 #
-#   bash bench/cycles/run.sh SCENE SIZE SPP THREADS OUT [SAMPLE_OFFSET]
+#   bash bench/cycles/run.sh SCENE SIZE SPP THREADS OUT [SAMPLE_OFFSET [CYCLES_RENDER_OPTION...]]
 set -u
-if [ $# -lt 5 ] || [ $# -gt 6 ]; then echo "usage: bench/cycles/run.sh SCENE SIZE SPP THREADS OUT [SAMPLE_OFFSET]" >&2; exit 2; fi
+if [ $# -lt 5 ]; then echo "usage: bench/cycles/run.sh SCENE SIZE SPP THREADS OUT [SAMPLE_OFFSET [CYCLES_RENDER_OPTION...]]" >&2; exit 2; fi
 scene=$1 size=$2 spp=$3 threads=$4 out=$5 offset=${6:-0}
+shift $(($# < 6 ? $# : 6))
 here=$(dirname "$0")
 command -v blender >/dev/null 2>&1 || { echo "bench-cycles: blender is not installed (sudo apt-get install -y blender)" >&2; exit 1; }
 mkdir -p "$out" || exit 1
@@ -21,7 +24,7 @@ for t in ${threads//,/ }; do
     log="$out/blender-t$t.log"
     blender -b --factory-startup -noaudio --debug-cycles --python-exit-code 2 -t "$t" \
         -P "$here/cycles_render.py" -- --scene "$scene" --spp "$spp" --threads "$t" --size "$size" --out "$out" \
-        --sample-offset "$offset" \
+        --sample-offset "$offset" "$@" \
         >"$log" 2>&1
     rc=$?
     grep '^cycles_render:' "$log" >&2
