@@ -21,11 +21,13 @@ mkdir -p "$dir" || exit 1
 size=$(awk '$1 == "film" { print $2 }' "$scene")
 [ -n "$size" ] || { echo "bench-cycles-agree: $scene has no film line" >&2; exit 2; }
 for seed in 0 1; do
-    # The scenes are in metres: --scale 1 (cycles_render.py says why the scale matters).
+    # --scale 0.1: the scenes' metres as Blender decimetres, so that Cycles samples the
+    # lamp's triangles by area, as ours (its solid-angle sampling is darker; cycles_render.py
+    # and bench/README.md say why the scale decides).
     # Sample offset 1: Cycles' sample 0 sits at every pixel's centre, a bias of about
     # 1/SPP where an edge crosses a pixel, which the noiseless sky's horizon shows.
     bash "$here/run.sh" "$scene" "$size" "$spp" "$threads" "$dir/cycles-seed$seed" 1 \
-        --seed "$seed" --scale 1 --last-only --name "$name" || exit 1
+        --seed "$seed" --scale 0.1 --last-only --name "$name" || exit 1
 done
 for seed in 1 2; do
     "$render" "$scene" --spp "$spp" --seed "$seed" --threads "$threads" -o "$dir/ours-seed$seed.pfm" || exit 1

@@ -157,18 +157,17 @@ def read_obj(path):
     return vertices, uvs, triangles, library
 
 
-# An image of ours as an Image Texture node on the mesh's UV map, repeating. Data maps:
-# Non-Color, bilinear, as ours at the finest level (the scenes' maps are magnified).
-# Colour maps: sRGB, nearest texel. Cycles keeps an 8-bit sRGB image as bytes and decodes
-# after interpolating (NODE_IMAGE_COMPRESS_AS_SRGB in its svm_image.h), ours decodes each
-# texel and interpolates linear values; between two texels Cycles' bilinear is darker,
-# 2-5% along every checker edge here. Its nearest texel has the mean of our bilinear
-# over any texel boundary, so the block means agree (bench/README.md).
+# An image of ours as an Image Texture node on the mesh's UV map: colour maps sRGB, data
+# maps Non-Color, bilinear (ours at the finest level: the scenes' maps are magnified),
+# repeating. Cycles keeps an 8-bit sRGB image as bytes and decodes after interpolating
+# (NODE_IMAGE_COMPRESS_AS_SRGB, kernel/svm/image.h), ours decodes each texel first: the
+# same on a smooth map, darker in Cycles between two very different texels
+# (bench/README.md).
 def image_node(nodes, path, colour):
     node = nodes.new("ShaderNodeTexImage")
     node.image = bpy.data.images.load(os.path.abspath(path), check_existing=True)
     node.image.colorspace_settings.name = "sRGB" if colour else "Non-Color"
-    node.interpolation, node.extension = "Closest" if colour else "Linear", "REPEAT"
+    node.interpolation, node.extension = "Linear", "REPEAT"
     return node
 
 

@@ -4,8 +4,8 @@
 #
 #   python3 bench/cycles/make_scenes.py
 #
-# scenes/cycles-textured.*: an OBJ floor with a colour map (checker times gradients in u
-# and v, so a flipped axis shows) and a normal map (domes, so a flipped green channel
+# scenes/cycles-textured.*: an OBJ floor with a colour map (a smooth checker, red
+# varying with u and blue with v, so a flipped axis shows) and a normal map (domes, so a flipped green channel
 # lights them from the other side), a panel cut out by an alpha mask, a lamp.
 # scenes/cycles-metal.*: a glTF rough metal sphere and box on a diffuse floor under an
 # equirectangular sky with an off-centre sun and a warm side (an asymmetric map, so a
@@ -52,27 +52,31 @@ def write_hdr(path, width, height, radiance):
                 f.write(bytes([int(c * scale) for c in rgb] + [exponent + 128]))
 
 
-# Colour map, 128 x 128: an 8 x 8 checker of 16-texel squares, red growing with u, blue
-# with v (image rows count down from v = 1).
+# Colour map, 128 x 128: a smooth 4 x 4 checker (a product of sines), its red a sine of u
+# and its blue a sine of v, so a flipped axis shows (v counts up from the bottom row).
+# Smooth and seamless, because at a hard edge or a wrap seam the renderers' filters
+# differ: Cycles interpolates 8-bit sRGB texels before decoding them (bench/README.md),
+# ours after.
 def checker(x, y):
     u, v = (x + 0.5) / 128, 1.0 - (y + 0.5) / 128
-    dark = ((x // 16) + (y // 16)) % 2
-    base = 0.35 if dark else 0.9
-    return (int(255 * base * (0.3 + 0.7 * u)), int(255 * base * 0.6), int(255 * base * (0.3 + 0.7 * v)))
+    base = 0.62 + 0.3 * math.sin(2.0 * math.pi * 4 * u) * math.sin(2.0 * math.pi * 4 * v)
+    red, blue = 0.6 + 0.35 * math.sin(2.0 * math.pi * u), 0.6 + 0.35 * math.sin(2.0 * math.pi * v)
+    return (int(255 * base * red), int(255 * base * 0.6), int(255 * base * blue))
 
 
-# Normal map, 128 x 128: a 4 x 4 grid of domes tilting up to 20 degrees, OpenGL
-# convention: +x red toward +u, +y green toward +v. The camera and the lamp stay more
-# than 20 degrees above the floor, so neither sees a normal turned away from it: there
-# the renderers differ (ours |cos| against the shading normal, Cycles 0 for the light
-# and a normal bent toward the viewer, bench/README.md).
+# Normal map, 128 x 128: a 4 x 4 grid of domes, the normal tilting outward by up to 15
+# degrees (0 at each dome's centre and rim), OpenGL convention: +x red toward +u, +y green
+# toward +v. The camera and the lamp stay more than 20 degrees above the floor, so
+# neither sees a normal turned away from it: there the renderers differ (ours |cos|
+# against the shading normal, Cycles 0 for the light and a normal bent toward the
+# viewer, bench/README.md).
 def domes(x, y):
     u, v = (x + 0.5) / 128, 1.0 - (y + 0.5) / 128
     cu, cv = (u * 4) % 1.0 - 0.5, (v * 4) % 1.0 - 0.5
     r = math.hypot(cu, cv)
     n = (0.0, 0.0, 1.0)
     if r < 0.4:
-        tilt = math.radians(20.0) * r / 0.4
+        tilt = math.radians(15.0) * math.sin(math.pi * r / 0.4)
         n = (math.sin(tilt) * cu / max(r, 1e-9), math.sin(tilt) * cv / max(r, 1e-9), math.cos(tilt))
     return tuple(int(round(255 * (0.5 * c + 0.5))) for c in n)
 
