@@ -177,6 +177,15 @@ cp "$scenes/gltf-boxes.gltf" . && printf 'camera eye 0 1 5 target 0 0.5 0\nmesh 
 "$render" gltf-mesh.scene --spp 1 --width 8 --height 8 -o gm.png --quiet 2>stderr.txt
 if [ -s gm.png ] && ! grep -q warning stderr.txt; then ok; else bad "glTF mesh line: $(cat stderr.txt)"; fi
 
+# make bench-cycles-agree's scenes (bench/README.md) load and render without a warning, on 1
+# and 2 threads alike: the textured OBJ (colour, normal and alpha maps) and the glTF metals
+# under an HDR environment.
+for name in cycles-textured cycles-metal; do
+    "$render" "$scenes/$name.scene" --spp 1 --width 16 --height 16 --threads 1 -o c1.pfm --quiet 2>stderr.txt
+    "$render" "$scenes/$name.scene" --spp 1 --width 16 --height 16 --threads 2 --tile 5 -o c2.pfm --quiet 2>/dev/null
+    if [ -s c1.pfm ] && cmp -s c1.pfm c2.pfm && ! grep -q warning stderr.txt; then ok; else bad "$name.scene: $(cat stderr.txt)"; fi
+done
+
 # Bit-identical for any thread count and tile size.
 "$render" cornell-area-spheres --spp 3 --width 32 --height 32 --threads 1 -o t1.pfm --quiet 2>/dev/null
 "$render" cornell-area-spheres --spp 3 --width 32 --height 32 --threads 2 --tile 5 -o t2.pfm --quiet 2>/dev/null
