@@ -1,17 +1,20 @@
-# Renders a scene of ours with Blender Cycles on the CPU, at spp 1, 2, 4, ..., N, for
-# bench/cycles/run.sh (make bench-cycles): the .scene file's camera and film, its OBJ
-# mesh and MTL materials, as Cycles settings that match our renderer (bench/README.md,
+# Renders a scene of ours with Blender Cycles on the CPU, at spp 1, 2, 4, ..., N (or N
+# alone), for bench/cycles/run.sh (make bench-cycles, make bench-cycles-agree): the .scene
+# file's camera, film and environment, its OBJ meshes with their MTL materials and maps,
+# glTF meshes and quads, as Cycles settings that match our renderer (bench/README.md,
 # "Cycles side by side"). Writes OUT/cycles-tT-sppN.pfm and OUT/cycles-tT.csv, the
-# rows bench/converge --peer reads. Runs inside Blender, whose Python has no numpy:
+# rows bench/converge --peer reads. Runs inside Blender, whose Python needs numpy only
+# for a glTF file (Blender's importer):
 #
 #   blender -b --factory-startup -noaudio --debug-cycles -t T -P bench/cycles/cycles_render.py -- \
 #       --scene scenes/cornell-box.scene --spp 64 --threads T --out out/cycles [--size 512]
 #
 # (--debug-cycles makes Cycles log its render time, which this script reads.)
 #
-# The scene is built from the files here rather than with Blender's OBJ importer, so no
-# axis conversion happens: Blender's world axes are used as ours (both right-handed,
-# and which way is up does not matter without a sky).
+# OBJ scenes are built from the files here rather than with Blender's OBJ importer, so no
+# axis conversion happens: Blender's world axes are used as ours (both right-handed). Up
+# matters only for a sky: set_world turns our +Y-up directions into Blender's +Z-up ones
+# for the environment, and add_gltf undoes the glTF importer's conversion.
 import argparse
 import array
 import math
