@@ -105,7 +105,7 @@ TEST_CASE("sobol: unscrambled dimensions 0 and 1 are the Sobol sequence") {
     CHECK(sobol::reverseBits(1u) == 0x80000000u);
     CHECK(sobol::reverseBits(0x12345678u) == 0x1e6a2c48u);
     // The byte tables against the matrix product column by column, and the shortcut
-    // for scrambled dimension 0 against its definition.
+    // for scrambled dimensions 0 and 1 against their definition.
     Rng rng(1, 2, 3);
     for (int n = 0; n < 1000; ++n) {
         const uint32_t i = rng.nextU32(), seed = rng.nextU32();
@@ -114,6 +114,7 @@ TEST_CASE("sobol: unscrambled dimensions 0 and 1 are the Sobol sequence") {
             if ((i >> j) & 1u) product ^= column;
         CHECK(sobol::dimension1(i) == product);
         CHECK(sobol::scrambledDimension0(i, seed) == sobol::nestedUniformScramble(sobol::dimension0(i), seed));
+        CHECK(sobol::scrambledDimension1(i, seed) == sobol::nestedUniformScramble(sobol::dimension1(i), seed));
     }
     // A nested uniform scramble is a bijection that keeps every prefix of leading bits
     // a function of the same prefix: intervals [j 2^-k, (j+1) 2^-k) map onto such intervals.

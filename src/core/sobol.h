@@ -19,7 +19,7 @@
 namespace rt {
 namespace sobol {
 
-inline uint32_t reverseBits(uint32_t x) {
+constexpr uint32_t reverseBits(uint32_t x) {
     x = ((x & 0xaaaaaaaau) >> 1) | ((x & 0x55555555u) << 1);
     x = ((x & 0xccccccccu) >> 2) | ((x & 0x33333333u) << 2);
     x = ((x & 0xf0f0f0f0u) >> 4) | ((x & 0x0f0f0f0fu) << 4);
@@ -32,9 +32,11 @@ inline uint32_t dimension0(uint32_t i) { return reverseBits(i); }
 // Dimension 1's generator matrix, the Pascal matrix mod 2: column j is v_j, with
 // v_0 = 2^31 and v_{j+1} = v_j ^ (v_j >> 1) (row r of column j holds C(j, r) mod 2).
 // Computed at compile time as one 256-entry table per byte of the index: entry
-// [b][k] is the xor of the columns 8b + (set bits of k).
+// [b][k] is the xor of the columns 8b + (set bits of k), each with its bits reversed
+// (reversal is linear over xor): the scramble works on the reversed bits, so the
+// table saves it a reversal per draw.
 struct PascalByteTable {
-    uint32_t xorOfColumns[4][256];
+    uint32_t xorOfReversedColumns[4][256];
 };
 
 constexpr PascalByteTable makePascalByteTable() {
@@ -43,23 +45,26 @@ constexpr PascalByteTable makePascalByteTable() {
     for (int b = 0; b < 4; ++b) {
         uint32_t columns[8] = {};
         for (uint32_t& c : columns) {
-            c = column;
+            c = reverseBits(column);
             column ^= column >> 1;
         }
         for (int k = 0; k < 256; ++k)
             for (int bit = 0; bit < 8; ++bit)
-                if ((k >> bit) & 1) t.xorOfColumns[b][k] ^= columns[bit];
+                if ((k >> bit) & 1) t.xorOfReversedColumns[b][k] ^= columns[bit];
     }
     return t;
 }
 
 inline constexpr PascalByteTable kPascalByteTable = makePascalByteTable();
 
-// Dimension 1: the Pascal matrix times the bits of i, a byte at a time.
-inline uint32_t dimension1(uint32_t i) {
-    const auto& t = kPascalByteTable.xorOfColumns;
+// reverseBits(dimension1(i)): the Pascal matrix times the bits of i, a byte at a time.
+inline uint32_t reversedDimension1(uint32_t i) {
+    const auto& t = kPascalByteTable.xorOfReversedColumns;
     return t[0][i & 0xffu] ^ t[1][(i >> 8) & 0xffu] ^ t[2][(i >> 16) & 0xffu] ^ t[3][i >> 24];
 }
+
+// Dimension 1 as a 32-bit binary fraction.
+inline uint32_t dimension1(uint32_t i) { return reverseBits(reversedDimension1(i)); }
 
 // Burley 2020's improved Laine-Karras style hash in which every output bit depends
 // only on the same and lower input bits (adding, and xor with a product by an even
@@ -83,6 +88,11 @@ inline uint32_t nestedUniformScramble(uint32_t x, uint32_t seed) {
 
 // nestedUniformScramble(dimension0(i), seed), the reversals that cancel left out.
 inline uint32_t scrambledDimension0(uint32_t i, uint32_t seed) { return reverseBits(laineKarrasPermutation(i, seed)); }
+
+// nestedUniformScramble(dimension1(i), seed), from the reversed table: one reversal, not two.
+inline uint32_t scrambledDimension1(uint32_t i, uint32_t seed) {
+    return reverseBits(laineKarrasPermutation(reversedDimension1(i), seed));
+}
 
 // A 32-bit binary fraction as a float in [0, 1): the top 24 bits, exactly.
 inline float toUnitFloat(uint32_t x) { return float(x >> 8) * 0x1p-24f; }
@@ -109,7 +119,7 @@ public:
         const uint64_t seeds = pairSeeds();
         const uint32_t i = shuffledIndex(seeds);
         const uint32_t x = sobol::scrambledDimension0(i, uint32_t(seeds >> 32));
-        const uint32_t y = sobol::nestedUniformScramble(sobol::dimension1(i), uint32_t(mix64(seeds)));
+        const uint32_t y = sobol::scrambledDimension1(i, uint32_t(mix64(seeds)));
         return Vec2(sobol::toUnitFloat(x), sobol::toUnitFloat(y));
     }
 
