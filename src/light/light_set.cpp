@@ -168,9 +168,9 @@ LightSet::LightSet(const Scene& scene, LightSelection selection, TriangleSamplin
             Light light{Kind::Area, prim};
             light.area = area;
             if (prim < scene.triangles.size()) {
-                const Triangle& tri = scene.triangles[prim];
-                const Vec3& p0 = scene.positions[tri.v[0]];
-                light.normal = glm::normalize(glm::cross(scene.positions[tri.v[1]] - p0, scene.positions[tri.v[2]] - p0));
+                light.triangle = triangleGeometry(prim);
+                const Vec3* p = light.triangle.p;
+                light.normal = glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
             }
             lights_.push_back(light);
             power.push_back(phi);
@@ -423,17 +423,14 @@ bool LightSet::sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample
     uint32_t mat;
     float solidAnglePdf = 0.0f;  // > 0: sampled uniformly in solid angle, this density
     if (light.index < scene_.triangles.size()) {
-        const Triangle& tri = scene_.triangles[light.index];
-        const Vec3& p0 = scene_.positions[tri.v[0]];
-        const Vec3& p1 = scene_.positions[tri.v[1]];
-        const Vec3& p2 = scene_.positions[tri.v[2]];
+        const Vec3 &p0 = light.triangle.p[0], &p1 = light.triangle.p[1], &p2 = light.triangle.p[2];
         n = light.normal;
-        mat = tri.material;
+        mat = scene_.triangles[light.index].material;
         // A one-sided emitter seen from behind gives nothing: skip the sampling.
         if (!scene_.materials[mat].twoSidedEmission && !(glm::dot(n, p - p0) > 0.0f)) return false;
         // Uniform in solid angle where that is stable (light/spherical_triangle.h), else
         // uniform in area; pdfArea makes the same choice from the same point.
-        const float omega = sphericalSolidAngle(light.index, p);
+        const float omega = sphericalSolidAngle(light.triangle, p);
         Vec3 b;
         if (omega > 0.0f) {
             if (!sampleSphericalTriangle(p, p0, p1, p2, omega, u, b)) return false;
@@ -469,14 +466,23 @@ bool LightSet::sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample
     return true;
 }
 
-float LightSet::sphericalSolidAngle(uint32_t prim, const Vec3& p) const {
-    if (triangleSampling_ == TriangleSampling::Area || prim >= scene_.triangles.size()) return 0.0f;
+LightSet::TriangleGeometry LightSet::triangleGeometry(uint32_t prim) const {
     const Triangle& tri = scene_.triangles[prim];
     const Vec3 &p0 = scene_.positions[tri.v[0]], &p1 = scene_.positions[tri.v[1]], &p2 = scene_.positions[tri.v[2]];
+    return {{p0, p1, p2}, triangleCentroid(p0, p1, p2), doubledAreaNormal(p0, p1, p2)};
+}
+
+float LightSet::sphericalSolidAngle(uint32_t prim, const Vec3& p) const {
+    if (triangleSampling_ == TriangleSampling::Area || prim >= scene_.triangles.size()) return 0.0f;
+    return sphericalSolidAngle(triangleGeometry(prim), p);
+}
+
+float LightSet::sphericalSolidAngle(const TriangleGeometry& triangle, const Vec3& p) const {
+    if (triangleSampling_ == TriangleSampling::Area) return 0.0f;
     if (triangleSampling_ == TriangleSampling::Adaptive &&
-        !nearEnoughForSphericalSampling(p, p0, p1, p2, kAdaptiveMinSolidAngle))
+        !nearEnoughForSphericalSampling(p, triangle.centroid, triangle.doubledAreaNormal, kAdaptiveMinSolidAngle))
         return 0.0f;
-    const float omega = triangleSolidAngle(p, p0, p1, p2);
+    const float omega = triangleSolidAngle(p, triangle.p[0], triangle.p[1], triangle.p[2]);
     return useSphericalSampling(omega) ? omega : 0.0f;
 }
 

@@ -108,6 +108,12 @@ public:
 
 private:
     enum class Kind : uint8_t { Area, Point, Directional, Background };
+    // What sampling a triangle light reads of its triangle: the corners, and the centroid
+    // and (p1 - p0) x (p2 - p0) of the first test of solid-angle sampling.
+    struct TriangleGeometry {
+        Vec3 p[3];
+        Vec3 centroid, doubledAreaNormal;
+    };
     struct Light {
         Kind kind;
         uint32_t index;  // primitive id, or index into the scene's point/directional lists
@@ -116,7 +122,10 @@ private:
         // they do not apply).
         Vec3 normal{0.0f};
         float area = 0.0f;
+        TriangleGeometry triangle{};  // a triangle light's, kept: read without the vertex indices
     };
+    TriangleGeometry triangleGeometry(uint32_t prim) const;
+    float sphericalSolidAngle(const TriangleGeometry& triangle, const Vec3& p) const;
 
     bool sampleArea(const Light& light, const Vec3& p, Vec2 u, LightSample& out) const;
     float pickProbability(size_t i) const;

@@ -46,11 +46,22 @@ inline float triangleSolidAngle(const Vec3& p, const Vec3& p0, const Vec3& p1, c
 // triangle seen from p, estimated as |N . d| / (2 |d|^3) (N the triangle's normal of length
 // twice its area, d from p to the centroid: area x cosine / distance^2), is at least
 // minSolidAngle. Far triangles fail it before their solid angle is computed.
+// Here with the triangle's centroid and N given (a light's, computed once).
+inline bool nearEnoughForSphericalSampling(const Vec3& p, const Vec3& centroid, const Vec3& doubledAreaNormal,
+                                           float minSolidAngle) {
+    const Vec3 d = centroid - p;
+    const float nd = glm::dot(doubledAreaNormal, d), dd = glm::dot(d, d);
+    return nd * nd >= 4.0f * minSolidAngle * minSolidAngle * (dd * dd * dd);
+}
+
+// The centroid and N of triangle (p0, p1, p2), as the test above takes them.
+inline Vec3 triangleCentroid(const Vec3& p0, const Vec3& p1, const Vec3& p2) { return (p0 + p1 + p2) * (1.0f / 3.0f); }
+inline Vec3 doubledAreaNormal(const Vec3& p0, const Vec3& p1, const Vec3& p2) { return glm::cross(p1 - p0, p2 - p0); }
+
 inline bool nearEnoughForSphericalSampling(const Vec3& p, const Vec3& p0, const Vec3& p1, const Vec3& p2,
                                            float minSolidAngle) {
-    const Vec3 d = (p0 + p1 + p2) * (1.0f / 3.0f) - p;
-    const float nd = glm::dot(glm::cross(p1 - p0, p2 - p0), d), dd = glm::dot(d, d);
-    return nd * nd >= 4.0f * minSolidAngle * minSolidAngle * (dd * dd * dd);
+    return nearEnoughForSphericalSampling(p, triangleCentroid(p0, p1, p2), doubledAreaNormal(p0, p1, p2),
+                                          minSolidAngle);
 }
 
 // Whether a triangle of solid angle omega (triangleSolidAngle) is sampled spherically.
