@@ -3,7 +3,7 @@
 // in the same order as platform/cpu.h reports it:
 //   RT_SIMD_SCALAR -> 1 (plain C++, whatever the target allows)
 //   AVX-512F -> 16,  AVX2 -> 8,  SSE4.1 -> 4,  NEON (AArch64) -> 4,  otherwise 1.
-// This header and the simd_*.h files it picks are the only ones that include
+// This header, the simd_*.h files it picks and bits.h are the only ones that include
 // intrinsics headers; kernels are written once over vfloat and vmask.
 //
 // Every implementation gives these exact semantics (IEEE single precision, round

@@ -104,6 +104,7 @@ TEST_CASE("sobol: unscrambled dimensions 0 and 1 are the Sobol sequence") {
     }
     CHECK(sobol::reverseBits(1u) == 0x80000000u);
     CHECK(sobol::reverseBits(0x12345678u) == 0x1e6a2c48u);
+    static_assert(sobol::reverseBits(0x12345678u) == 0x1e6a2c48u, "the constant-expression form");
     // The byte tables against the matrix product column by column, and the shortcut
     // for scrambled dimensions 0 and 1 against their definition.
     Rng rng(1, 2, 3);
@@ -113,6 +114,9 @@ TEST_CASE("sobol: unscrambled dimensions 0 and 1 are the Sobol sequence") {
         for (int j = 0; j < 32; ++j, column ^= column >> 1)
             if ((i >> j) & 1u) product ^= column;
         CHECK(sobol::dimension1(i) == product);
+        uint32_t reversed = 0;  // the run-time reversal (an instruction on some targets) bit by bit
+        for (int j = 0; j < 32; ++j) reversed |= ((i >> j) & 1u) << (31 - j);
+        CHECK(sobol::reverseBits(i) == reversed);
         CHECK(sobol::scrambledDimension0(i, seed) == sobol::nestedUniformScramble(sobol::dimension0(i), seed));
         CHECK(sobol::scrambledDimension1(i, seed) == sobol::nestedUniformScramble(sobol::dimension1(i), seed));
     }

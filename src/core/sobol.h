@@ -15,16 +15,12 @@
 
 #include "core/math.h"
 #include "core/rng.h"
+#include "platform/bits.h"
 
 namespace rt {
 namespace sobol {
 
-constexpr uint32_t reverseBits(uint32_t x) {
-    x = ((x & 0xaaaaaaaau) >> 1) | ((x & 0x55555555u) << 1);
-    x = ((x & 0xccccccccu) >> 2) | ((x & 0x33333333u) << 2);
-    x = ((x & 0xf0f0f0f0u) >> 4) | ((x & 0x0f0f0f0fu) << 4);
-    return __builtin_bswap32(x);
-}
+using platform::reverseBits;
 
 // Dimension 0 as a 32-bit binary fraction: the bits of i mirrored about the point.
 inline uint32_t dimension0(uint32_t i) { return reverseBits(i); }
