@@ -34,8 +34,12 @@ SurfacePoint triangleSurface(const Scene& scene, const Hit& hit) {
     const float longestEdge = std::sqrt(maxOf(glm::dot(e0, e0), maxOf(glm::dot(e1, e1), glm::dot(e2, e2))));
     sp.pError = errorGamma(7) * (glm::abs(b0 * p0) + glm::abs(hit.u * p1) + glm::abs(hit.v * p2)) +
                 Vec3(errorGamma(2) * longestEdge);
-    sp.ng = glm::normalize(glm::cross(p1 - p0, p2 - p0));
-    sp.ns = sp.ng;
+    // From a local, not copied back out of sp: that 8-byte load straddled the two stores
+    // just made of ng and waited for them (a failed store-to-load forwarding, 11% of
+    // this function's time on cornell).
+    const Vec3 ng = glm::normalize(glm::cross(p1 - p0, p2 - p0));
+    sp.ng = ng;
+    sp.ns = ng;
     const NormalIndices& ni = scene.normalIndices(hit.prim);
     if (ni[0] != kNoNormal) {
         const Vec3 n = b0 * unpackNormal(scene.normals[ni[0]]) + hit.u * unpackNormal(scene.normals[ni[1]]) +
