@@ -386,8 +386,10 @@ TEST_CASE("glTF: material factors, the default material, emissive strength, text
     CHECK(s.uvs[s.uvIndices(3)[1]] == Vec2(1.0f, 1.0f));
     CHECK(s.uvs[s.uvIndices(3)[2]] == Vec2(0.0f, 0.0f));
     CHECK(!hasWarning(warnings, "metallicRoughnessTexture"));
-    for (const char* w : {"a normalTexture scale other than 1 is not supported",
-                          "occlusionTexture is not supported", "alphaCutoff 0.3 is not supported",
+    CHECK(factors.textures.normalScale == 0.5f);  // the file's scale (tests/normal_map_test.cpp: its effect)
+    CHECK(materialOf(2).textures.normalScale == 1.0f);
+    CHECK(!hasWarning(warnings, "normalTexture"));
+    for (const char* w : {"occlusionTexture is not supported", "alphaCutoff 0.3 is not supported",
                           "alphaMode BLEND is not supported", "constant alpha below 0.5 are all cut out"})
         CHECK_MESSAGE(hasWarning(warnings, w), w);
 }

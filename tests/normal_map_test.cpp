@@ -138,6 +138,14 @@ TEST_CASE("normal maps: decoded linear, the tangent frame from dp/du and dp/dv, 
     dir.write("mirror.mtl", "newmtl n\nKd 0.5 0.5 0.5\nnorm -s -1 1 1 tilt.png\n");
     const Scene mirrored = loadQuad(dir.write("mq.obj", quadObj("mirror.mtl", "n")));
     checkNormal(normalAt(mirrored, 0.2f, 0.3f), Vec3(-t.x, t.y, t.z));
+    // glTF's normalTexture.scale s: the map's tangent x and y times s (0: no tilt; -1: tilted the other way).
+    Scene scaled = loadQuad(dir.write("s.obj", quadObj("m.mtl", "n")));
+    const Vec3 c = Vec3(2.0f * kTilt[0] / 255.0f - 1.0f, 2.0f * kTilt[1] / 255.0f - 1.0f, 2.0f * kTilt[2] / 255.0f - 1.0f);
+    for (const float k : {0.5f, 0.0f, -1.0f, 3.0f}) {
+        CAPTURE(k);
+        scaled.materials[scaled.triangles[0].material].textures.normalScale = k;
+        checkNormal(normalAt(scaled, 0.2f, 0.3f), glm::normalize(Vec3(k * c.x, k * c.y, c.z)));
+    }
 }
 
 TEST_CASE("normal maps: a constant tilt renders as the same normal given by vn; a flat map as none") {

@@ -125,7 +125,8 @@ GltfMaterial GltfMaterials::make(int material) {
         normal.texCoord = g.normalTexture.texCoord;
         normal.extensions = g.normalTexture.extensions;
         m.textures.normal = texture(normal, TextureUse::Normal, where + ".normalTexture");
-        if (g.normalTexture.scale != 1.0) warnOnce("a normalTexture scale other than 1 is not supported; 1 is used");
+        // The map's tangent x and y times scale (spec 3.9.3); a negative one flips them.
+        m.textures.normalScale = factor({g.normalTexture.scale}, 1, -1.0e6, 1.0e6, where + ".normalTexture.scale")[0];
     }
     if (pbr.metallicRoughnessTexture.index >= 0) {
         // One linear image, roughness in its green channel and metalness in its blue, each

@@ -55,6 +55,7 @@ void addToFingerprint(Fingerprint& fp, const Scene& s) {
     if (!s.textures.empty() || !s.uvs.empty()) {  // untextured scenes keep their fingerprints
         for (const Material& m : s.materials) {
             fp.add(m.textures.bumpMultiplier);
+            fp.add(m.textures.normalScale);
             for (const TextureRef* ref : m.textures.refs()) {
                 fp.add(ref->texture);
                 fp.add(ref->scale.x);

@@ -83,11 +83,13 @@ struct TextureRef {
 // roughness and metallic: MTL's map_Pr and map_Pm, glTF's metallicRoughnessTexture; the
 // MTL loader takes a constant that is not given as 1); -s/-o change where a map is read,
 // not its values. map_d cuts the surface out where its value is below kAlphaCutoff.
-// normal (norm) and bump (bump, map_bump, a height times bumpMultiplier, -bm) perturb the
-// shading normal (scene/texture_shading.h, perturbedNormal).
+// normal (norm; its tangent x and y times normalScale, glTF's normalTexture.scale) and bump
+// (bump, map_bump, a height times bumpMultiplier, -bm) perturb the shading normal
+// (scene/texture_shading.h, perturbedNormal).
 struct MaterialTextures {
     TextureRef kd, ks, ns, ke, alpha, normal, bump, roughness, metallic;
     float bumpMultiplier = 1.0f;
+    float normalScale = 1.0f;
 
     // Every reference, for the code that renumbers or hashes them all.
     std::array<TextureRef*, 9> refs() { return {&kd, &ks, &ns, &ke, &alpha, &normal, &bump, &roughness, &metallic}; }

@@ -62,8 +62,9 @@ Vec3 tangentPart(const Vec3& v, const Vec3& n) { return v - n * glm::dot(n, v); 
 
 // The normal map's normal (not normalised) in the frame of ns and the uv derivatives;
 // ns where they give no tangent.
-Vec3 normalMapped(const Scene& scene, const TextureRef& ref, Vec2 uv, float width, const Vec3& ns, Vec3 dpdu,
+Vec3 normalMapped(const Scene& scene, const MaterialTextures& maps, Vec2 uv, float width, const Vec3& ns, Vec3 dpdu,
                   Vec3 dpdv) {
+    const TextureRef& ref = maps.normal;
     // -s with a negative factor mirrors the map along that axis.
     if (ref.scale.x < 0.0f) dpdu = -dpdu;
     if (ref.scale.y < 0.0f) dpdv = -dpdv;
@@ -73,7 +74,7 @@ Vec3 normalMapped(const Scene& scene, const TextureRef& ref, Vec2 uv, float widt
     const Vec3 t = tangent / len;
     const Vec3 b = glm::dot(glm::cross(ns, t), dpdv) < 0.0f ? -glm::cross(ns, t) : glm::cross(ns, t);
     const Spectrum c = 2.0f * lookup(scene, ref, uv, width) - Spectrum(1.0f);
-    return c.x * t + c.y * b + c.z * ns;
+    return maps.normalScale * (c.x * t + c.y * b) + c.z * ns;
 }
 
 // The bump map's normal (not normalised) over the surface of ns and the uv derivatives.
@@ -173,7 +174,7 @@ Vec3 perturbedNormal(const Scene& scene, const Hit& hit, const SurfacePoint& sp,
     Vec3 dpdu, dpdv;
     if (!maps.perturbsNormal() || !uvDerivatives(scene, hit, dpdu, dpdv)) return sp.ns;
     Vec3 ns = sp.ns;
-    if (maps.normal.present()) ns = unitOr(normalMapped(scene, maps.normal, uv, uvWidth, ns, dpdu, dpdv), ns);
+    if (maps.normal.present()) ns = unitOr(normalMapped(scene, maps, uv, uvWidth, ns, dpdu, dpdv), ns);
     if (maps.bump.present()) ns = unitOr(bumped(scene, maps, uv, uvWidth, ns, dpdu, dpdv), ns);
     // As surfaceAt keeps an interpolated normal.
     return glm::dot(ns, sp.ng) < 0.0f ? -ns : ns;
