@@ -36,8 +36,21 @@ Span sourceSpan(int i, int halfSize, int size) {
 
 Texture::Texture(std::string path, TextureUse use, int width, int height, int channels, std::vector<float> texels)
     : path_(std::move(path)), use_(use), channels_(channels) {
-    levels_.push_back({width, height, std::move(texels)});
-    // A box-filtered pyramid down to 1 x 1, each level half the one before (rounded down).
+    levels_.push_back({width, height, std::move(texels), {}, nullptr});
+    buildPyramid(width, height);
+}
+
+Texture::Texture(std::string path, TextureUse use, int width, int height, int channels, std::vector<uint8_t> codes,
+                 const std::array<float, 256>& decode)
+    : path_(std::move(path)), use_(use), channels_(channels) {
+    levels_.push_back({width, height, {}, std::move(codes), decode.data()});
+    buildPyramid(width, height);
+}
+
+// A box-filtered pyramid below level 0 down to 1 x 1, each level half the one before
+// (rounded down).
+void Texture::buildPyramid(int width, int height) {
+    const int channels = channels_;
     while (levels_.back().width > 1 || levels_.back().height > 1) {
         const Level& fine = levels_.back();
         Level coarse;
@@ -52,8 +65,8 @@ Texture::Texture(std::string path, TextureUse use, int width, int height, int ch
                 float* out = &coarse.texels[(size_t(y) * coarse.width + x) * channels];
                 for (int j = 0; j < sy.count; ++j)
                     for (int i = 0; i < sx.count; ++i) {
-                        const float* in = &fine.texels[(size_t(sy.first + j) * fine.width + sx.first + i) * channels];
-                        for (int c = 0; c < channels; ++c) out[c] += weight * in[c];
+                        const size_t in = (size_t(sy.first + j) * fine.width + sx.first + i) * channels;
+                        for (int c = 0; c < channels; ++c) out[c] += weight * fine.value(in + c);
                     }
             }
         }
@@ -64,14 +77,14 @@ Texture::Texture(std::string path, TextureUse use, int width, int height, int ch
 
 size_t Texture::bytes() const {
     size_t sum = path_.capacity() + levels_.capacity() * sizeof(Level);
-    for (const Level& l : levels_) sum += l.texels.capacity() * sizeof(float);
+    for (const Level& l : levels_) sum += l.texels.capacity() * sizeof(float) + l.codes.capacity();
     return sum;
 }
 
 Spectrum Texture::texel(size_t level, int x, int y) const {
     const Level& l = levels_[level];
-    const float* t = &l.texels[(size_t(y) * l.width + x) * channels_];
-    return channels_ == 3 ? Spectrum(t[0], t[1], t[2]) : Spectrum(t[0]);
+    const size_t i = (size_t(y) * l.width + x) * channels_;
+    return channels_ == 3 ? Spectrum(l.value(i), l.value(i + 1), l.value(i + 2)) : Spectrum(l.value(i));
 }
 
 // (s, t) in texels of the level, t from the top; texel centres at half-integers.
@@ -82,8 +95,9 @@ Spectrum Texture::bilinear(const Level& level, float s, float t, bool clamp) con
     const auto at = [&](int x, int y) {
         x = clamp ? clampTo(x, level.width) : wrap(x, level.width);
         y = clamp ? clampTo(y, level.height) : wrap(y, level.height);
-        const float* p = &level.texels[(size_t(y) * level.width + x) * channels_];
-        return channels_ == 3 ? Spectrum(p[0], p[1], p[2]) : Spectrum(p[0]);
+        const size_t i = (size_t(y) * level.width + x) * channels_;
+        return channels_ == 3 ? Spectrum(level.value(i), level.value(i + 1), level.value(i + 2))
+                              : Spectrum(level.value(i));
     };
     return (1.0f - fy) * ((1.0f - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
            fy * ((1.0f - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));

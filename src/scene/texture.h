@@ -4,8 +4,9 @@
 //
 // Conventions: texture coordinates (u, v) as OBJ's vt: u = 0 the image's left edge, v = 0
 // its BOTTOM row, v = 1 its top; outside [0, 1] the image repeats (wrap), or with -clamp
-// on the edge texels continue. Texels are linear: colour images were decoded from sRGB at
-// load, data images (alpha, shininess, height, normals) were not. The footprint of a
+// on the edge texels continue. Texels are linear: colour images are decoded from sRGB,
+// data images (alpha, shininess, height, normals) are not; an 8-bit image is kept as its
+// codes and decoded by a table as it is read. The footprint of a
 // lookup is the width of the ray cone (integrator/ray_cone.h) in texture-coordinate
 // units; the mip level is log2 of that width in texels (Akenine-Moller et al. 2021, eq.
 // 34), trilinear between levels of a box-filtered pyramid, so a distant pattern renders
@@ -34,6 +35,11 @@ public:
     Texture() = default;
     // texels: width x height x channels (1 or 3) floats, row 0 the TOP of the image.
     Texture(std::string path, TextureUse use, int width, int height, int channels, std::vector<float> texels);
+    // The same from an 8-bit image's codes, each texel's value decode[code] (decode must
+    // outlive the texture: a static table). The image is kept as its codes, a quarter of
+    // the floats' bytes; the levels below it, as floats.
+    Texture(std::string path, TextureUse use, int width, int height, int channels, std::vector<uint8_t> codes,
+            const std::array<float, 256>& decode);
 
     const std::string& path() const { return path_; }
     TextureUse use() const { return use_; }
@@ -54,8 +60,12 @@ public:
 private:
     struct Level {
         int width = 0, height = 0;
-        std::vector<float> texels;  // channels_ per texel, row 0 the top
+        std::vector<float> texels;     // channels_ per texel, row 0 the top ...
+        std::vector<uint8_t> codes;    // ... or, for level 0 of an 8-bit image, their codes
+        const float* decode = nullptr; // and the value of each code
+        float value(size_t i) const { return decode ? decode[codes[i]] : texels[i]; }
     };
+    void buildPyramid(int width, int height);
     Spectrum bilinear(const Level& level, float s, float t, bool clamp) const;
 
     std::string path_;

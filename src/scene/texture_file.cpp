@@ -30,6 +30,16 @@ const std::array<float, 256>& srgbToLinear() {
     return table;
 }
 
+// Code / 255, for data, alpha and normal maps.
+const std::array<float, 256>& codeOver255() {
+    static const std::array<float, 256> table = [] {
+        std::array<float, 256> t{};
+        for (int i = 0; i < 256; ++i) t[size_t(i)] = float(i) * (1.0f / 255.0f);
+        return t;
+    }();
+    return table;
+}
+
 struct Decoded {
     int width = 0, height = 0, channels = 0;
     std::vector<unsigned char> bytes;
@@ -68,25 +78,23 @@ int channelsOf(TextureUse use) {
     return use == TextureUse::Colour || use == TextureUse::Normal || use == TextureUse::DataRgb ? 3 : 1;
 }
 
+// The texture keeps the file's codes of the channels it uses, decoded as it reads them.
 Texture from8Bit(const std::string& path, TextureUse use, const Decoded& d) {
     const size_t count = size_t(d.width) * d.height;
     const int out = channelsOf(use);
-    std::vector<float> texels(count * out);
-    const std::array<float, 256>& linear = srgbToLinear();
+    std::vector<uint8_t> codes(count * out);
     // Grey (1), grey + alpha (2), RGB (3) or RGBA (4) bytes per texel.
     const bool hasAlpha = d.channels == 2 || d.channels == 4;
     for (size_t i = 0; i < count; ++i) {
         const unsigned char* p = &d.bytes[i * d.channels];
-        if (use == TextureUse::Colour) {
-            for (int c = 0; c < 3; ++c) texels[i * 3 + c] = linear[p[d.channels >= 3 ? c : 0]];
-        } else if (use == TextureUse::Normal || use == TextureUse::DataRgb) {
-            for (int c = 0; c < 3; ++c) texels[i * 3 + c] = float(p[d.channels >= 3 ? c : 0]) * (1.0f / 255.0f);
+        if (out == 3) {
+            for (int c = 0; c < 3; ++c) codes[i * 3 + c] = p[d.channels >= 3 ? c : 0];
         } else {
-            const int channel = use == TextureUse::Alpha && hasAlpha ? d.channels - 1 : 0;
-            texels[i] = float(p[channel]) * (1.0f / 255.0f);
+            codes[i] = p[use == TextureUse::Alpha && hasAlpha ? d.channels - 1 : 0];
         }
     }
-    return Texture(path, use, d.width, d.height, out, std::move(texels));
+    return Texture(path, use, d.width, d.height, out, std::move(codes),
+                   use == TextureUse::Colour ? srgbToLinear() : codeOver255());
 }
 
 Texture fromFloat(const std::string& path, TextureUse use, const HdrImage& image) {
