@@ -87,20 +87,33 @@ Spectrum Texture::texel(size_t level, int x, int y) const {
     return channels_ == 3 ? Spectrum(l.value(i), l.value(i + 1), l.value(i + 2)) : Spectrum(l.value(i));
 }
 
-// (s, t) in texels of the level, t from the top; texel centres at half-integers.
-Spectrum Texture::bilinear(const Level& level, float s, float t, bool clamp) const {
+namespace {
+
+// (s, t) in texels of a width x height level, t from the top; texel centres at
+// half-integers. value(i) is the level's i-th number: a template, so that the choice of
+// codes or floats is made once a lookup, not once a texel.
+template <typename Value>
+Spectrum bilinearOf(int width, int height, int channels, float s, float t, bool clamp, Value value) {
     const float sc = s - 0.5f, tc = t - 0.5f;
     const int x0 = floorToInt(sc), y0 = floorToInt(tc);
     const float fx = sc - float(x0), fy = tc - float(y0);
     const auto at = [&](int x, int y) {
-        x = clamp ? clampTo(x, level.width) : wrap(x, level.width);
-        y = clamp ? clampTo(y, level.height) : wrap(y, level.height);
-        const size_t i = (size_t(y) * level.width + x) * channels_;
-        return channels_ == 3 ? Spectrum(level.value(i), level.value(i + 1), level.value(i + 2))
-                              : Spectrum(level.value(i));
+        x = clamp ? clampTo(x, width) : wrap(x, width);
+        y = clamp ? clampTo(y, height) : wrap(y, height);
+        const size_t i = (size_t(y) * width + x) * channels;
+        return channels == 3 ? Spectrum(value(i), value(i + 1), value(i + 2)) : Spectrum(value(i));
     };
     return (1.0f - fy) * ((1.0f - fx) * at(x0, y0) + fx * at(x0 + 1, y0)) +
            fy * ((1.0f - fx) * at(x0, y0 + 1) + fx * at(x0 + 1, y0 + 1));
+}
+
+}  // namespace
+
+Spectrum Texture::bilinear(const Level& level, float s, float t, bool clamp) const {
+    if (level.decode)
+        return bilinearOf(level.width, level.height, channels_, s, t, clamp,
+                          [&](size_t i) { return level.decode[level.codes[i]]; });
+    return bilinearOf(level.width, level.height, channels_, s, t, clamp, [&](size_t i) { return level.texels[i]; });
 }
 
 Spectrum Texture::lookup(Vec2 uv, float width, bool clamp) const {
